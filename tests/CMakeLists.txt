@@ -1,0 +1,38 @@
+# One Catch2 executable per library area (tests/<area>/ mirrors include/kintraj/<area>/),
+# sharing one CATCH_CONFIG_MAIN object library; every TEST_CASE is its own ctest test.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(kintraj_catch_main OBJECT catch_main.cpp)
+target_link_libraries(kintraj_catch_main PUBLIC Catch2::Catch2 kintraj::kintraj)
+
+set(KINTRAJ_TEST_AREAS core flow track kinematics bow learn io opencv synth testing detail)
+foreach(area IN LISTS KINTRAJ_TEST_AREAS)
+  file(GLOB_RECURSE _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp")
+  if(NOT _srcs)
+    continue()
+  endif()
+  add_executable(kintraj_tests_${area} ${_srcs})
+  target_link_libraries(kintraj_tests_${area} PRIVATE kintraj_catch_main kintraj::kintraj)
+  target_include_directories(kintraj_tests_${area} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(kintraj_tests_${area} PRIVATE
+    KINTRAJ_TEST_DATA_DIR="${KINTRAJ_DATA_DIR}"
+    KINTRAJ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catch_discover_tests(kintraj_tests_${area} TEST_PREFIX "${area}." DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# Tests that run the example programs (one .cmake file per program, see programs/).
+file(GLOB _program_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/programs/*.cmake")
+foreach(f IN LISTS _program_tests)
+  include("${f}")
+endforeach()
+
+# Packaging: install into the build tree, then build and run a consumer project.
+add_test(NAME package.find_package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DKINTRAJ_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package-test
+    -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
+set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 600 LABELS package)

@@ -1,0 +1,102 @@
+#include "kintraj/io/frame_io.hpp"
+
+#include "kintraj/io/camera_io.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "test_support.hpp"
+
+using kintraj::testing_support::temp_dir;
+
+namespace {
+kintraj::rgbd_frame random_frame(int w, int h, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> c(0, 255);
+  std::uniform_real_distribution<float> z(0.5f, 4.f);
+  cv::Mat bgr(h, w, CV_8UC3), depth(h, w, CV_16UC1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(c(rng), c(rng), c(rng));
+      depth.at<std::uint16_t>(y, x) = (x + y) % 7 == 0 ? 0 : static_cast<std::uint16_t>(std::lround(z(rng) * 1000));
+    }
+  return kintraj::make_rgbd_frame(bgr, depth, kintraj::kinect_v1_camera<double>());
+}
+}  // namespace
+
+TEST_CASE("an RGB-D frame round trips through PNG files exactly", "[io]") {
+  temp_dir tmp;
+  const auto f = random_frame(32, 24, 1);
+  kintraj::io::write_rgbd_frame(tmp / "c.png", tmp / "d.png", f);
+  const auto g = kintraj::io::read_rgbd_frame(tmp / "c.png", tmp / "d.png", f.camera);
+  REQUIRE(g.width() == 32);
+  REQUIRE(g.height() == 24);
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 32; ++x) {
+      CHECK(g.colour(x, y) == f.colour(x, y));
+      CHECK(g.intensity(x, y) == f.intensity(x, y));
+      const float a = f.depth_m(x, y), b = g.depth_m(x, y);
+      CHECK(((std::isnan(a) && std::isnan(b)) || a == b));
+    }
+  CHECK_NOTHROW(g.validate());
+}
+
+TEST_CASE("frame reading fails clearly on bad files", "[io]") {
+  temp_dir tmp;
+  const auto f = random_frame(16, 12, 2);
+  kintraj::io::write_rgbd_frame(tmp / "c.png", tmp / "d.png", f);
+  const auto cam = f.camera;
+
+  SECTION("missing file") {
+    CHECK_THROWS_WITH(kintraj::io::read_rgbd_frame(tmp / "c.png", tmp / "nope.png", cam),
+                      Catch::Contains("nope.png") && Catch::Contains("not found"));
+  }
+  SECTION("empty file") {
+    std::ofstream(tmp / "empty.png").close();
+    CHECK_THROWS_WITH(kintraj::io::read_rgbd_frame(tmp / "empty.png", tmp / "d.png", cam),
+                      Catch::Contains("empty.png") && Catch::Contains("empty"));
+  }
+  SECTION("truncated PNG") {
+    std::ifstream in(tmp / "d.png", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream(tmp / "trunc.png", std::ios::binary).write(bytes.data(), 40);
+    CHECK_THROWS_WITH(kintraj::io::read_rgbd_frame(tmp / "c.png", tmp / "trunc.png", cam),
+                      Catch::Contains("trunc.png") && Catch::Contains("decode"));
+  }
+  SECTION("8-bit depth") {
+    cv::imwrite((tmp / "d8.png").string(), cv::Mat(12, 16, CV_8UC1, cv::Scalar(100)));
+    CHECK_THROWS_WITH(kintraj::io::read_rgbd_frame(tmp / "c.png", tmp / "d8.png", cam),
+                      Catch::Contains("d8.png") && Catch::Contains("16-bit") && Catch::Contains("8-bit"));
+  }
+  SECTION("sizes differ") {
+    cv::imwrite((tmp / "dsmall.png").string(), cv::Mat(10, 16, CV_16UC1, cv::Scalar(1000)));
+    CHECK_THROWS_WITH(kintraj::io::read_rgbd_frame(tmp / "c.png", tmp / "dsmall.png", cam),
+                      Catch::Contains("dsmall.png") && Catch::Contains("16x10") && Catch::Contains("16x12"));
+  }
+  SECTION("bad camera") {
+    auto bad = cam;
+    bad.fy = -3;
+    CHECK_THROWS_AS(kintraj::io::read_rgbd_frame(tmp / "c.png", tmp / "d.png", bad), kintraj::invalid_argument);
+  }
+}
+
+TEST_CASE("the shared TUM frames read with depth scale 5000 and real holes", "[io]") {
+  auto dir = kintraj::testing_support::data_path("tum-fr2-desk-pair");
+  if (!dir) return;
+  const auto cam = kintraj::io::read_camera(*dir / "camera.yaml");
+  const auto f = kintraj::io::read_rgbd_frame(*dir / "rgb1.png", *dir / "depth1.png", cam);
+  CHECK(f.width() == 640);
+  CHECK(f.height() == 480);
+  CHECK_NOTHROW(f.validate());
+  const double valid = double(f.valid_depth_count()) / (640.0 * 480.0);
+  CHECK(valid > 0.4);  // about a third of the pixels are sensor holes
+  CHECK(valid < 0.95);
+  double zmin = 1e9, zmax = 0;
+  for (float z : f.depth_m.pixels())
+    if (!std::isnan(z)) zmin = std::min<double>(zmin, z), zmax = std::max<double>(zmax, z);
+  CHECK(zmin > 0.3);  // a desk scene seen by a Kinect: metres, not millimetres
+  CHECK(zmax < 10.0);
+}
