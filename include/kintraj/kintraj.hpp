@@ -12,8 +12,11 @@
 #include "kintraj/flow/scene_flow_field.hpp"
 #include "kintraj/io/atomic_file.hpp"
 #include "kintraj/io/camera_io.hpp"
+#include "kintraj/io/csv.hpp"
 #include "kintraj/io/flow_io.hpp"
 #include "kintraj/io/frame_io.hpp"
+#include "kintraj/io/manifest.hpp"
+#include "kintraj/io/trajectory_io.hpp"
 #include "kintraj/opencv/convert.hpp"
 #include "kintraj/track/trajectory.hpp"
 
