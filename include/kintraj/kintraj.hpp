@@ -13,6 +13,7 @@
 #include "kintraj/io/atomic_file.hpp"
 #include "kintraj/io/camera_io.hpp"
 #include "kintraj/io/csv.hpp"
+#include "kintraj/io/device_buffers.hpp"
 #include "kintraj/io/flow_io.hpp"
 #include "kintraj/io/frame_io.hpp"
 #include "kintraj/io/manifest.hpp"
