@@ -1,0 +1,487 @@
+#ifndef KINTRAJ_IO_SEQUENCE_HPP
+#define KINTRAJ_IO_SEQUENCE_HPP
+
+/// \file
+/// RGB-D sequences on disk: a lazy reader for three layouts and a writer for the
+/// folder layout.  docs/formats.md describes the layouts.
+///
+///  - folders:   `<dir>/rgb/*.png` and `<dir>/depth/*.png` with the same stems,
+///               ordered naturally (digit runs by value, so 2.png < 10.png);
+///               timestamps i / fps.
+///  - tum:       the TUM RGB-D benchmark layout: `<dir>/rgb.txt`, `<dir>/depth.txt`
+///               with `timestamp filename` lines and `#` comments; colour and depth
+///               associated by nearest timestamp (see `associate_by_time`).
+///  - file_list: an explicit list of (colour, depth) file pairs.
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "kintraj/core/camera.hpp"
+#include "kintraj/core/error.hpp"
+#include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/io/atomic_file.hpp"
+#include "kintraj/io/camera_io.hpp"
+#include "kintraj/io/concepts.hpp"
+#include "kintraj/io/frame_io.hpp"
+#include "kintraj/opencv/convert.hpp"
+
+namespace kintraj::io {
+
+/// How a sequence is stored on disk.
+enum class sequence_layout { automatic, folders, tum, file_list };
+
+/// The layout's name as used in messages and docs.
+inline const char* to_string(sequence_layout l) noexcept {
+  switch (l) {
+    case sequence_layout::automatic: return "automatic";
+    case sequence_layout::folders: return "folders";
+    case sequence_layout::tum: return "tum";
+    case sequence_layout::file_list: return "file_list";
+  }
+  return "?";
+}
+
+/// The two files of one frame and its time (seconds; NaN = derive from the frame rate).
+struct frame_files {
+  std::filesystem::path colour;
+  std::filesystem::path depth;
+  double timestamp_s = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// How to open a sequence.
+struct sequence_options {
+  sequence_layout layout = sequence_layout::automatic;
+  /// Overrides the camera.yaml of the sequence (and the defaults when there is none).
+  std::optional<pinhole_camera<double>> camera;
+  /// Frames per second of the folder and file-list layouts: timestamp of frame i = i / fps.
+  double fps = 30;
+  /// TUM association tolerance, seconds (TUM's associate.py uses 0.02).
+  double max_time_difference_s = 0.02;
+};
+
+/// (first index, second index) pairs matched by `associate_by_time`.
+using time_matches = std::vector<std::pair<std::size_t, std::size_t>>;
+
+/// Associates two lists of timestamps (seconds) one to one by proximity, the way
+/// TUM's associate.py does: every pair with |a_i - b_j| < max_difference is a
+/// candidate; candidates are taken in increasing |a_i - b_j| (ties by i, then j),
+/// skipping any whose a_i or b_j is already used.  Returns the pairs sorted by i.
+/// Preconditions: both lists sorted increasingly.
+inline time_matches associate_by_time(const std::vector<double>& a, const std::vector<double>& b, double max_difference) {
+  std::vector<std::tuple<double, std::size_t, std::size_t>> candidates;
+  std::size_t lo = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    while (lo < b.size() && b[lo] <= a[i] - max_difference) ++lo;
+    for (std::size_t j = lo; j < b.size() && b[j] < a[i] + max_difference; ++j)
+      candidates.emplace_back(std::abs(a[i] - b[j]), i, j);
+  }
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<char> used_a(a.size(), 0), used_b(b.size(), 0);
+  time_matches out;
+  for (const auto& [d, i, j] : candidates) {
+    if (used_a[i] || used_b[j]) continue;
+    used_a[i] = used_b[j] = 1;
+    out.emplace_back(i, j);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+namespace detail {
+
+/// Natural order of file names: runs of digits compare by value, the rest by character.
+inline bool natural_less(std::string_view a, std::string_view b) noexcept {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const bool da = std::isdigit(static_cast<unsigned char>(a[i])), db = std::isdigit(static_cast<unsigned char>(b[j]));
+    if (da && db) {
+      std::size_t ie = i, je = j;
+      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+      std::string_view ra = a.substr(i, ie - i), rb = b.substr(j, je - j);
+      while (ra.size() > 1 && ra.front() == '0') ra.remove_prefix(1);
+      while (rb.size() > 1 && rb.front() == '0') rb.remove_prefix(1);
+      if (ra.size() != rb.size()) return ra.size() < rb.size();
+      if (ra != rb) return ra < rb;
+      i = ie;
+      j = je;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  if ((a.size() - i) != (b.size() - j)) return a.size() - i < b.size() - j;
+  return a < b;  // equal by value ("01" vs "1"): fall back to plain order
+}
+
+inline bool is_png_name(const std::filesystem::path& p) {
+  std::string ext = p.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string name = p.filename().string();
+  return ext == ".png" && !name.empty() && name.front() != '.';  // hidden files (e.g. atomic-write temporaries) skipped
+}
+
+/// The PNG files of a folder in natural order of their stems.
+inline std::vector<std::filesystem::path> list_pngs(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> out;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec) && is_png_name(it->path())) out.push_back(it->path());
+  if (ec) throw file_error(dir, "cannot list folder: " + ec.message());
+  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) {
+    return natural_less(x.stem().string(), y.stem().string());
+  });
+  return out;
+}
+
+struct timed_file {
+  double t;
+  std::filesystem::path file;
+};
+
+/// Reads a TUM `rgb.txt` / `depth.txt`: `timestamp filename` lines, `#` comments,
+/// filenames relative to `root`; timestamps strictly increasing.
+inline std::vector<timed_file> read_tum_list(const std::filesystem::path& list, const std::filesystem::path& root) {
+  std::ifstream in(list, std::ios::binary);
+  if (!in) throw file_error(list, std::filesystem::exists(list) ? "cannot open" : "file not found");
+  std::vector<timed_file> out;
+  std::string line;
+  long n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    std::string_view s = line;
+    while (!s.empty() && (s.back() == '\r' || s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    if (s.empty() || s.front() == '#') continue;
+    std::vector<std::string_view> fields;
+    for (std::size_t i = 0; i < s.size();) {
+      while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+      std::size_t e = i;
+      while (e < s.size() && s[e] != ' ' && s[e] != '\t') ++e;
+      if (e > i) fields.push_back(s.substr(i, e - i));
+      i = e;
+    }
+    if (fields.size() != 2)
+      throw file_error(list, n, "expected 'timestamp filename', got " + std::to_string(fields.size()) + " fields");
+    double t = 0;
+    const auto [ptr, ec] = std::from_chars(fields[0].data(), fields[0].data() + fields[0].size(), t);
+    if (ec != std::errc() || ptr != fields[0].data() + fields[0].size() || !std::isfinite(t) || t < 0)
+      throw file_error(list, n, "timestamp '" + std::string(fields[0]) + "' is not a non-negative number of seconds");
+    if (!out.empty() && !(t > out.back().t))
+      throw file_error(list, n, "timestamp " + std::string(fields[0]) + " does not increase on the previous line's");
+    const std::filesystem::path file = root / std::string(fields[1]);
+    if (!std::filesystem::is_regular_file(file))
+      throw file_error(list, n, "image '" + file.string() + "' not found");
+    out.push_back({t, file});
+  }
+  if (out.empty()) throw file_error(list, "lists no images");
+  return out;
+}
+
+}  // namespace detail
+
+/// Pairs consecutive paths as (colour, depth) frames: {c0, d0, c1, d1, ...}.
+/// Throws `invalid_argument` on an odd count.
+inline std::vector<frame_files> frame_files_from_pairs(const std::vector<std::filesystem::path>& paths) {
+  if (paths.size() % 2 != 0)
+    throw invalid_argument("frame list: " + std::to_string(paths.size()) +
+                           " files given; need a colour and a depth file per frame");
+  std::vector<frame_files> out;
+  for (std::size_t i = 0; i < paths.size(); i += 2) out.push_back({paths[i], paths[i + 1]});
+  return out;
+}
+
+/// A lazily read RGB-D sequence: the constructor lists and checks the files;
+/// frames are decoded only by `frame(i)` / `next()`, so long sequences never sit
+/// in memory.  Models `SizedFrameSource`.
+///
+/// Camera: `options.camera` if given, else `<folder>/camera.yaml`, else
+/// `<folder>/../camera.yaml` (`find_camera_file`), else the Kinect v1 defaults with
+/// depth_scale 1000 (5000 for the TUM layout).  The folder of a file list is the
+/// folder of its first colour file.
+///
+/// Errors are `file_error`s naming the file: a missing folder or file, a folder that
+/// is no known layout, no frames, a colour image without a depth image of the same
+/// stem (or the reverse), malformed TUM list lines (with line number), no colour
+/// image with a depth image within the tolerance, undecodable or 8-bit depth
+/// images, and images whose size differs from the first frame read.
+/// Not thread-safe: `frame` records the first size it sees.
+class rgbd_sequence {
+ public:
+  /// Opens a folder in the layout `options.layout` (detected when `automatic`:
+  /// rgb.txt/depth.txt means TUM, else rgb/ and depth/ folders).
+  explicit rgbd_sequence(const std::filesystem::path& folder, const sequence_options& options = {})
+      : folder_(folder), options_(options) {
+    check_options();
+    if (!std::filesystem::exists(folder_)) throw file_error(folder_, "sequence folder not found");
+    if (!std::filesystem::is_directory(folder_)) throw file_error(folder_, "not a folder");
+    layout_ = options.layout == sequence_layout::automatic ? detect(folder_) : options.layout;
+    if (layout_ == sequence_layout::folders) open_folders();
+    else if (layout_ == sequence_layout::tum) open_tum();
+    else throw invalid_argument("rgbd_sequence: the file_list layout is opened from a list of frame_files");
+    set_camera(layout_ == sequence_layout::tum ? 5000.0 : 1000.0);
+  }
+
+  /// An explicit list of frames (layout file_list).  Timestamps are the given ones,
+  /// or i / fps when all are NaN.
+  explicit rgbd_sequence(std::vector<frame_files> frames, const sequence_options& options = {})
+      : options_(options), layout_(sequence_layout::file_list), files_(std::move(frames)) {
+    check_options();
+    if (files_.empty()) throw invalid_argument("rgbd_sequence: empty frame list (no frames)");
+    folder_ = files_.front().colour.parent_path();
+    if (folder_.empty()) folder_ = ".";
+    const bool timed = !std::isnan(files_.front().timestamp_s);
+    for (std::size_t i = 0; i < files_.size(); ++i) {
+      for (const auto* p : {&files_[i].colour, &files_[i].depth})
+        if (!std::filesystem::is_regular_file(*p)) throw file_error(*p, "file not found");
+      if (std::isnan(files_[i].timestamp_s) == timed)
+        throw invalid_argument("rgbd_sequence: timestamps given for some frames of the list but not others");
+      if (!timed) files_[i].timestamp_s = static_cast<double>(i) / options_.fps;
+      else if (i > 0 && files_[i].timestamp_s < files_[i - 1].timestamp_s)
+        throw file_error(files_[i].colour, "timestamp decreases on the previous frame's");
+    }
+    set_camera(1000.0);
+  }
+
+  /// Number of frames.
+  std::size_t size() const noexcept { return files_.size(); }
+  sequence_layout layout() const noexcept { return layout_; }
+  const std::filesystem::path& folder() const noexcept { return folder_; }
+  const pinhole_camera<double>& camera() const noexcept { return camera_; }
+  /// The camera.yaml used, or nullopt when the camera came from the caller or the defaults.
+  const std::optional<std::filesystem::path>& camera_file() const noexcept { return camera_file_; }
+  /// The files and time of frame i (throws `invalid_argument` when i >= size()).
+  const frame_files& files(std::size_t i) const {
+    check_index(i);
+    return files_[i];
+  }
+  /// Seconds: from the TUM lists, else i / fps (or the file list's own).
+  double timestamp(std::size_t i) const { return files(i).timestamp_s; }
+  /// TUM only: colour images with no depth image within the tolerance; skipped, as
+  /// associate.py skips them.
+  const std::vector<std::filesystem::path>& unmatched_colour() const noexcept { return unmatched_; }
+
+  /// Reads frame i from disk.
+  rgbd_frame frame(std::size_t i) const {
+    const frame_files& ff = files(i);
+    rgbd_frame f = read_rgbd_frame(ff.colour, ff.depth, camera_);
+    f.timestamp_s = ff.timestamp_s;
+    if (!first_size_) first_size_ = {f.width(), f.height(), ff.colour};
+    else if (f.width() != std::get<0>(*first_size_) || f.height() != std::get<1>(*first_size_))
+      throw file_error(ff.colour, "image is " + std::to_string(f.width()) + "x" + std::to_string(f.height()) +
+                                      " but " + std::get<2>(*first_size_).string() + " is " +
+                                      std::to_string(std::get<0>(*first_size_)) + "x" +
+                                      std::to_string(std::get<1>(*first_size_)) + " (frames differ in size)");
+    return f;
+  }
+
+  /// Streaming: the frame at the cursor (then advances), or nullopt after the last.
+  std::optional<rgbd_frame> next() {
+    if (cursor_ >= files_.size()) return std::nullopt;
+    return frame(cursor_++);
+  }
+  /// Index of the frame `next()` returns.
+  std::size_t position() const noexcept { return cursor_; }
+  /// Moves the cursor (i <= size()).
+  void seek(std::size_t i) {
+    if (i > files_.size()) throw invalid_argument("rgbd_sequence::seek: " + std::to_string(i) + " > size " + std::to_string(files_.size()));
+    cursor_ = i;
+  }
+
+  /// Throws `file_error` naming the sequence when it has fewer than n frames
+  /// (e.g. n = 2 for scene flow, which needs a pair); `purpose` ends the message.
+  void require_frames(std::size_t n, const std::string& purpose) const {
+    if (files_.size() < n)
+      throw file_error(folder_, "has " + std::to_string(files_.size()) + " frame" + (files_.size() == 1 ? "" : "s") +
+                                    " but " + purpose + " needs at least " + std::to_string(n));
+  }
+
+ private:
+  void check_options() const {
+    if (!(options_.fps > 0 && std::isfinite(options_.fps)))
+      throw invalid_argument("rgbd_sequence: fps must be finite and > 0");
+    if (!(options_.max_time_difference_s > 0 && std::isfinite(options_.max_time_difference_s)))
+      throw invalid_argument("rgbd_sequence: max_time_difference_s must be finite and > 0");
+  }
+  void check_index(std::size_t i) const {
+    if (i >= files_.size())
+      throw invalid_argument("rgbd_sequence: frame " + std::to_string(i) + " of a " + std::to_string(files_.size()) +
+                             "-frame sequence");
+  }
+
+  static sequence_layout detect(const std::filesystem::path& dir) {
+    namespace fs = std::filesystem;
+    if (fs::exists(dir / "rgb.txt") || fs::exists(dir / "depth.txt")) return sequence_layout::tum;
+    if (fs::is_directory(dir / "rgb") || fs::is_directory(dir / "depth")) return sequence_layout::folders;
+    throw file_error(dir, "not an RGB-D sequence: expected rgb/ and depth/ folders, or TUM rgb.txt and depth.txt");
+  }
+
+  void open_folders() {
+    namespace fs = std::filesystem;
+    const fs::path rgb = folder_ / "rgb", depth = folder_ / "depth";
+    for (const auto& d : {rgb, depth})
+      if (!fs::is_directory(d)) throw file_error(d, "folder not found (the folder layout needs rgb/ and depth/)");
+    const auto cs = detail::list_pngs(rgb), ds = detail::list_pngs(depth);
+    std::size_t i = 0, j = 0;
+    while (i < cs.size() || j < ds.size()) {
+      const std::string ci = i < cs.size() ? cs[i].stem().string() : std::string();
+      const std::string dj = j < ds.size() ? ds[j].stem().string() : std::string();
+      if (i < cs.size() && j < ds.size() && ci == dj) {
+        files_.push_back({cs[i], ds[j], static_cast<double>(files_.size()) / options_.fps});
+        ++i;
+        ++j;
+      } else if (j >= ds.size() || (i < cs.size() && detail::natural_less(ci, dj))) {
+        throw file_error(cs[i], "colour image has no depth image of the same name in " + depth.string());
+      } else {
+        throw file_error(ds[j], "depth image has no colour image of the same name in " + rgb.string());
+      }
+    }
+    if (files_.empty()) throw file_error(folder_, "empty sequence: no PNG frames in rgb/ and depth/");
+  }
+
+  void open_tum() {
+    const auto rgb_list = folder_ / "rgb.txt", depth_list = folder_ / "depth.txt";
+    const auto cs = detail::read_tum_list(rgb_list, folder_);
+    const auto ds = detail::read_tum_list(depth_list, folder_);
+    std::vector<double> ct, dt;
+    for (const auto& c : cs) ct.push_back(c.t);
+    for (const auto& d : ds) dt.push_back(d.t);
+    const auto matches = associate_by_time(ct, dt, options_.max_time_difference_s);
+    if (matches.empty())
+      throw file_error(rgb_list, "no colour image has a depth image (" + depth_list.string() + ") within " +
+                                     std::to_string(options_.max_time_difference_s * 1000) + " ms");
+    std::vector<char> matched(cs.size(), 0);
+    for (const auto& [i, j] : matches) {
+      files_.push_back({cs[i].file, ds[j].file, cs[i].t});
+      matched[i] = 1;
+    }
+    for (std::size_t i = 0; i < cs.size(); ++i)
+      if (!matched[i]) unmatched_.push_back(cs[i].file);
+  }
+
+  // The folder made absolute, without "." / ".." or a trailing separator, so its
+  // parent is the real parent folder.
+  std::filesystem::path canonical_folder() const {
+    std::filesystem::path p = std::filesystem::absolute(folder_).lexically_normal();
+    if (!p.has_filename() && p.has_parent_path()) p = p.parent_path();
+    return p;
+  }
+
+  void set_camera(double default_depth_scale) {
+    if (options_.camera) {
+      options_.camera->validate();
+      camera_ = *options_.camera;
+    } else if (const auto p = find_camera_file(canonical_folder())) {
+      camera_ = read_camera(*p);
+      camera_file_ = *p;
+    } else {
+      camera_ = kinect_v1_camera<double>();
+      camera_.depth_scale = default_depth_scale;
+    }
+  }
+
+  std::filesystem::path folder_;
+  sequence_options options_;
+  sequence_layout layout_ = sequence_layout::folders;
+  std::vector<frame_files> files_;
+  std::vector<std::filesystem::path> unmatched_;
+  pinhole_camera<double> camera_;
+  std::optional<std::filesystem::path> camera_file_;
+  std::size_t cursor_ = 0;
+  mutable std::optional<std::tuple<int, int, std::filesystem::path>> first_size_;
+};
+
+static_assert(SizedFrameSource<rgbd_sequence>);
+
+/// Writes frames one at a time in the folder layout: `<folder>/rgb/NNNNNN.png`
+/// (8-bit colour), `<folder>/depth/NNNNNN.png` (16-bit, camera.depth_scale units,
+/// 0 = missing), `<folder>/camera.yaml`; every file written atomically.  Timestamps
+/// are not stored (the folder layout reads them back as i / fps).
+///
+/// Refuses a folder whose rgb/ or depth/ already holds PNGs (never mixes two
+/// recordings); `append` rejects a frame that breaks the frame-source laws
+/// (invalid, another size than the first frame, another camera than the writer's).
+class sequence_writer {
+ public:
+  sequence_writer(const std::filesystem::path& folder, const pinhole_camera<double>& camera)
+      : folder_(folder), camera_(camera) {
+    namespace fs = std::filesystem;
+    camera_.validate();
+    std::error_code ec;
+    for (const char* sub : {"rgb", "depth"}) {
+      fs::create_directories(folder_ / sub, ec);
+      if (ec) throw file_error(folder_ / sub, "cannot create folder: " + ec.message());
+      if (!detail::list_pngs(folder_ / sub).empty())
+        throw file_error(folder_ / sub, "already holds frames; refusing to mix two sequences");
+    }
+    write_atomically(folder_ / "camera.yaml", [&](const fs::path& tmp) { write_camera(tmp, camera_); });
+  }
+
+  /// Writes `f` as the next frame.
+  void append(const rgbd_frame& f) {
+    f.validate();
+    if (!(f.camera == camera_))
+      throw invalid_argument("sequence_writer: frame " + std::to_string(count_) + " has another camera than the sequence");
+    if (count_ > 0 && (f.width() != width_ || f.height() != height_))
+      throw invalid_argument("sequence_writer: frame " + std::to_string(count_) + " is " + std::to_string(f.width()) +
+                             "x" + std::to_string(f.height()) + " but the sequence is " + std::to_string(width_) +
+                             "x" + std::to_string(height_));
+    width_ = f.width();
+    height_ = f.height();
+    char name[32];
+    std::snprintf(name, sizeof name, "%06zu.png", count_);
+    const cv::Mat colour = colour_to_mat_bgr(f), depth = depth_to_mat16(f.depth_m, camera_.depth_scale);
+    write_atomically(folder_ / "rgb" / name, [&](const std::filesystem::path& tmp) { write_image_file(tmp, colour); });
+    write_atomically(folder_ / "depth" / name, [&](const std::filesystem::path& tmp) { write_image_file(tmp, depth); });
+    ++count_;
+  }
+
+  /// Frames written so far.
+  std::size_t size() const noexcept { return count_; }
+  const std::filesystem::path& folder() const noexcept { return folder_; }
+
+ private:
+  std::filesystem::path folder_;
+  pinhole_camera<double> camera_;
+  std::size_t count_ = 0;
+  int width_ = 0, height_ = 0;
+};
+
+/// Drains `source` into a new folder-layout sequence (camera of the first frame);
+/// returns the number of frames written.  Throws `invalid_argument` when the source
+/// yields no frame.
+template <FrameSource S>
+std::size_t write_sequence(const std::filesystem::path& folder, S& source) {
+  std::optional<rgbd_frame> f = source.next();
+  if (!f) throw invalid_argument("write_sequence: the source yielded no frames for " + folder.string());
+  sequence_writer w(folder, f->camera);
+  for (; f; f = source.next()) w.append(*f);
+  return w.size();
+}
+
+/// Writes `frames` as a new folder-layout sequence; returns the number written.
+inline std::size_t write_sequence(const std::filesystem::path& folder, const std::vector<rgbd_frame>& frames) {
+  if (frames.empty()) throw invalid_argument("write_sequence: no frames for " + folder.string());
+  sequence_writer w(folder, frames.front().camera);
+  for (const auto& f : frames) w.append(f);
+  return w.size();
+}
+
+}  // namespace kintraj::io
+
+#endif  // KINTRAJ_IO_SEQUENCE_HPP
