@@ -17,6 +17,7 @@
 #include "kintraj/io/flow_io.hpp"
 #include "kintraj/io/frame_io.hpp"
 #include "kintraj/io/manifest.hpp"
+#include "kintraj/io/msrc12.hpp"
 #include "kintraj/io/sequence.hpp"
 #include "kintraj/io/trajectory_io.hpp"
 #include "kintraj/io/vector_frame_source.hpp"
