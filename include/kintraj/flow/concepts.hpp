@@ -45,7 +45,9 @@ struct linear_residual;
 /// the residuals are those of the non-linearised term at v0 (the energy evaluation uses them).
 /// Optional abilities, detected with `requires`: `d.begin_pair(frame_t, frame_t1)` (once per
 /// pair, at full resolution, e.g. to match features) and `d.begin_level(level)` (once per
-/// pyramid level, e.g. to rasterise matches or precompute derivative images).
+/// pyramid level, e.g. to rasterise matches or precompute derivative images), and
+/// `d.level_weight(level)` (the weight to use at that level instead of `d.weight`, e.g. a
+/// matching term that guides the coarse levels and fades at the fine ones).
 template <class D>
 concept DataTerm = std::copy_constructible<D> &&
     requires(const D& d, const level_data& lvl, const pixel_state& px, linear_residual* out) {

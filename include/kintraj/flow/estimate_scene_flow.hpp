@@ -1,0 +1,48 @@
+#ifndef KINTRAJ_FLOW_ESTIMATE_SCENE_FLOW_HPP
+#define KINTRAJ_FLOW_ESTIMATE_SCENE_FLOW_HPP
+
+/// \file
+/// The default energy (brightness + depth + SIFT matching + edge-aware TV, all Charbonnier)
+/// with its preset weights, and the one-call `estimate_scene_flow`.
+
+#include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/flow/brightness_constancy.hpp"
+#include "kintraj/flow/charbonnier.hpp"
+#include "kintraj/flow/depth_constancy.hpp"
+#include "kintraj/flow/edge_aware_smoothness.hpp"
+#include "kintraj/flow/scene_flow_energy.hpp"
+#include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/flow/scene_flow_solver.hpp"
+#include "kintraj/flow/solver_parameters.hpp"
+#include "kintraj/flow/sparse_matching.hpp"
+
+namespace kintraj::flow {
+
+/// E = E_D (brightness + depth) + E_M (SIFT matches) + E_R (edge-aware TV), Charbonnier throughout.
+using default_energy = scene_flow_energy<brightness_constancy<charbonnier<float>>, depth_constancy<charbonnier<float>>,
+                                         sparse_matching<charbonnier<float>>, edge_aware_smoothness<charbonnier<float>>>;
+
+/// The default energy with the weights of a preset (tuned on Middlebury Teddy; docs/scene_flow.md).
+/// Units: brightness eps in intensity [0, 1], depth and matching eps in metres, regulariser
+/// eps in metres per frame per pixel, alpha per (metre per pixel).
+inline default_energy make_default_energy(preset p = preset::balanced) {
+  brightness_constancy<charbonnier<float>> b{{1e-3f}, 1.f};
+  depth_constancy<charbonnier<float>> d{{1e-2f}, 1.f};
+  sparse_matching<charbonnier<float>> m;
+  m.penalty = {1e-2f};
+  m.weight = 0.2f;
+  m.level_gain = 2.f;
+  edge_aware_smoothness<charbonnier<float>> r{{1e-3f}, 5.f, 10.f};
+  if (p == preset::realtime) m.weight = 0.f;  // no SIFT: too slow for 30 pairs/s
+  return default_energy(b, d, m, r);
+}
+
+/// The scene flow from `t` to `t1` with the default energy and the solver of `p`.
+inline scene_flow_field estimate_scene_flow(const rgbd_frame& t, const rgbd_frame& t1, preset p = preset::balanced) {
+  scene_flow_solver<default_energy> solver(make_default_energy(p), parameters_for(p));
+  return solver.solve(t, t1);
+}
+
+}  // namespace kintraj::flow
+
+#endif  // KINTRAJ_FLOW_ESTIMATE_SCENE_FLOW_HPP

@@ -1,0 +1,188 @@
+#ifndef KINTRAJ_FLOW_PYRAMID_HPP
+#define KINTRAJ_FLOW_PYRAMID_HPP
+
+/// \file
+/// Image and depth pyramids for the coarse-to-fine solver; depth downsampling keeps
+/// NaN = missing (a coarse pixel has depth only where enough fine pixels have).
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "kintraj/core/camera.hpp"
+#include "kintraj/core/error.hpp"
+#include "kintraj/core/image.hpp"
+#include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/detail/openmp.hpp"
+#include "kintraj/opencv/convert.hpp"
+
+namespace kintraj::flow {
+
+/// One pyramid level of a frame pair, everything a data term may read.
+/// Intensities in [0, 1], depths in metres (NaN = missing), derivatives per level pixel.
+/// Level pixel (x, y) covers full-resolution (x + 0.5) / scale_x - 0.5 (likewise y).
+struct level_data {
+  int level = 0;        ///< 0 = full resolution
+  float scale_x = 1.f;  ///< level width / full width
+  float scale_y = 1.f;  ///< level height / full height
+  pinhole_camera<float> camera;  ///< the camera of this level's pixels
+  image<float> I1, Z1;           ///< frame t: intensity, depth
+  image<float> I2, Z2;           ///< frame t+1: intensity, depth
+  image<float> I2x, I2y;         ///< d I_{t+1} / d(x, y), 5-point stencil (-1 8 0 -8 1) / 12
+  image<float> Z2x, Z2y;         ///< d Z_{t+1} / d(x, y), central differences; NaN near missing depth
+
+  int width() const noexcept { return I1.width(); }
+  int height() const noexcept { return I1.height(); }
+};
+
+/// Pyramid geometry: how many levels and how they shrink.
+struct pyramid_parameters {
+  int max_levels = 5;          ///< levels including full resolution (>= 1)
+  float scale_factor = 0.5f;   ///< size ratio between consecutive levels, in (0.3, 0.95]
+  int min_width = 20;          ///< no level narrower (or lower) than this, pixels
+  float presmooth_sigma = 0.f; ///< Gaussian sigma on the full-resolution intensities, pixels (0 = none)
+};
+
+namespace detail {
+
+/// NaN-aware area downsampling of a depth map: the mean of the measured fine depths
+/// under each coarse pixel, NaN where fewer than half of them are measured.
+inline image<float> downsample_depth(const image<float>& Z, int w, int h) {
+  cv::Mat z(Z.height(), Z.width(), CV_32F), m(Z.height(), Z.width(), CV_32F);
+  for (int y = 0; y < Z.height(); ++y) {
+    const float* src = Z.row(y);
+    float* zd = z.ptr<float>(y);
+    float* md = m.ptr<float>(y);
+    for (int x = 0; x < Z.width(); ++x) {
+      const bool ok = !std::isnan(src[x]);
+      zd[x] = ok ? src[x] : 0.f;
+      md[x] = ok ? 1.f : 0.f;
+    }
+  }
+  cv::Mat zs, ms;
+  cv::resize(z, zs, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+  cv::resize(m, ms, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+  image<float> out(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float c = ms.at<float>(y, x);
+      out(x, y) = c >= 0.5f ? zs.at<float>(y, x) / c : std::numeric_limits<float>::quiet_NaN();
+    }
+  return out;
+}
+
+inline image<float> downsample_intensity(const image<float>& I, int w, int h) {
+  image<float> out(w, h);
+  cv::Mat dst = as_mat(out);
+  cv::resize(as_mat(I), dst, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+  return out;
+}
+
+/// d/dx and d/dy with the 5-point stencil (I(x-2) - 8 I(x-1) + 8 I(x+1) - I(x+2)) / 12,
+/// borders replicated.
+inline void derivative_5pt(const image<float>& I, image<float>& dx, image<float>& dy) {
+  const int w = I.width(), h = I.height();
+  dx = image<float>(w, h);
+  dy = image<float>(w, h);
+  auto cx = [w](int x) { return std::clamp(x, 0, w - 1); };
+  auto cy = [h](int y) { return std::clamp(y, 0, h - 1); };
+  KINTRAJ_OMP_PARALLEL_FOR
+  for (int y = 0; y < h; ++y) {
+    const float* r = I.row(y);
+    const float *um2 = I.row(cy(y - 2)), *um1 = I.row(cy(y - 1)), *up1 = I.row(cy(y + 1)), *up2 = I.row(cy(y + 2));
+    float* ox = dx.row(y);
+    float* oy = dy.row(y);
+    for (int x = 0; x < w; ++x) {
+      ox[x] = (r[cx(x - 2)] - 8 * r[cx(x - 1)] + 8 * r[cx(x + 1)] - r[cx(x + 2)]) * (1.f / 12.f);
+      oy[x] = (um2[x] - 8 * um1[x] + 8 * up1[x] - up2[x]) * (1.f / 12.f);
+    }
+  }
+}
+
+/// Central differences (Z(x+1) - Z(x-1)) / 2, one-sided at the border; NaN propagates.
+inline void derivative_central(const image<float>& Z, image<float>& dx, image<float>& dy) {
+  const int w = Z.width(), h = Z.height();
+  dx = image<float>(w, h);
+  dy = image<float>(w, h);
+  KINTRAJ_OMP_PARALLEL_FOR
+  for (int y = 0; y < h; ++y) {
+    const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, h - 1);
+    const float* r = Z.row(y);
+    const float* u = Z.row(y0);
+    const float* d = Z.row(y1);
+    for (int x = 0; x < w; ++x) {
+      const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, w - 1);
+      dx(x, y) = x1 > x0 ? (r[x1] - r[x0]) / static_cast<float>(x1 - x0) : 0.f;
+      dy(x, y) = y1 > y0 ? (d[x] - u[x]) / static_cast<float>(y1 - y0) : 0.f;
+    }
+  }
+}
+
+inline void finish_level(level_data& L) {
+  derivative_5pt(L.I2, L.I2x, L.I2y);
+  derivative_central(L.Z2, L.Z2x, L.Z2y);
+}
+
+}  // namespace detail
+
+/// Builds the pyramid of a frame pair, finest level first (`result[0]` is full resolution).
+/// Level k has size round(W s^k) x round(H s^k) with s = `scale_factor`; levels stop before
+/// one would be smaller than `min_width` in either direction.
+/// Preconditions (throws `invalid_argument`): same sizes, non-empty, valid parameters.
+inline std::vector<level_data> build_pyramid(const rgbd_frame& t, const rgbd_frame& t1, const pyramid_parameters& p) {
+  if (t.intensity.empty() || !t.intensity.same_size(t1.intensity) || !t.depth_m.same_size(t.intensity) ||
+      !t1.depth_m.same_size(t1.intensity))
+    throw invalid_argument("build_pyramid: frames must be non-empty and of one size");
+  if (!(p.max_levels >= 1 && p.scale_factor > 0.3f && p.scale_factor <= 0.95f && p.min_width >= 4))
+    throw invalid_argument("build_pyramid: bad pyramid parameters");
+  const int W = t.width(), H = t.height();
+  std::vector<level_data> levels;
+  levels.reserve(static_cast<std::size_t>(p.max_levels));
+  {
+    level_data L;
+    L.camera = t.camera.cast<float>();
+    if (p.presmooth_sigma > 0) {
+      L.I1 = image<float>(W, H);
+      L.I2 = image<float>(W, H);
+      cv::Mat d1 = as_mat(L.I1), d2 = as_mat(L.I2);
+      cv::GaussianBlur(as_mat(t.intensity), d1, cv::Size(0, 0), p.presmooth_sigma);
+      cv::GaussianBlur(as_mat(t1.intensity), d2, cv::Size(0, 0), p.presmooth_sigma);
+    } else {
+      L.I1 = clone(t.intensity);
+      L.I2 = clone(t1.intensity);
+    }
+    L.Z1 = clone(t.depth_m);
+    L.Z2 = clone(t1.depth_m);
+    detail::finish_level(L);
+    levels.push_back(std::move(L));
+  }
+  for (int k = 1; k < p.max_levels; ++k) {
+    const double s = std::pow(static_cast<double>(p.scale_factor), k);
+    const int w = static_cast<int>(std::lround(W * s)), h = static_cast<int>(std::lround(H * s));
+    if (w < p.min_width || h < p.min_width) break;
+    const level_data& F = levels.back();
+    level_data L;
+    L.level = k;
+    L.scale_x = static_cast<float>(w) / static_cast<float>(W);
+    L.scale_y = static_cast<float>(h) / static_cast<float>(H);
+    const auto& c = t.camera;
+    L.camera = pinhole_camera<float>{static_cast<float>(c.fx * L.scale_x), static_cast<float>(c.fy * L.scale_y),
+                                     static_cast<float>((c.cx + 0.5) * L.scale_x - 0.5),
+                                     static_cast<float>((c.cy + 0.5) * L.scale_y - 0.5),
+                                     static_cast<float>(c.depth_scale)};
+    L.I1 = detail::downsample_intensity(F.I1, w, h);
+    L.I2 = detail::downsample_intensity(F.I2, w, h);
+    L.Z1 = detail::downsample_depth(F.Z1, w, h);
+    L.Z2 = detail::downsample_depth(F.Z2, w, h);
+    detail::finish_level(L);
+    levels.push_back(std::move(L));
+  }
+  return levels;
+}
+
+}  // namespace kintraj::flow
+
+#endif  // KINTRAJ_FLOW_PYRAMID_HPP

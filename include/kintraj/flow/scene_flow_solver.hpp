@@ -1,0 +1,420 @@
+#ifndef KINTRAJ_FLOW_SCENE_FLOW_SOLVER_HPP
+#define KINTRAJ_FLOW_SCENE_FLOW_SOLVER_HPP
+
+/// \file
+/// `scene_flow_solver<Energy>`: coarse-to-fine warping, IRLS with lagged weights and
+/// red-black SOR on the 3x3-per-pixel normal equations (docs/scene_flow.md, "Solver").
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <concepts>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/imgproc.hpp>
+
+#include "kintraj/core/error.hpp"
+#include "kintraj/core/image.hpp"
+#include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/detail/openmp.hpp"
+#include "kintraj/flow/concepts.hpp"
+#include "kintraj/flow/linearisation.hpp"
+#include "kintraj/flow/pyramid.hpp"
+#include "kintraj/flow/scene_flow_energy.hpp"
+#include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/flow/solver_parameters.hpp"
+#include "kintraj/opencv/convert.hpp"
+
+namespace kintraj::flow {
+
+/// E(v) at one level after one warp (warp 0 = before the first warp of that level).
+struct energy_record {
+  int level = 0;
+  int warp = 0;
+  double energy = 0;
+};
+
+/// What the last `solve` did: per-stage wall times (milliseconds) and, with
+/// `solver_parameters::record_energy`, the energy after each warp.
+struct solve_report {
+  double pyramid_ms = 0, matching_ms = 0, solve_ms = 0, total_ms = 0;
+  int levels = 0;  ///< pyramid levels built
+  std::vector<energy_record> energy;
+};
+
+/// The variational scene-flow solver for an energy `Energy` (a `scene_flow_energy<...>`).
+///
+/// Per pyramid level, coarse to fine: `warps` times, every data term is linearised at the
+/// current estimate v0 (r ~= r0 + J (v - v0)); then `irls_iterations` times the robust
+/// weights are frozen at the current v (lagged IRLS: w = weight * rho'(r^2),
+/// g = weight * omega * rho'(|grad v|^2)) and `sor_iterations` red-black SOR sweeps solve
+/// the quadratic problem whose per-pixel normal equations are
+///   (sum_k w_k J_k^T J_k + sum_n g_pn I) v_p = sum_k w_k J_k^T (J_k v0 - r0_k) + sum_n g_pn v_n.
+/// Flow is metric, so it is carried between levels by bilinear upsampling without rescaling.
+/// Pixels without depth in frame t get no data term (the regulariser fills them) and are NaN
+/// in the output.  Not thread-safe: one solver per thread (it reuses its buffers).
+template <class Energy>
+class scene_flow_solver {
+ public:
+  explicit scene_flow_solver(solver_parameters p = {})
+    requires std::default_initializable<Energy>
+      : scene_flow_solver(Energy{}, p) {}
+  explicit scene_flow_solver(Energy energy, solver_parameters p = {}) : energy_(std::move(energy)), params_(p) {
+    params_.validate();
+  }
+
+  /// The scene flow from `t` to `t1` (metres per frame, camera of `t`).  Throws
+  /// `invalid_argument` when the frames are invalid, differ in size, or `t` has no depth.
+  scene_flow_field solve(const rgbd_frame& t, const rgbd_frame& t1) { return solve_impl(t, t1, nullptr); }
+
+  /// As `solve`, starting from `initial` (e.g. the previous pair's flow) instead of zero;
+  /// NaN in `initial` counts as zero.  `initial` must have the frames' size.
+  scene_flow_field solve(const rgbd_frame& t, const rgbd_frame& t1, const scene_flow_field& initial) {
+    if (initial.width() != t.width() || initial.height() != t.height())
+      throw invalid_argument("scene_flow_solver: the initial flow is " + std::to_string(initial.width()) + "x" +
+                             std::to_string(initial.height()) + " but the frames are " +
+                             std::to_string(t.width()) + "x" + std::to_string(t.height()));
+    return solve_impl(t, t1, &initial);
+  }
+
+  const solve_report& report() const noexcept { return report_; }
+  Energy& energy() noexcept { return energy_; }
+  const Energy& energy() const noexcept { return energy_; }
+  const solver_parameters& parameters() const noexcept { return params_; }
+
+  /// The pyramid of the last solve (finest first); for tests and benchmarks.
+  const std::vector<level_data>& pyramid() const noexcept { return levels_; }
+
+  /// Builds the pyramid and runs the terms' `begin_pair` hooks without solving (benchmarks).
+  void prepare(const rgbd_frame& t, const rgbd_frame& t1) {
+    check_inputs(t, t1);
+    levels_ = build_pyramid(t, t1, params_.pyramid);
+    begin_pair(t, t1);
+  }
+
+  /// One warp's linearisation of every data term at level `k` of the last pyramid, at the
+  /// current flow of that level (zero unless set by a solve); for benchmarks.
+  void linearise_level(int k) {
+    start_level(k, true);
+    linearise(levels_[static_cast<std::size_t>(k)]);
+  }
+  /// One IRLS iteration (weights, then the SOR sweeps) at level `k`, after `linearise_level(k)`.
+  void irls_iteration_level(int k) {
+    const auto& L = levels_[static_cast<std::size_t>(k)];
+    update_weights(L);
+    for (int s = 0; s < params_.sor_iterations; ++s) {
+      sor_sweep(L, 0);
+      sor_sweep(L, 1);
+    }
+  }
+
+ private:
+  static constexpr int C = Energy::residual_channels;
+  using clock = std::chrono::steady_clock;
+  static double ms_since(clock::time_point a) {
+    return std::chrono::duration<double, std::milli>(clock::now() - a).count();
+  }
+
+  static void check_inputs(const rgbd_frame& t, const rgbd_frame& t1) {
+    t.validate();
+    t1.validate();
+    if (t.width() != t1.width() || t.height() != t1.height())
+      throw invalid_argument("scene_flow_solver: frame t is " + std::to_string(t.width()) + "x" +
+                             std::to_string(t.height()) + " but frame t+1 is " + std::to_string(t1.width()) + "x" +
+                             std::to_string(t1.height()));
+    if (t.valid_depth_count() == 0) throw invalid_argument("scene_flow_solver: frame t has no depth at any pixel");
+  }
+
+  void begin_pair(const rgbd_frame& t, const rgbd_frame& t1) {
+    energy_.for_each_data_term([&](auto& term, auto) {
+      if constexpr (requires { term.begin_pair(t, t1); }) term.begin_pair(t, t1);
+    });
+  }
+
+  scene_flow_field solve_impl(const rgbd_frame& t, const rgbd_frame& t1, const scene_flow_field* initial) {
+    const auto t0 = clock::now();
+    report_ = {};
+    check_inputs(t, t1);
+    levels_ = build_pyramid(t, t1, params_.pyramid);
+    report_.levels = static_cast<int>(levels_.size());
+    report_.pyramid_ms = ms_since(t0);
+    const auto t_match = clock::now();
+    begin_pair(t, t1);
+    report_.matching_ms = ms_since(t_match);
+    const auto t_solve = clock::now();
+
+    const int coarsest = static_cast<int>(levels_.size()) - 1;
+    const int finest = std::min(params_.finest_level, coarsest);
+    for (int k = coarsest; k >= finest; --k) {
+      const level_data& L = levels_[static_cast<std::size_t>(k)];
+      if (k == coarsest) {
+        v_ = {image<float>(L.width(), L.height(), 0.f), image<float>(L.width(), L.height(), 0.f),
+              image<float>(L.width(), L.height(), 0.f)};
+        if (initial) {
+          const image<float>* src[3] = {&initial->vx, &initial->vy, &initial->vz};
+          for (int c = 0; c < 3; ++c) v_[c] = resized(zero_nan(*src[c]), L.width(), L.height(), cv::INTER_AREA);
+        }
+      } else {
+        for (auto& p : v_) p = resized(p, L.width(), L.height(), cv::INTER_LINEAR);
+      }
+      start_level(k, false);
+      if (params_.record_energy) report_.energy.push_back({k, 0, energy_.evaluate(L, v_[0], v_[1], v_[2])});
+      for (int w = 0; w < params_.warps; ++w) {
+        linearise(L);
+        for (int it = 0; it < params_.irls_iterations; ++it) irls_iteration_level(k);
+        if (params_.record_energy) report_.energy.push_back({k, w + 1, energy_.evaluate(L, v_[0], v_[1], v_[2])});
+        if (params_.median_radius > 0) median_filter(L);
+      }
+    }
+    scene_flow_field out;
+    const int W = t.width(), H = t.height();
+    if (finest > 0)
+      for (auto& p : v_) p = resized(p, W, H, cv::INTER_LINEAR);
+    out.vx = std::move(v_[0]);
+    out.vy = std::move(v_[1]);
+    out.vz = std::move(v_[2]);
+    constexpr float nan = std::numeric_limits<float>::quiet_NaN();
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        if (std::isnan(t.depth_m(x, y))) out.vx(x, y) = out.vy(x, y) = out.vz(x, y) = nan;
+    v_ = {};
+    report_.solve_ms = ms_since(t_solve);
+    report_.total_ms = ms_since(t0);
+    return out;
+  }
+
+  static image<float> zero_nan(const image<float>& a) {
+    image<float> o(a.width(), a.height());
+    for (int y = 0; y < a.height(); ++y)
+      for (int x = 0; x < a.width(); ++x) o(x, y) = std::isnan(a(x, y)) ? 0.f : a(x, y);
+    return o;
+  }
+  static image<float> resized(const image<float>& a, int w, int h, int interp) {
+    if (a.width() == w && a.height() == h) return clone(a);
+    image<float> o(w, h);
+    cv::Mat dst = as_mat(o);
+    cv::resize(as_mat(a), dst, cv::Size(w, h), 0, 0, interp);
+    return o;
+  }
+
+  /// Allocates this level's buffers, runs the `begin_level` hooks and fills omega.
+  void start_level(int k, bool keep_flow_if_sized) {
+    const level_data& L = levels_[static_cast<std::size_t>(k)];
+    const int w = L.width(), h = L.height();
+    if (keep_flow_if_sized && !(v_[0].width() == w && v_[0].height() == h))
+      for (auto& p : v_) p = image<float>(w, h, 0.f);
+    energy_.for_each_data_term([&](auto& term, auto) {
+      if constexpr (requires { term.begin_level(L); }) term.begin_level(L);
+    });
+    term_weight_.clear();
+    energy_.for_each_data_term([&](const auto& term, auto) {
+      if constexpr (requires { term.level_weight(L); }) term_weight_.push_back(static_cast<float>(term.level_weight(L)));
+      else term_weight_.push_back(static_cast<float>(term.weight));
+    });
+    auto fit = [&](image<float>& p) {
+      if (p.width() != w || p.height() != h) p = image<float>(w, h, 0.f);
+    };
+    for (auto& p : r0_) fit(p);
+    for (auto& p : J_) fit(p);
+    for (auto& p : v0_) fit(p);
+    for (auto& p : Ainv_) fit(p);
+    for (auto& p : b_) fit(p);
+    fit(g_);
+    fit(omega_);
+    fit(tmp_);
+    const auto& R = energy_.regulariser();
+    KINTRAJ_OMP_PARALLEL_FOR
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) omega_(x, y) = R.edge_weight(L, x, y);
+  }
+
+  /// r0 and J for every data term and pixel at v0 = the current v (NaN r0 = term off).
+  void linearise(const level_data& L) {
+    const int w = L.width(), h = L.height();
+    for (int c = 0; c < 3; ++c) v0_[c] = clone(v_[c]);
+    constexpr float nan = std::numeric_limits<float>::quiet_NaN();
+    KINTRAJ_OMP_PARALLEL_FOR
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        pixel_state px;
+        const bool ok = make_pixel_state(L, x, y, Eigen::Vector3f(v_[0](x, y), v_[1](x, y), v_[2](x, y)), px);
+        energy_.for_each_data_term([&](const auto& term, auto first) {
+          using T = std::remove_cvref_t<decltype(term)>;
+          constexpr int O = decltype(first)::value;
+          std::array<linear_residual, T::residual_count> res;
+          const bool on = ok && term.linearise(L, px, res.data());
+          for (int i = 0; i < T::residual_count; ++i) {
+            const int c = O + i;
+            r0_[c](x, y) = on ? res[i].r : nan;
+            J_[3 * c](x, y) = on ? res[i].J_r_v[0] : 0.f;
+            J_[3 * c + 1](x, y) = on ? res[i].J_r_v[1] : 0.f;
+            J_[3 * c + 2](x, y) = on ? res[i].J_r_v[2] : 0.f;
+          }
+        });
+      }
+  }
+
+  /// Lagged IRLS weights at the current v: g (regulariser) and the inverse of each pixel's
+  /// 3x3 system matrix plus its data right-hand side.
+  void update_weights(const level_data& L) {
+    const int w = L.width(), h = L.height();
+    const auto& R = energy_.regulariser();
+    const image<float>&vx = v_[0], &vy = v_[1], &vz = v_[2];
+    KINTRAJ_OMP_PARALLEL_FOR
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        float s = 0;
+        if (x + 1 < w) s += sq(vx(x + 1, y) - vx(x, y)) + sq(vy(x + 1, y) - vy(x, y)) + sq(vz(x + 1, y) - vz(x, y));
+        if (y + 1 < h) s += sq(vx(x, y + 1) - vx(x, y)) + sq(vy(x, y + 1) - vy(x, y)) + sq(vz(x, y + 1) - vz(x, y));
+        g_(x, y) = R.weight * omega_(x, y) * static_cast<float>(R.penalty.weight(s));
+      }
+    KINTRAJ_OMP_PARALLEL_FOR
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        float a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0, b0 = 0, b1 = 0, b2 = 0;
+        const float v0x = v0_[0](x, y), v0y = v0_[1](x, y), v0z = v0_[2](x, y);
+        const float dvx = vx(x, y) - v0x, dvy = vy(x, y) - v0y, dvz = vz(x, y) - v0z;
+        int term_index = 0;
+        energy_.for_each_data_term([&](const auto& term, auto first) {
+          using T = std::remove_cvref_t<decltype(term)>;
+          constexpr int O = decltype(first)::value;
+          const float tw = term_weight_[static_cast<std::size_t>(term_index++)];
+          for (int i = 0; i < T::residual_count; ++i) {
+            const int c = O + i;
+            const float r0 = r0_[c](x, y);
+            if (std::isnan(r0)) continue;
+            const float j0 = J_[3 * c](x, y), j1 = J_[3 * c + 1](x, y), j2 = J_[3 * c + 2](x, y);
+            const float r = r0 + j0 * dvx + j1 * dvy + j2 * dvz;
+            const float wt = tw * static_cast<float>(term.penalty.weight(r * r));
+            const float rhs = wt * (j0 * v0x + j1 * v0y + j2 * v0z - r0);
+            a00 += wt * j0 * j0;
+            a01 += wt * j0 * j1;
+            a02 += wt * j0 * j2;
+            a11 += wt * j1 * j1;
+            a12 += wt * j1 * j2;
+            a22 += wt * j2 * j2;
+            b0 += rhs * j0;
+            b1 += rhs * j1;
+            b2 += rhs * j2;
+          }
+        });
+        float sw = 0;
+        if (x + 1 < w) sw += g_(x, y);
+        if (x > 0) sw += g_(x - 1, y);
+        if (y + 1 < h) sw += g_(x, y);
+        if (y > 0) sw += g_(x, y - 1);
+        sw += 1e-12f;
+        a00 += sw;
+        a11 += sw;
+        a22 += sw;
+        // Inverse of the symmetric 3x3 by cofactors, in double: depth terms at slanted
+        // surfaces make the matrix badly conditioned for float cofactors.
+        const double d00 = a00, d01 = a01, d02 = a02, d11 = a11, d12 = a12, d22 = a22;
+        const double c00 = d11 * d22 - d12 * d12, c01 = d02 * d12 - d01 * d22, c02 = d01 * d12 - d02 * d11;
+        const double c11 = d00 * d22 - d02 * d02, c12 = d01 * d02 - d00 * d12, c22 = d00 * d11 - d01 * d01;
+        const double det = d00 * c00 + d01 * c01 + d02 * c02;
+        const double id = det > 0 ? 1.0 / det : 0.0;
+        Ainv_[0](x, y) = static_cast<float>(c00 * id);
+        Ainv_[1](x, y) = static_cast<float>(c01 * id);
+        Ainv_[2](x, y) = static_cast<float>(c02 * id);
+        Ainv_[3](x, y) = static_cast<float>(c11 * id);
+        Ainv_[4](x, y) = static_cast<float>(c12 * id);
+        Ainv_[5](x, y) = static_cast<float>(c22 * id);
+        b_[0](x, y) = b0;
+        b_[1](x, y) = b1;
+        b_[2](x, y) = b2;
+      }
+  }
+
+  /// One half sweep of red-black SOR over the pixels with (x + y) % 2 == colour.
+  void sor_sweep(const level_data& L, int colour) {
+    const int w = L.width(), h = L.height();
+    const float om = params_.sor_relaxation;
+    image<float>&vx = v_[0], &vy = v_[1], &vz = v_[2];
+    KINTRAJ_OMP_PARALLEL_FOR
+    for (int y = 0; y < h; ++y) {
+      const float* g = g_.row(y);
+      const float* gu = y > 0 ? g_.row(y - 1) : nullptr;
+      for (int x = (y + colour) & 1; x < w; x += 2) {
+        float q0 = b_[0](x, y), q1 = b_[1](x, y), q2 = b_[2](x, y);
+        auto add = [&](float wn, int xn, int yn) {
+          q0 += wn * vx(xn, yn);
+          q1 += wn * vy(xn, yn);
+          q2 += wn * vz(xn, yn);
+        };
+        if (x + 1 < w) add(g[x], x + 1, y);
+        if (x > 0) add(g[x - 1], x - 1, y);
+        if (y + 1 < h) add(g[x], x, y + 1);
+        if (y > 0) add(gu[x], x, y - 1);
+        const float i00 = Ainv_[0](x, y), i01 = Ainv_[1](x, y), i02 = Ainv_[2](x, y);
+        const float i11 = Ainv_[3](x, y), i12 = Ainv_[4](x, y), i22 = Ainv_[5](x, y);
+        const float n0 = i00 * q0 + i01 * q1 + i02 * q2;
+        const float n1 = i01 * q0 + i11 * q1 + i12 * q2;
+        const float n2 = i02 * q0 + i12 * q1 + i22 * q2;
+        vx(x, y) += om * (n0 - vx(x, y));
+        vy(x, y) += om * (n1 - vy(x, y));
+        vz(x, y) += om * (n2 - vz(x, y));
+      }
+    }
+  }
+
+  /// (2r+1)^2 median of each component; for r > 2 over the window's pixels that have depth
+  /// (frame t), applied at pixels with depth (Sun, Roth & Black 2010: median filtering between warps).
+  void median_filter(const level_data& L) {
+    const int w = L.width(), h = L.height(), r = params_.median_radius;
+    if (r <= 2) {
+      // OpenCV's vectorised float median (3x3, 5x5) over every pixel; pixels without depth
+      // hold the regulariser's fill-in, so they are plausible neighbours.
+      for (int c = 0; c < 3; ++c) {
+        cv::Mat dst = as_mat(tmp_);
+        cv::medianBlur(as_mat(v_[c]), dst, 2 * r + 1);
+        std::swap(v_[c], tmp_);
+      }
+      return;
+    }
+    for (int c = 0; c < 3; ++c) {
+      const image<float>& src = v_[c];
+      KINTRAJ_OMP_PARALLEL_FOR
+      for (int y = 0; y < h; ++y) {
+        std::array<float, 121> buf;
+        for (int x = 0; x < w; ++x) {
+          if (std::isnan(L.Z1(x, y))) {
+            tmp_(x, y) = src(x, y);
+            continue;
+          }
+          std::size_t n = 0;
+          for (int yy = std::max(y - r, 0); yy <= std::min(y + r, h - 1); ++yy)
+            for (int xx = std::max(x - r, 0); xx <= std::min(x + r, w - 1); ++xx)
+              if (!std::isnan(L.Z1(xx, yy)) && n < buf.size()) buf[n++] = src(xx, yy);
+          std::nth_element(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n / 2),
+                           buf.begin() + static_cast<std::ptrdiff_t>(n));
+          tmp_(x, y) = buf[n / 2];
+        }
+      }
+      std::swap(v_[c], tmp_);
+    }
+  }
+
+  static constexpr float sq(float a) noexcept { return a * a; }
+
+  Energy energy_;
+  solver_parameters params_;
+  solve_report report_;
+  std::vector<level_data> levels_;
+  std::array<image<float>, 3> v_, v0_, b_;
+  std::array<image<float>, 6> Ainv_;
+  std::array<image<float>, C> r0_;
+  std::array<image<float>, 3 * C> J_;
+  image<float> g_, omega_, tmp_;
+  std::vector<float> term_weight_;  // each data term's weight at the current level
+};
+
+}  // namespace kintraj::flow
+
+#endif  // KINTRAJ_FLOW_SCENE_FLOW_SOLVER_HPP

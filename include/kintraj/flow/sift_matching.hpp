@@ -1,0 +1,85 @@
+#ifndef KINTRAJ_FLOW_SIFT_MATCHING_HPP
+#define KINTRAJ_FLOW_SIFT_MATCHING_HPP
+
+/// \file
+/// SIFT matches between two RGB-D frames, lifted to 3-D displacements through both depths
+/// (the sparse input of `sparse_matching`; Quiroga et al. 2014, Sec. 3.2).
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+
+#include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/detail/bilinear.hpp"
+
+namespace kintraj::flow {
+
+/// A feature seen at `x_t` in frame t and `x_t1` in frame t+1 (full-resolution pixels),
+/// with the 3-D displacement delta = back_project(x_t1, Z_{t+1}) - back_project(x_t, Z_t) (metres).
+struct match_3d {
+  Eigen::Vector2f x_t = Eigen::Vector2f::Zero();
+  Eigen::Vector2f x_t1 = Eigen::Vector2f::Zero();
+  Eigen::Vector3f delta = Eigen::Vector3f::Zero();
+};
+
+/// How SIFT matches are found and filtered.
+struct sift_match_options {
+  int max_features = 1500;    ///< strongest SIFT keypoints kept per image (0 = all)
+  float ratio = 0.8f;         ///< Lowe's ratio test: best distance < ratio * second best
+  bool mutual = true;         ///< keep a match only if it is also the best match backwards
+  float max_motion_m = 0.5f;  ///< drop matches whose |delta| exceeds this (metres per frame)
+};
+
+/// SIFT (cv::SIFT) keypoints of both intensity images, brute-force L2 matching with the
+/// ratio test and the mutual check, lifted to 3-D with bilinear depth at both ends;
+/// matches that touch a missing depth, or move more than `max_motion_m`, are dropped.
+inline std::vector<match_3d> sift_matches_3d(const rgbd_frame& t, const rgbd_frame& t1,
+                                             const sift_match_options& o = {}) {
+  auto to8 = [](const image<float>& I) {
+    cv::Mat m(I.height(), I.width(), CV_8U);
+    for (int y = 0; y < I.height(); ++y)
+      for (int x = 0; x < I.width(); ++x)
+        m.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(I(x, y) * 255.f + 0.5f);
+    return m;
+  };
+  const cv::Mat a = to8(t.intensity), b = to8(t1.intensity);
+  cv::Ptr<cv::SIFT> sift = cv::SIFT::create(o.max_features);
+  std::vector<cv::KeyPoint> ka, kb;
+  cv::Mat da, db;
+  sift->detectAndCompute(a, cv::noArray(), ka, da);
+  sift->detectAndCompute(b, cv::noArray(), kb, db);
+  std::vector<match_3d> out;
+  if (ka.size() < 2 || kb.size() < 2) return out;
+  cv::BFMatcher matcher(cv::NORM_L2);
+  std::vector<std::vector<cv::DMatch>> ab, ba;
+  matcher.knnMatch(da, db, ab, 2);
+  if (o.mutual) matcher.knnMatch(db, da, ba, 1);
+  const auto ca = t.camera.cast<float>();
+  const auto cb = t1.camera.cast<float>();
+  for (const auto& m : ab) {
+    if (m.size() < 2 || !(m[0].distance < o.ratio * m[1].distance)) continue;
+    if (o.mutual && (ba[static_cast<std::size_t>(m[0].trainIdx)].empty() ||
+                     ba[static_cast<std::size_t>(m[0].trainIdx)][0].trainIdx != m[0].queryIdx))
+      continue;
+    const cv::Point2f pa = ka[static_cast<std::size_t>(m[0].queryIdx)].pt;
+    const cv::Point2f pb = kb[static_cast<std::size_t>(m[0].trainIdx)].pt;
+    const float za = kintraj::detail::bilinear(t.depth_m, pa.x, pa.y);
+    const float zb = kintraj::detail::bilinear(t1.depth_m, pb.x, pb.y);
+    if (std::isnan(za) || std::isnan(zb)) continue;
+    match_3d r;
+    r.x_t = {pa.x, pa.y};
+    r.x_t1 = {pb.x, pb.y};
+    r.delta = cb.back_project(pb.x, pb.y, zb) - ca.back_project(pa.x, pa.y, za);
+    if (!(r.delta.norm() <= o.max_motion_m)) continue;
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace kintraj::flow
+
+#endif  // KINTRAJ_FLOW_SIFT_MATCHING_HPP

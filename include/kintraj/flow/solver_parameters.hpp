@@ -1,0 +1,88 @@
+#ifndef KINTRAJ_FLOW_SOLVER_PARAMETERS_HPP
+#define KINTRAJ_FLOW_SOLVER_PARAMETERS_HPP
+
+/// \file
+/// The scene-flow solver's parameters (a plain aggregate) and its three presets.
+
+#include <string>
+#include <string_view>
+
+#include "kintraj/core/error.hpp"
+#include "kintraj/flow/pyramid.hpp"
+
+namespace kintraj::flow {
+
+/// Speed / accuracy trade-offs; `balanced` is the default (docs/scene_flow.md, docs/performance.md).
+enum class preset { realtime, balanced, accurate };
+
+/// "realtime", "balanced" or "accurate"; throws `invalid_argument` on anything else.
+inline preset preset_from_string(std::string_view s) {
+  if (s == "realtime") return preset::realtime;
+  if (s == "balanced") return preset::balanced;
+  if (s == "accurate") return preset::accurate;
+  throw invalid_argument("unknown preset '" + std::string(s) + "' (expected realtime, balanced or accurate)");
+}
+
+inline const char* to_string(preset p) noexcept {
+  switch (p) {
+    case preset::realtime: return "realtime";
+    case preset::accurate: return "accurate";
+    default: return "balanced";
+  }
+}
+
+/// How the coarse-to-fine solver iterates (docs/scene_flow.md, "Solver").  Defaults = `balanced`.
+struct solver_parameters {
+  pyramid_parameters pyramid{};  ///< levels, scale factor, smallest level, pre-smoothing
+  int finest_level = 0;          ///< last level solved (0 = full resolution; 1 = half, then upsampled)
+  int warps = 4;                 ///< re-linearisations (warps) per level (>= 1)
+  int irls_iterations = 2;       ///< lagged-weight IRLS iterations per warp (>= 1)
+  int sor_iterations = 6;        ///< red-black SOR sweeps per IRLS iteration (>= 1)
+  float sor_relaxation = 1.6f;   ///< SOR over-relaxation omega, in (0, 2)
+  int median_radius = 2;         ///< (2r+1)^2 median filter of the flow after each warp; 0 = off
+  bool record_energy = false;    ///< evaluate E(v) after each warp into solve_report::energy (costs time)
+
+  /// Throws `invalid_argument` naming the first bad field.
+  void validate() const {
+    if (pyramid.max_levels < 1) throw invalid_argument("solver_parameters: pyramid.max_levels must be >= 1");
+    if (!(pyramid.scale_factor > 0.3f && pyramid.scale_factor <= 0.95f))
+      throw invalid_argument("solver_parameters: pyramid.scale_factor must be in (0.3, 0.95]");
+    if (pyramid.min_width < 4) throw invalid_argument("solver_parameters: pyramid.min_width must be >= 4");
+    if (finest_level < 0 || finest_level >= pyramid.max_levels)
+      throw invalid_argument("solver_parameters: finest_level must be in [0, max_levels)");
+    if (warps < 1 || irls_iterations < 1 || sor_iterations < 1)
+      throw invalid_argument("solver_parameters: warps, irls_iterations and sor_iterations must be >= 1");
+    if (!(sor_relaxation > 0.f && sor_relaxation < 2.f))
+      throw invalid_argument("solver_parameters: sor_relaxation must be in (0, 2)");
+    if (median_radius < 0) throw invalid_argument("solver_parameters: median_radius must be >= 0");
+  }
+};
+
+/// The solver parameters of a preset.
+inline solver_parameters parameters_for(preset p) {
+  solver_parameters s;
+  switch (p) {
+    case preset::realtime:
+      s.pyramid = {4, 0.5f, 16, 0.f};
+      s.finest_level = 1;
+      s.warps = 2;
+      s.irls_iterations = 1;
+      s.sor_iterations = 15;
+      s.median_radius = 1;
+      break;
+    case preset::accurate:
+      s.pyramid = {7, 0.75f, 20, 0.f};
+      s.warps = 6;
+      s.irls_iterations = 3;
+      s.sor_iterations = 10;
+      s.median_radius = 2;
+      break;
+    case preset::balanced:
+      break;
+  }
+  return s;
+}
+
+}  // namespace kintraj::flow
+
+#endif  // KINTRAJ_FLOW_SOLVER_PARAMETERS_HPP
