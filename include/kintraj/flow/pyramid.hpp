@@ -89,7 +89,7 @@ inline void derivative_5pt(const image<float>& I, image<float>& dx, image<float>
   dy = image<float>(w, h);
   auto cx = [w](int x) { return std::clamp(x, 0, w - 1); };
   auto cy = [h](int y) { return std::clamp(y, 0, h - 1); };
-  KINTRAJ_OMP_PARALLEL_FOR
+  KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
   for (int y = 0; y < h; ++y) {
     const float* r = I.row(y);
     const float *um2 = I.row(cy(y - 2)), *um1 = I.row(cy(y - 1)), *up1 = I.row(cy(y + 1)), *up2 = I.row(cy(y + 2));
@@ -107,7 +107,7 @@ inline void derivative_central(const image<float>& Z, image<float>& dx, image<fl
   const int w = Z.width(), h = Z.height();
   dx = image<float>(w, h);
   dy = image<float>(w, h);
-  KINTRAJ_OMP_PARALLEL_FOR
+  KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
   for (int y = 0; y < h; ++y) {
     const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, h - 1);
     const float* r = Z.row(y);

@@ -229,7 +229,7 @@ class scene_flow_solver {
     fit(omega_);
     fit(tmp_);
     const auto& R = energy_.regulariser();
-    KINTRAJ_OMP_PARALLEL_FOR
+    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) omega_(x, y) = R.edge_weight(L, x, y);
   }
@@ -239,7 +239,7 @@ class scene_flow_solver {
     const int w = L.width(), h = L.height();
     for (int c = 0; c < 3; ++c) v0_[c] = clone(v_[c]);
     constexpr float nan = std::numeric_limits<float>::quiet_NaN();
-    KINTRAJ_OMP_PARALLEL_FOR
+    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         pixel_state px;
@@ -266,7 +266,7 @@ class scene_flow_solver {
     const int w = L.width(), h = L.height();
     const auto& R = energy_.regulariser();
     const image<float>&vx = v_[0], &vy = v_[1], &vz = v_[2];
-    KINTRAJ_OMP_PARALLEL_FOR
+    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         float s = 0;
@@ -274,7 +274,7 @@ class scene_flow_solver {
         if (y + 1 < h) s += sq(vx(x, y + 1) - vx(x, y)) + sq(vy(x, y + 1) - vy(x, y)) + sq(vz(x, y + 1) - vz(x, y));
         g_(x, y) = R.weight * omega_(x, y) * static_cast<float>(R.penalty.weight(s));
       }
-    KINTRAJ_OMP_PARALLEL_FOR
+    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         float a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0, b0 = 0, b1 = 0, b2 = 0;
@@ -337,7 +337,7 @@ class scene_flow_solver {
     const int w = L.width(), h = L.height();
     const float om = params_.sor_relaxation;
     image<float>&vx = v_[0], &vy = v_[1], &vz = v_[2];
-    KINTRAJ_OMP_PARALLEL_FOR
+    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
     for (int y = 0; y < h; ++y) {
       const float* g = g_.row(y);
       const float* gu = y > 0 ? g_.row(y - 1) : nullptr;
@@ -380,7 +380,7 @@ class scene_flow_solver {
     }
     for (int c = 0; c < 3; ++c) {
       const image<float>& src = v_[c];
-      KINTRAJ_OMP_PARALLEL_FOR
+      KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
       for (int y = 0; y < h; ++y) {
         std::array<float, 121> buf;
         for (int x = 0; x < w; ++x) {

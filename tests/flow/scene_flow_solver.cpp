@@ -1,0 +1,176 @@
+#include "kintraj/flow/scene_flow_solver.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <catch2/catch.hpp>
+
+#include "flow/scenes.hpp"
+#include "kintraj/flow/estimate_scene_flow.hpp"
+#include "kintraj/flow/flow_metrics.hpp"
+#include "kintraj/io/camera_io.hpp"
+#include "kintraj/io/flow_io.hpp"
+#include "kintraj/io/frame_io.hpp"
+#include "test_support.hpp"
+
+using namespace kintraj;
+
+namespace {
+using solver_t = flow::scene_flow_solver<flow::default_energy>;
+
+solver_t make_solver(flow::preset p = flow::preset::balanced) {
+  return solver_t(flow::make_default_energy(p), flow::parameters_for(p));
+}
+
+bool all_finite_where_depth(const scene_flow_field& v, const image<float>& Z) {
+  for (int y = 0; y < v.height(); ++y)
+    for (int x = 0; x < v.width(); ++x) {
+      const bool has_depth = !std::isnan(Z(x, y));
+      const bool finite = std::isfinite(v.vx(x, y)) && std::isfinite(v.vy(x, y)) && std::isfinite(v.vz(x, y));
+      if (has_depth != finite) return false;
+    }
+  return true;
+}
+}  // namespace
+
+// Instantiate every member of the solver once.
+template class kintraj::flow::scene_flow_solver<kintraj::flow::default_energy>;
+
+TEST_CASE("a textured plane under translation and a small rotation comes out within 1 mm", "[flow]") {
+  const auto s = test_scenes::textured_plane(96, 72, 1.5f, {0.02f, -0.01f, 0.03f}, 2.f, 21);
+  auto solver = make_solver();
+  const auto v = solver.solve(s.t, s.t1);
+  const double epe = test_scenes::mean_epe(v, s.truth, 6);
+  INFO("mean EPE " << epe * 1e3 << " mm for a motion of about 38 mm");
+  CHECK(epe < 1e-3);
+  CHECK(all_finite_where_depth(v, s.t.depth_m));
+}
+
+TEST_CASE("two planes moving differently keep a sharp motion edge at the depth edge", "[flow]") {
+  test_scenes::plane back, front;
+  back.p0 = {0, 0, 2.f};
+  back.t = {0.02f, 0.f, 0.f};
+  back.tex = test_scenes::texture(4);
+  front.p0 = {0, 0, 1.f};
+  front.half = 0.25f;  // 50 px square in the middle of the image
+  front.t = {-0.015f, 0.01f, 0.01f};
+  front.tex = test_scenes::texture(9);
+  const auto s = test_scenes::render(128, 96, {back, front});
+  auto solver = make_solver();
+  const auto v = solver.solve(s.t, s.t1);
+  // Front square: x, y in [39, 89) x [23, 73); score 3 px away from its border.
+  double ef = 0, eb = 0;
+  long nf = 0, nb = 0;
+  int sharp = 0, sharp_n = 0;
+  for (int y = 4; y < 92; ++y)
+    for (int x = 4; x < 124; ++x) {
+      const bool inside = x >= 42 && x < 86 && y >= 26 && y < 70;
+      const bool outside = x < 35 || x >= 93 || y < 19 || y >= 77;
+      const double e = (v(x, y) - s.truth(x, y)).cast<double>().norm();
+      if (inside) ef += e, ++nf;
+      if (outside) eb += e, ++nb;
+      // Two pixels inside the front square's left edge: closer to the front motion than the back one.
+      if (x == 41 && y >= 30 && y < 66) {
+        ++sharp_n;
+        sharp += (v(x, y) - front.t).norm() < (v(x, y) - back.t).norm();
+      }
+    }
+  INFO("front EPE " << ef / nf * 1e3 << " mm, back EPE " << eb / nb * 1e3 << " mm, sharp " << sharp << "/" << sharp_n);
+  CHECK(ef / nf < 2e-3);
+  CHECK(eb / nb < 2e-3);
+  CHECK(sharp >= sharp_n * 9 / 10);
+}
+
+TEST_CASE("zero motion gives zero flow and identical frames give exactly none", "[flow]") {
+  const auto s = test_scenes::textured_plane(96, 72, 1.2f, {0.f, 0.f, 0.f}, 0.f, 5);
+  auto solver = make_solver();
+  const auto v = solver.solve(s.t, s.t1);
+  CHECK(test_scenes::mean_epe(v, s.truth, 0) < 1e-4);
+  const auto same = solver.solve(s.t, s.t);
+  float worst = 0;
+  for (int y = 0; y < 72; ++y)
+    for (int x = 0; x < 96; ++x) worst = std::max(worst, same(x, y).norm());
+  CHECK(worst < 1e-4f);
+}
+
+TEST_CASE("constant images give finite flow and no crash", "[flow]") {
+  rgbd_frame f;
+  f.camera = test_scenes::test_camera(64, 48);
+  f.intensity = image<float>(64, 48, 0.5f);
+  f.depth_m = image<float>(64, 48, 1.5f);
+  auto solver = make_solver();
+  const auto v = solver.solve(f, f);
+  CHECK(all_finite_where_depth(v, f.depth_m));
+  // Documented: no information anywhere, so the flow stays at its zero start.
+  CHECK(std::abs(v.vx(30, 20)) < 1e-6f);
+}
+
+TEST_CASE("missing depth: NaN out exactly where frame t has no depth, the rest still right", "[flow]") {
+  auto s = test_scenes::textured_plane(96, 72, 1.5f, {0.02f, 0.01f, 0.f}, 0.f, 13);
+  constexpr float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int y = 30; y < 42; ++y)
+    for (int x = 40; x < 52; ++x) s.t.depth_m(x, y) = nan;  // a hole in frame t
+  for (int y = 10; y < 20; ++y)
+    for (int x = 10; x < 30; ++x) s.t1.depth_m(x, y) = nan;  // another in frame t+1
+  auto solver = make_solver();
+  const auto v = solver.solve(s.t, s.t1);
+  CHECK(all_finite_where_depth(v, s.t.depth_m));
+  CHECK(test_scenes::mean_epe(v, s.truth, 6) < 1.5e-3);
+}
+
+TEST_CASE("the energy does not increase across warps", "[flow]") {
+  const auto s = test_scenes::textured_plane(96, 72, 1.5f, {0.03f, -0.01f, 0.02f}, 1.f, 17);
+  auto params = flow::parameters_for(flow::preset::balanced);
+  params.record_energy = true;
+  params.median_radius = 0;  // the median filter is not a descent step
+  solver_t solver(flow::make_default_energy(), params);
+  solver.solve(s.t, s.t1);
+  const auto& e = solver.report().energy;
+  REQUIRE(e.size() == static_cast<std::size_t>(solver.report().levels * (params.warps + 1)));
+  for (std::size_t i = 1; i < e.size(); ++i) {
+    if (e[i].level != e[i - 1].level) continue;
+    INFO("level " << e[i].level << " warp " << e[i].warp << ": " << e[i - 1].energy << " -> " << e[i].energy);
+    CHECK(e[i].energy <= e[i - 1].energy * (1 + 1e-4));
+  }
+  CHECK(e.back().energy < e[e.size() - 1 - static_cast<std::size_t>(params.warps)].energy);
+}
+
+TEST_CASE("a warm start from the true flow stays at least as good as a cold start", "[flow]") {
+  const auto s = test_scenes::textured_plane(96, 72, 1.5f, {0.04f, 0.02f, 0.f}, 0.f, 23);
+  auto solver = make_solver(flow::preset::realtime);
+  const double cold = test_scenes::mean_epe(solver.solve(s.t, s.t1), s.truth, 6);
+  const double warm = test_scenes::mean_epe(solver.solve(s.t, s.t1, s.truth), s.truth, 6);
+  INFO("cold " << cold * 1e3 << " mm, warm " << warm * 1e3 << " mm");
+  CHECK(warm <= cold + 1e-4);
+  CHECK(warm < 1e-3);
+  CHECK_THROWS_AS(solver.solve(s.t, s.t1, scene_flow_field(10, 10)), invalid_argument);
+}
+
+TEST_CASE("solve_report times the stages", "[flow]") {
+  const auto s = test_scenes::textured_plane(64, 48, 1.5f, {0.01f, 0.f, 0.f}, 0.f, 2);
+  auto solver = make_solver();
+  solver.solve(s.t, s.t1);
+  const auto& r = solver.report();
+  CHECK(r.levels >= 2);
+  CHECK(r.pyramid_ms >= 0);
+  CHECK(r.solve_ms > 0);
+  CHECK(r.total_ms >= r.pyramid_ms + r.matching_ms + r.solve_ms - 1e-3);
+}
+
+TEST_CASE("Teddy: the balanced preset meets RMS_OF <= 1 px, EPE3D <= 5 mm, density >= 99 percent", "[flow]") {
+  const auto dir = testing_support::data_path("middlebury-teddy");
+  if (!dir) return;
+  const auto cam = io::read_camera(*dir / "camera.yaml");
+  const auto a = io::read_rgbd_frame(*dir / "rgb1.png", *dir / "depth1.png", cam);
+  const auto b = io::read_rgbd_frame(*dir / "rgb2.png", *dir / "depth2.png", cam);
+  const auto gt = io::read_pfm(*dir / "gt_scene_flow.pfm");
+  const auto gt_of = io::read_flo(*dir / "gt_optical_flow.flo");
+  const auto mask = to_image<std::uint8_t>(io::read_image_file(*dir / "gt_mask.png"));
+  const auto v = flow::estimate_scene_flow(a, b, flow::preset::balanced);
+  const auto m = flow::score_scene_flow(v, gt, gt_of, mask, a.depth_m, cam);
+  INFO("EPE3D " << m.epe3d_mm << " mm, RMS_OF " << m.rms_of_px << " px, AAE " << m.aae_deg << " deg, density "
+                << m.density);
+  CHECK(m.rms_of_px <= 1.0);
+  CHECK(m.epe3d_mm <= 5.0);
+  CHECK(m.density >= 0.99);
+}
