@@ -33,11 +33,16 @@ inline pinhole_camera<double> read_camera(const std::filesystem::path& path) {
     if (!n.isReal() && !n.isInt()) throw file_error(path, std::string("key '") + key + "' is not a number");
     out = static_cast<double>(n);
   };
-  get("fx", cam.fx);
-  get("fy", cam.fy);
-  get("cx", cam.cx);
-  get("cy", cam.cy);
-  get("depth_scale", cam.depth_scale);
+  try {
+    if (!fs.root().isMap()) throw file_error(path, "camera file must hold a map of keys fx fy cx cy depth_scale");
+    get("fx", cam.fx);
+    get("fy", cam.fy);
+    get("cx", cam.cx);
+    get("cy", cam.cy);
+    get("depth_scale", cam.depth_scale);
+  } catch (const cv::Exception& e) {
+    throw file_error(path, std::string("cannot read camera file: ") + e.err);
+  }
   try {
     cam.validate();
   } catch (const invalid_argument& e) {

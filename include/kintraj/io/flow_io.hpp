@@ -73,7 +73,7 @@ inline scene_flow_field read_pfm(const std::filesystem::path& path) {
   } catch (const std::exception&) {
     throw file_error(path, "malformed PFM header");
   }
-  if (w <= 0 || h <= 0 || w * h > detail::max_flow_pixels || scale == 0 || !std::isfinite(scale))
+  if (w <= 0 || h <= 0 || w > detail::max_flow_pixels / h || scale == 0 || !std::isfinite(scale))
     throw file_error(path, "malformed PFM header (size " + std::to_string(w) + "x" + std::to_string(h) + ")");
   ++pos;  // the single whitespace byte ending the header
   const std::size_t need = static_cast<std::size_t>(w) * h * 3 * 4;

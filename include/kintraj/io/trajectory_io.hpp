@@ -7,9 +7,11 @@
 /// unknown, e.g. skeleton joints).  Rows of a track have consecutive frames.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -84,8 +86,12 @@ inline std::vector<trajectory> read_trajectories(const std::filesystem::path& pa
     r.p = {csv::to_double(f[2], path, n, "x"), csv::to_double(f[3], path, n, "y"), csv::to_double(f[4], path, n, "z")};
     if (!(r.p.z() > 0)) throw file_error(path, n, "column 'z': depth must be > 0 metres");
     r.has_uv = !(f[5].empty() && f[6].empty());
-    if (r.has_uv)
-      r.uv = {static_cast<float>(csv::to_double(f[5], path, n, "u")), static_cast<float>(csv::to_double(f[6], path, n, "v"))};
+    if (r.has_uv) {
+      const double u = csv::to_double(f[5], path, n, "u"), v = csv::to_double(f[6], path, n, "v");
+      if (!(std::abs(u) <= std::numeric_limits<float>::max() && std::abs(v) <= std::numeric_limits<float>::max()))
+        throw file_error(path, n, "columns 'u', 'v': pixel coordinate beyond the float range");
+      r.uv = {static_cast<float>(u), static_cast<float>(v)};
+    }
     r.line = n;
     by_id[id].push_back(r);
   }

@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# Reliability CI (docs/reliability.md): the whole test suite under AddressSanitizer +
+# UndefinedBehaviorSanitizer, then every libFuzzer harness for a bounded time.
+#
+#   scripts/ci-reliability.sh [--fuzz-seconds N] [--no-asan] [--no-fuzz] [--tsan]
+#
+#  --fuzz-seconds N  time per harness (default 60; 10 harnesses, so ~N*10 s plus the build)
+#  --no-asan         skip `cmake --workflow --preset asan`
+#  --no-fuzz         skip the fuzzers
+#  --tsan            also build and run the reliability tests under ThreadSanitizer
+#                    (OMP_NUM_THREADS=1: libgomp is not TSan-instrumented)
+# Each fuzzer starts from a copy of tests/fuzz/corpus/<harness>/ in build/fuzz-work/, so
+# the repository's seeds are never modified; crashes are saved as
+# build/fuzz-work/artifacts/<harness>-crash-* and fail the script.  Exit 0 = all passed.
+# Budget on the 2-core CI machine: asan ~25-40 min, fuzz 60 s x 10 + ~6 min build.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+fuzz_seconds=60
+do_asan=1
+do_fuzz=1
+do_tsan=0
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --fuzz-seconds) fuzz_seconds="$2"; shift 2 ;;
+    --no-asan) do_asan=0; shift ;;
+    --no-fuzz) do_fuzz=0; shift ;;
+    --tsan) do_tsan=1; shift ;;
+    *) echo "ci-reliability.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+
+stamp() { date +%s; }
+summary=()
+
+if [[ $do_asan == 1 ]]; then
+  t0=$(stamp)
+  cmake --workflow --preset asan
+  summary+=("asan workflow (configure, build, ctest): $(( $(stamp) - t0 )) s")
+fi
+
+if [[ $do_fuzz == 1 ]]; then
+  t0=$(stamp)
+  cmake --preset fuzz
+  cmake --build --preset fuzz
+  summary+=("fuzz build: $(( $(stamp) - t0 )) s")
+  work=build/fuzz-work
+  mkdir -p "$work/artifacts"
+  export OPENCV_LOG_LEVEL=SILENT
+  failed=0
+  for src in tests/fuzz/fuzz_*.cpp; do
+    name=$(basename "$src" .cpp)
+    name=${name#fuzz_}
+    corpus="$work/corpus/$name"
+    mkdir -p "$corpus"
+    cp -n tests/fuzz/corpus/"$name"/* "$corpus"/ 2>/dev/null || true
+    log="$work/$name.log"
+    echo "== fuzz_$name: ${fuzz_seconds} s"
+    set +e
+    # -timeout: one input taking > 10 s is a hang; -rss_limit_mb / -malloc_limit_mb: an
+    # input that makes a reader allocate > 2 GB (absurd header) is a bug.
+    timeout $(( fuzz_seconds + 120 )) build/fuzz/tests/fuzz/fuzz_"$name" "$corpus" \
+      -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=4096 \
+      -print_final_stats=1 -artifact_prefix="$work/artifacts/$name-" >"$log" 2>&1
+    rc=$?
+    set -e
+    runs=$(grep -Eo 'Done [0-9]+ runs in [0-9]+ second' "$log" | tail -1 || true)
+    if [[ $rc != 0 ]]; then
+      failed=1
+      summary+=("fuzz_$name: FAILED (exit $rc), see $log")
+      grep -E 'ERROR|runtime error|SUMMARY|violated' "$log" | head -5 >&2 || true
+    else
+      summary+=("fuzz_$name: ${runs:-no stats}, corpus $(ls "$corpus" | wc -l) inputs")
+    fi
+  done
+fi
+
+if [[ $do_tsan == 1 ]]; then
+  t0=$(stamp)
+  cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+    -DCMAKE_CXX_FLAGS="-fsanitize=thread -fno-omit-frame-pointer" -DKINTRAJ_BUILD_EXAMPLES=OFF
+  cmake --build build/tsan -j2 --target kintraj_tests_reliability
+  OMP_NUM_THREADS=1 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+    build/tsan/tests/kintraj_tests_reliability "[threads]"
+  summary+=("tsan reliability threads test: $(( $(stamp) - t0 )) s")
+fi
+
+printf '%s\n' "${summary[@]}"
+if [[ ${failed:-0} == 1 ]]; then exit 1; fi

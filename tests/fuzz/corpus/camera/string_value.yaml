@@ -1,0 +1,6 @@
+%YAML:1.0
+fx: abc
+fy: 525.
+cx: 1.
+cy: 1.
+depth_scale: 1000.
