@@ -28,7 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fuzz::require(r.frames[i].time_us > r.frames[i - 1].time_us, "times increase");
     // Action points come from tagstream ticks, so their times are tick_to_us of 0..max_tick.
     const std::int64_t probes[] = {0, r.frames.front().time_us, r.frames.back().time_us,
-                                   r.frames[r.frames.size() / 2].time_us + 1, msrc12::tick_to_us(msrc12::max_tick)};
+                                   r.frames[r.frames.size() / 2].time_us / 2 + r.frames.back().time_us / 2, msrc12::tick_to_us(msrc12::max_tick)};
     for (const std::int64_t t : probes) {
       if (t < 0 || t > msrc12::tick_to_us(msrc12::max_tick)) continue;
       const std::size_t k = msrc12::nearest_frame(r, t);

@@ -66,6 +66,9 @@ constexpr std::int64_t tick_to_us(std::int64_t tick) noexcept { return (tick * 1
 /// Largest tick `tick_to_us` converts without overflow.
 inline constexpr std::int64_t max_tick = (std::numeric_limits<std::int64_t>::max() - 49875) / 1000;
 
+/// Largest csv time read (that of the largest tick), so time arithmetic cannot overflow.
+inline constexpr std::int64_t max_time_us = tick_to_us(max_tick);
+
 /// One csv row.
 struct skeleton_frame {
   std::int64_t time_us = 0;
@@ -123,7 +126,8 @@ inline bool is_blank(std::string_view s) noexcept {
 }  // namespace detail
 
 /// Reads a skeleton csv.  Throws `file_error` naming the file (and line): missing or
-/// empty file, a row without 81 numbers, a non-number, a time that does not increase,
+/// empty file, a row without 81 numbers, a non-number, a time outside 0-`max_time_us`
+/// or that does not increase,
 /// a tracked row with a joint at z <= 0 (behind the sensor).
 inline recording read_skeleton_csv(const std::filesystem::path& path) {
   const std::string text = detail::read_text(path);
@@ -144,6 +148,8 @@ inline recording read_skeleton_csv(const std::filesystem::path& path) {
     auto [q, ec] = std::from_chars(p, end, f.time_us);
     if (ec != std::errc() || (q < end && *q != ' ' && *q != '\t' && *q != ','))
       throw file_error(path, n, "the first field (time, microseconds) is not an integer");
+    if (f.time_us < 0 || f.time_us > max_time_us)
+      throw file_error(path, n, "time " + std::to_string(f.time_us) + " us is outside 0-" + std::to_string(max_time_us) + " us");
     p = q;
     ++count;
     for (skip(); p < end; skip()) {
