@@ -34,6 +34,7 @@
 #include "kintraj/io/flow_io.hpp"
 #include "kintraj/io/frame_io.hpp"
 #include "kintraj/opencv/convert.hpp"
+#include "kintraj/opencv/flow_colour.hpp"
 #include "kintraj/track/trajectory.hpp"
 
 #endif  // KINTRAJ_KINTRAJ_HPP

@@ -1,0 +1,53 @@
+# kintraj_flow: a run on Teddy (when the shared data exists) and bad-input runs.
+if(TARGET kintraj_flow)
+  set(_kf_dir "${CMAKE_CURRENT_BINARY_DIR}/kintraj_flow")
+  file(MAKE_DIRECTORY "${_kf_dir}")
+  set(_kf_data "${CMAKE_CURRENT_SOURCE_DIR}/programs/data")
+  set(_kf_run "${CMAKE_CURRENT_SOURCE_DIR}/programs/scripts/run_expect.cmake")
+  set(_teddy "${KINTRAJ_DATA_DIR}/middlebury-teddy")
+
+  function(kintraj_flow_test name)
+    cmake_parse_arguments(T "FAIL" "REGEX;STDOUT" "ARGS;FILES" ${ARGN})
+    string(REPLACE ";" "|" _a "${T_ARGS}")
+    string(REPLACE ";" "|" _f "${T_FILES}")
+    add_test(NAME programs.kintraj_flow.${name}
+      COMMAND ${CMAKE_COMMAND} "-DPROG=$<TARGET_FILE:kintraj_flow>" "-DARGS=${_a}" "-DFILES=${_f}"
+              "-DEXPECT_FAIL=${T_FAIL}" "-DSTDERR_REGEX=${T_REGEX}" "-DSTDOUT_REGEX=${T_STDOUT}" -P "${_kf_run}")
+    set_tests_properties(programs.kintraj_flow.${name} PROPERTIES TIMEOUT 120 LABELS programs)
+  endfunction()
+
+  set(_tiny --rgb1 ${_kf_data}/tiny_rgb.png --rgb2 ${_kf_data}/tiny_rgb.png --intrinsics 40,40,15.5,11.5)
+  kintraj_flow_test(tiny_pair_runs ARGS ${_tiny} --depth1 ${_kf_data}/tiny_depth.png --depth2 ${_kf_data}/tiny_depth.png
+                    --out ${_kf_dir}/tiny.pfm --optical-flow ${_kf_dir}/tiny.flo --visualize ${_kf_dir}/tiny.png --timing
+                    FILES ${_kf_dir}/tiny.pfm ${_kf_dir}/tiny.flo ${_kf_dir}/tiny.png STDOUT "pyramid .* ms, matching .* solve .* output")
+  kintraj_flow_test(all_depth_missing FAIL REGEX "tiny_depth_all_missing.png: no valid depth"
+                    ARGS ${_tiny} --depth1 ${_kf_data}/tiny_depth_all_missing.png --depth2 ${_kf_data}/tiny_depth.png
+                    --out ${_kf_dir}/bad.pfm)
+  kintraj_flow_test(eight_bit_depth FAIL REGEX "tiny_depth_8bit.png: depth must be 16-bit"
+                    ARGS ${_tiny} --depth1 ${_kf_data}/tiny_depth.png --depth2 ${_kf_data}/tiny_depth_8bit.png
+                    --out ${_kf_dir}/bad.pfm)
+  kintraj_flow_test(unreadable_file FAIL REGEX "no_such_file.png: file not found"
+                    ARGS ${_tiny} --depth1 ${_kf_data}/no_such_file.png --depth2 ${_kf_data}/tiny_depth.png
+                    --out ${_kf_dir}/bad.pfm)
+  kintraj_flow_test(bad_intrinsics FAIL REGEX "--intrinsics: .*focal lengths must be finite and > 0"
+                    ARGS --rgb1 ${_kf_data}/tiny_rgb.png --rgb2 ${_kf_data}/tiny_rgb.png --intrinsics 0,40,15.5,11.5
+                    --depth1 ${_kf_data}/tiny_depth.png --depth2 ${_kf_data}/tiny_depth.png --out ${_kf_dir}/bad.pfm)
+  kintraj_flow_test(unparseable_intrinsics FAIL REGEX "--intrinsics: expected fx,fy,cx,cy"
+                    ARGS ${_tiny} --intrinsics 40,40 --depth1 ${_kf_data}/tiny_depth.png
+                    --depth2 ${_kf_data}/tiny_depth.png --out ${_kf_dir}/bad.pfm)
+  kintraj_flow_test(bad_preset FAIL REGEX "unknown preset 'fastest'"
+                    ARGS ${_tiny} --depth1 ${_kf_data}/tiny_depth.png --depth2 ${_kf_data}/tiny_depth.png
+                    --preset fastest --out ${_kf_dir}/bad.pfm)
+  if(EXISTS "${_teddy}/rgb1.png")
+    kintraj_flow_test(teddy ARGS --rgb1 ${_teddy}/rgb1.png --depth1 ${_teddy}/depth1.png --rgb2 ${_teddy}/rgb2.png
+                      --depth2 ${_teddy}/depth2.png --camera ${_teddy}/camera.yaml --out ${_kf_dir}/teddy.pfm
+                      --optical-flow ${_kf_dir}/teddy.flo --visualize ${_kf_dir}/teddy.png
+                      FILES ${_kf_dir}/teddy.pfm ${_kf_dir}/teddy.flo ${_kf_dir}/teddy.png)
+    if(EXISTS "${KINTRAJ_DATA_DIR}/tum-fr2-desk-pair/rgb1.png")
+      set(_tum "${KINTRAJ_DATA_DIR}/tum-fr2-desk-pair")
+      kintraj_flow_test(sizes_differ FAIL REGEX "rgb1.png: is 640x480 but .*rgb1.png is 450x375"
+                        ARGS --rgb1 ${_teddy}/rgb1.png --depth1 ${_teddy}/depth1.png --rgb2 ${_tum}/rgb1.png
+                        --depth2 ${_tum}/depth1.png --camera ${_teddy}/camera.yaml --out ${_kf_dir}/bad.pfm)
+    endif()
+  endif()
+endif()
