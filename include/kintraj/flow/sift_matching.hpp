@@ -5,7 +5,10 @@
 /// SIFT matches between two RGB-D frames, lifted to 3-D displacements through both depths
 /// (the sparse input of `sparse_matching`; Quiroga et al. 2014, Sec. 3.2).
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <utility>
 #include <cstdint>
 #include <vector>
 
@@ -32,11 +35,39 @@ struct sift_match_options {
   float ratio = 0.8f;         ///< Lowe's ratio test: best distance < ratio * second best
   bool mutual = true;         ///< keep a match only if it is also the best match backwards
   float max_motion_m = 0.5f;  ///< drop matches whose |delta| exceeds this (metres per frame)
+  int consistency_neighbours = 8;      ///< k nearest matches (in frame t) compared with; 0 = no check
+  float consistency_m = 0.03f;         ///< drop a match whose delta is this far from their median delta
 };
+
+/// Drops the matches whose 3-D displacement disagrees with the component-wise median of their
+/// `k` nearest matches in frame t by more than `tol_m` (a local-rigidity vote against the
+/// mismatches of repetitive texture).  Needs more than k matches; otherwise returns them all.
+inline std::vector<match_3d> consistent_matches(const std::vector<match_3d>& m, int k, float tol_m) {
+  if (k <= 0 || m.size() <= static_cast<std::size_t>(k)) return m;
+  std::vector<match_3d> out;
+  std::vector<std::pair<float, std::size_t>> d(m.size());
+  std::array<std::vector<float>, 3> c;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    for (std::size_t j = 0; j < m.size(); ++j) d[j] = {(m[j].x_t - m[i].x_t).squaredNorm(), j};
+    std::partial_sort(d.begin(), d.begin() + k + 1, d.end());
+    for (auto& v : c) v.clear();
+    for (int n = 1; n <= k; ++n)  // d[0] is the match itself
+      for (int a = 0; a < 3; ++a) c[static_cast<std::size_t>(a)].push_back(m[d[static_cast<std::size_t>(n)].second].delta[a]);
+    Eigen::Vector3f med;
+    for (int a = 0; a < 3; ++a) {
+      auto& v = c[static_cast<std::size_t>(a)];
+      std::nth_element(v.begin(), v.begin() + k / 2, v.end());
+      med[a] = v[static_cast<std::size_t>(k / 2)];
+    }
+    if ((m[i].delta - med).norm() <= tol_m) out.push_back(m[i]);
+  }
+  return out;
+}
 
 /// SIFT (cv::SIFT) keypoints of both intensity images, brute-force L2 matching with the
 /// ratio test and the mutual check, lifted to 3-D with bilinear depth at both ends;
-/// matches that touch a missing depth, or move more than `max_motion_m`, are dropped.
+/// matches that touch a missing depth, or move more than `max_motion_m`, are dropped, and so
+/// are those that fail `consistent_matches`.
 inline std::vector<match_3d> sift_matches_3d(const rgbd_frame& t, const rgbd_frame& t1,
                                              const sift_match_options& o = {}) {
   auto to8 = [](const image<float>& I) {
@@ -77,7 +108,7 @@ inline std::vector<match_3d> sift_matches_3d(const rgbd_frame& t, const rgbd_fra
     if (!(r.delta.norm() <= o.max_motion_m)) continue;
     out.push_back(r);
   }
-  return out;
+  return consistent_matches(out, o.consistency_neighbours, o.consistency_m);
 }
 
 }  // namespace kintraj::flow

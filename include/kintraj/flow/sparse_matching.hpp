@@ -39,9 +39,9 @@ struct sparse_matching {
   float depth_tolerance_m = 0.05f;  ///< neighbours must be this close in depth to the match
   sift_match_options matching{};
   bool use_given_matches = false;   ///< keep `matches` as set by the user
-  std::vector<match_3d> matches;    ///< the current pair's matches (full-resolution pixels)
+  std::vector<match_3d> matches{};  ///< the current pair's matches (full-resolution pixels)
 
-  image<float> dx, dy, dz;  ///< this level's rasterised delta_3D; NaN = no match near
+  image<float> dx{}, dy{}, dz{};  ///< this level's rasterised delta_3D; NaN = no match near
 
   void begin_pair(const rgbd_frame& t, const rgbd_frame& t1) {
     if (use_given_matches) return;
