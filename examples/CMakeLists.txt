@@ -29,3 +29,12 @@ foreach(src IN LISTS _examples)
     target_link_libraries(${name} PRIVATE "${OPENNI2_LIBRARY}")
   endif()
 endforeach()
+
+# The evaluation against OpenCV's optical-flow peers needs the contrib optflow module
+# (DeepFlow, DualTVL1); the library itself does not.
+if(TARGET kintraj_flow_eval)
+  if(TARGET opencv_optflow)
+    target_link_libraries(kintraj_flow_eval PRIVATE opencv_optflow)
+    target_compile_definitions(kintraj_flow_eval PRIVATE KINTRAJ_HAVE_OPTFLOW=1)
+  endif()
+endif()

@@ -1,0 +1,171 @@
+// kintraj_bench_flow: scene-flow speed on real Kinect frames (TUM fr2/desk pair), kintraj's
+// presets against OpenCV optical-flow peers lifted to 3-D, plus the solver's parts.
+//   cmake --preset bench && cmake --build build/bench -j2 --target kintraj_bench_flow
+//   build/bench/benchmarks/kintraj_bench_flow --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include <kintraj/kintraj.hpp>
+
+namespace fs = std::filesystem;
+namespace kf = kintraj::flow;
+
+namespace {
+struct pair_data {
+  kintraj::rgbd_frame t, t1;
+};
+
+kintraj::rgbd_frame downscale(const kintraj::rgbd_frame& f, int w, int h) {
+  if (f.width() == w && f.height() == h) return f;
+  kintraj::rgbd_frame o;
+  o.intensity = kf::detail::downsample_intensity(f.intensity, w, h);
+  o.depth_m = kf::detail::downsample_depth(f.depth_m, w, h);
+  o.camera = f.camera.scaled(static_cast<double>(w) / f.width());
+  return o;
+}
+
+/// The TUM pair at w x h, or nullopt without the shared data.
+const std::optional<pair_data>& frames(int w, int h) {
+  static std::optional<pair_data> full = []() -> std::optional<pair_data> {
+    const fs::path dir = fs::path(KINTRAJ_DEFAULT_DATA_DIR) / "tum-fr2-desk-pair";
+    if (!fs::exists(dir / "rgb1.png")) return std::nullopt;
+    const auto cam = kintraj::io::read_camera(dir / "camera.yaml");
+    return pair_data{kintraj::io::read_rgbd_frame(dir / "rgb1.png", dir / "depth1.png", cam),
+                     kintraj::io::read_rgbd_frame(dir / "rgb2.png", dir / "depth2.png", cam)};
+  }();
+  static std::optional<pair_data> qvga = full ? std::optional<pair_data>(pair_data{downscale(full->t, 320, 240),
+                                                                                   downscale(full->t1, 320, 240)})
+                                              : std::nullopt;
+  return w == 320 ? qvga : full;
+}
+
+cv::Mat grey8(const kintraj::rgbd_frame& f) {
+  cv::Mat m;
+  kintraj::as_mat(f.intensity).convertTo(m, CV_8U, 255.0);
+  return m;
+}
+
+kintraj::optical_flow_field from_mat(const cv::Mat& flow) {
+  kintraj::optical_flow_field of{kintraj::image<float>(flow.cols, flow.rows), kintraj::image<float>(flow.cols, flow.rows)};
+  for (int y = 0; y < flow.rows; ++y) {
+    const auto* r = flow.ptr<cv::Vec2f>(y);
+    for (int x = 0; x < flow.cols; ++x) {
+      of.u(x, y) = r[x][0];
+      of.v(x, y) = r[x][1];
+    }
+  }
+  return of;
+}
+
+#define KINTRAJ_BENCH_FRAMES(state, w, h)                                   \
+  const auto& data = frames(w, h);                                           \
+  if (!data) {                                                               \
+    state.SkipWithError("shared data tum-fr2-desk-pair not found");          \
+    return;                                                                  \
+  }
+
+void scene_flow(benchmark::State& state, kf::preset p, int w, int h) {
+  KINTRAJ_BENCH_FRAMES(state, w, h);
+  kf::scene_flow_solver<kf::default_energy> solver(kf::make_default_energy(p), kf::parameters_for(p));
+  for (auto _ : state) {
+    auto v = solver.solve(data->t, data->t1);
+    benchmark::DoNotOptimize(v.vx.data());
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+enum class peer { dis_medium, dis_fast, farneback };
+
+void peer_flow(benchmark::State& state, peer which, int w, int h) {
+  KINTRAJ_BENCH_FRAMES(state, w, h);
+  const cv::Mat a = grey8(data->t), b = grey8(data->t1);
+  cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(
+      which == peer::dis_fast ? cv::DISOpticalFlow::PRESET_FAST : cv::DISOpticalFlow::PRESET_MEDIUM);
+  cv::Mat f;
+  for (auto _ : state) {
+    if (which == peer::farneback) cv::calcOpticalFlowFarneback(a, b, f, 0.5, 5, 15, 3, 5, 1.2, 0);
+    else dis->calc(a, b, f);
+    auto v = kf::lift_optical_flow(from_mat(f), data->t, data->t1);
+    benchmark::DoNotOptimize(v.vx.data());
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void part_pyramid(benchmark::State& state, int w, int h) {
+  KINTRAJ_BENCH_FRAMES(state, w, h);
+  const auto params = kf::parameters_for(kf::preset::balanced);
+  for (auto _ : state) {
+    auto levels = kf::build_pyramid(data->t, data->t1, params.pyramid);
+    benchmark::DoNotOptimize(levels.data());
+  }
+}
+
+void part_sift(benchmark::State& state, int w, int h) {
+  KINTRAJ_BENCH_FRAMES(state, w, h);
+  for (auto _ : state) {
+    auto m = kf::sift_matches_3d(data->t, data->t1);
+    benchmark::DoNotOptimize(m.data());
+  }
+}
+
+void part_linearise(benchmark::State& state, int level, int w, int h) {
+  KINTRAJ_BENCH_FRAMES(state, w, h);
+  kf::scene_flow_solver<kf::default_energy> solver(kf::make_default_energy(kf::preset::realtime),
+                                                   kf::parameters_for(kf::preset::balanced));
+  solver.prepare(data->t, data->t1);
+  if (level >= static_cast<int>(solver.pyramid().size())) {
+    state.SkipWithError("no such level");
+    return;
+  }
+  for (auto _ : state) solver.linearise_level(level);
+}
+
+void part_inner_iteration(benchmark::State& state, int level, int w, int h) {
+  KINTRAJ_BENCH_FRAMES(state, w, h);
+  kf::scene_flow_solver<kf::default_energy> solver(kf::make_default_energy(kf::preset::realtime),
+                                                   kf::parameters_for(kf::preset::balanced));
+  solver.prepare(data->t, data->t1);
+  if (level >= static_cast<int>(solver.pyramid().size())) {
+    state.SkipWithError("no such level");
+    return;
+  }
+  solver.linearise_level(level);
+  for (auto _ : state) solver.irls_iteration_level(level);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::pair<int, int> sizes[] = {{320, 240}, {640, 480}};
+  for (const auto& [w, h] : sizes) {
+    const std::string res = std::to_string(w) + "x" + std::to_string(h);
+    for (const auto p : {kf::preset::realtime, kf::preset::balanced, kf::preset::accurate})
+      benchmark::RegisterBenchmark(("scene_flow/" + std::string(kf::to_string(p)) + "/" + res).c_str(), scene_flow, p, w, h)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    benchmark::RegisterBenchmark(("peer/dis_medium+depth/" + res).c_str(), peer_flow, peer::dis_medium, w, h)
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(("peer/dis_fast+depth/" + res).c_str(), peer_flow, peer::dis_fast, w, h)
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(("peer/farneback+depth/" + res).c_str(), peer_flow, peer::farneback, w, h)
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(("part/pyramid/" + res).c_str(), part_pyramid, w, h)->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(("part/sift_matching/" + res).c_str(), part_sift, w, h)->Unit(benchmark::kMillisecond)->UseRealTime();
+    for (int level = 0; level < 4; ++level) {
+      const std::string l = "/level" + std::to_string(level) + "/" + res;
+      benchmark::RegisterBenchmark(("part/linearise" + l).c_str(), part_linearise, level, w, h)
+          ->Unit(benchmark::kMicrosecond)->UseRealTime();
+      benchmark::RegisterBenchmark(("part/inner_iteration" + l).c_str(), part_inner_iteration, level, w, h)
+          ->Unit(benchmark::kMicrosecond)->UseRealTime();
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+}
