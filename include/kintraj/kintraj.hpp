@@ -42,6 +42,7 @@
 #include "kintraj/io/trajectory_io.hpp"
 #include "kintraj/io/vector_frame_source.hpp"
 #include "kintraj/opencv/convert.hpp"
+#include "kintraj/opencv/flow_colour.hpp"
 #include "kintraj/track/trajectory.hpp"
 
 #endif  // KINTRAJ_KINTRAJ_HPP
