@@ -22,6 +22,15 @@
 #include "kintraj/io/trajectory_io.hpp"
 #include "kintraj/io/vector_frame_source.hpp"
 #include "kintraj/opencv/convert.hpp"
+#include "kintraj/opencv/track_drawing.hpp"
+#include "kintraj/track/cell_grid.hpp"
+#include "kintraj/track/concepts.hpp"
+#include "kintraj/track/dense_tracker.hpp"
+#include "kintraj/track/grid_sampling.hpp"
+#include "kintraj/track/median_flow_motion.hpp"
+#include "kintraj/track/surface_depth.hpp"
+#include "kintraj/track/track_step.hpp"
 #include "kintraj/track/trajectory.hpp"
+#include "kintraj/track/trajectory_pruning.hpp"
 
 #endif  // KINTRAJ_KINTRAJ_HPP
