@@ -29,3 +29,9 @@ foreach(src IN LISTS _examples)
     target_link_libraries(${name} PRIVATE "${OPENNI2_LIBRARY}")
   endif()
 endforeach()
+
+# kintraj_track writes videos (cv::VideoWriter), the only program that needs videoio.
+if(TARGET kintraj_track)
+  find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
+  target_link_libraries(kintraj_track PRIVATE opencv_videoio)
+endif()

@@ -34,8 +34,9 @@ namespace kintraj::track {
 ///   - static_track: its spread sqrt(1/n sum |P_i - mean|^2) < min_spread_m, or it never moves
 ///     (Wang 2011, Sec. 2.2 drops trajectories whose image positions barely vary; here the RMS
 ///     distance to the centroid, in metres; NaN points count as static);
-///   - erratic: max |s_i| > max_step_m, or max |s_i| > max_step_fraction * sum |s_i| (Wang: a single
-///     displacement larger than 70% of the whole length is a drift/tracking failure).
+///   - erratic: max |s_i| > max_step_m, or, for three steps or more, max |s_i| > max_step_fraction *
+///     sum |s_i| (Wang: a single displacement larger than 70% of the whole length is a tracking
+///     failure; with one or two steps the share says nothing).
 struct trajectory_pruning {
   int length = 15;                    ///< L, steps (L + 1 points); 0 = unbounded (Wang: 15)
   int min_length = 0;                 ///< shortest accepted track, steps; 0 = L when L > 0, else 3
@@ -83,7 +84,7 @@ struct trajectory_pruning {
       largest = std::max(largest, step);
     }
     if (!(std::sqrt(ss / static_cast<double>(n)) >= min_spread_m) || !(path > 0)) return verdict::static_track;
-    if (largest > max_step_m || largest > max_step_fraction * path) return verdict::erratic;
+    if (largest > max_step_m || (n > 3 && largest > max_step_fraction * path)) return verdict::erratic;
     return verdict::accepted;
   }
 };

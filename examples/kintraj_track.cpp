@@ -1,0 +1,190 @@
+// kintraj_track: dense 3D+t trajectories of an RGB-D sequence, followed through its scene flow.
+//
+//   kintraj_track --sequence DIR [--camera camera.yaml] --out tracks.csv [--stride 5] [--length 15]
+//                 [--preset realtime|balanced|accurate] [--flows DIR] [--visualize tracks.png]
+//                 [--video tracks.avi]
+//
+// DIR is a sequence folder (rgb/ + depth/ folders, or the TUM layout; docs/formats.md).
+// --flows DIR reads precomputed scene flows instead of solving them: the i-th .pfm file in
+// natural order is the flow from frame i to frame i+1.  --length 0 keeps tracks as long as
+// they last.  The CSV has the header track_id,frame,x,y,z,u,v (docs/formats.md).
+// A progress bar goes to stderr when it is a terminal; errors are one line on stderr and a
+// non-zero exit.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <kintraj/detail/progress.hpp>
+#include <kintraj/kintraj.hpp>
+
+namespace {
+namespace fs = std::filesystem;
+using namespace kintraj;
+
+constexpr const char* usage =
+    "usage: kintraj_track --sequence DIR [--camera camera.yaml] --out tracks.csv [--stride 5] [--length 15] "
+    "[--preset realtime|balanced|accurate] [--flows DIR] [--visualize tracks.png] [--video tracks.avi]";
+
+struct arguments {
+  fs::path sequence, camera, out, flows, visualize, video;
+  int stride = 5;
+  int length = 15;
+  std::string preset = "balanced";
+};
+
+int parse_int(const std::string& flag, const std::string& value, int lo) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(value.c_str(), &end, 10);
+  if (value.empty() || *end != '\0' || errno != 0 || v < lo || v > 1000000)
+    throw invalid_argument(flag + " needs an integer >= " + std::to_string(lo) + ", got '" + value + "'");
+  return static_cast<int>(v);
+}
+
+arguments parse(int argc, char** argv) {
+  arguments a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") throw invalid_argument(usage);
+    if (i + 1 >= argc) throw invalid_argument(flag + " needs a value (" + usage + ")");
+    const std::string value = argv[++i];
+    if (flag == "--sequence") a.sequence = value;
+    else if (flag == "--camera") a.camera = value;
+    else if (flag == "--out") a.out = value;
+    else if (flag == "--flows") a.flows = value;
+    else if (flag == "--visualize") a.visualize = value;
+    else if (flag == "--video") a.video = value;
+    else if (flag == "--stride") a.stride = parse_int(flag, value, 1);
+    else if (flag == "--length") a.length = parse_int(flag, value, 0);
+    else if (flag == "--preset") {
+      if (value != "realtime" && value != "balanced" && value != "accurate")
+        throw invalid_argument("--preset must be realtime, balanced or accurate, got '" + value + "'");
+      a.preset = value;
+    } else
+      throw invalid_argument("unknown option " + flag + " (" + usage + ")");
+  }
+  if (a.sequence.empty() || a.out.empty()) throw invalid_argument(usage);
+  return a;
+}
+
+/// The .pfm files of a folder in natural order.
+std::vector<fs::path> list_flows(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw file_error(dir, "flow folder not found");
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file() && e.path().extension() == ".pfm") out.push_back(e.path());
+  std::sort(out.begin(), out.end(),
+            [](const fs::path& x, const fs::path& y) { return io::detail::natural_less(x.filename().string(), y.filename().string()); });
+  return out;
+}
+
+/// The 5th and 95th percentiles of a frame's measured depth (the colour range of the video).
+std::pair<double, double> frame_depth_range(const rgbd_frame& f) {
+  std::vector<float> z;
+  for (int y = 0; y < f.height(); y += 2)
+    for (int x = 0; x < f.width(); x += 2)
+      if (std::isfinite(f.depth_m(x, y))) z.push_back(f.depth_m(x, y));
+  if (z.size() < 2) return {0.5, 4.0};
+  std::sort(z.begin(), z.end());
+  const double lo = z[z.size() / 20], hi = z[z.size() * 19 / 20];
+  return hi - lo > 0.05 ? std::pair{lo, hi} : std::pair{lo - 0.05, hi + 0.05};
+}
+
+int run(const arguments& a) {
+  io::sequence_options options;
+  if (!a.camera.empty()) options.camera = io::read_camera(a.camera);
+  io::rgbd_sequence sequence(a.sequence, options);
+  const std::size_t n = sequence.size();
+  if (n == 0) throw file_error(a.sequence, "the sequence has no frames");
+
+  std::vector<fs::path> flow_files;
+  if (!a.flows.empty()) {
+    flow_files = list_flows(a.flows);
+    if (flow_files.size() + 1 < n)
+      throw file_error(a.flows, std::to_string(n) + " frames need " + std::to_string(n - 1) + " .pfm flows, found " +
+                                    std::to_string(flow_files.size()));
+  } else {
+    throw invalid_argument("this build has no scene-flow solver yet: pass precomputed flows with --flows DIR");
+  }
+
+  track::grid_sampling sampling;
+  sampling.stride_px = a.stride;
+  track::trajectory_pruning pruning;
+  pruning.length = a.length;
+  track::dense_tracker<> tracker(sampling, {}, pruning);
+
+  std::vector<trajectory> tracks;
+  auto sink = [&](trajectory&& t) { tracks.push_back(std::move(t)); };
+
+  cv::VideoWriter video;
+  std::pair<double, double> video_range{1, 2};
+  opencv::track_drawing_options drawing;
+  auto process = [&](const fs::path& video_tmp) {
+    detail::progress_bar progress = detail::progress_bar::on_stderr(n);
+    rgbd_frame frame;
+    for (std::size_t i = 0; i < n; ++i) {
+      frame = sequence.frame(i);
+      if (i == 0) {
+        tracker.push(frame, sink);
+      } else {
+        const scene_flow_field flow = io::read_pfm(flow_files[i - 1]);
+        if (flow.width() != frame.width() || flow.height() != frame.height())
+          throw file_error(flow_files[i - 1], "flow is " + std::to_string(flow.width()) + "x" +
+                                                  std::to_string(flow.height()) + " but the frames are " +
+                                                  std::to_string(frame.width()) + "x" + std::to_string(frame.height()));
+        tracker.push(frame, flow, nullptr, sink);
+      }
+      if (!video_tmp.empty()) {
+        cv::Mat img = colour_to_mat_bgr(frame);
+        if (i == 0) {
+          video_range = frame_depth_range(frame);
+          video.open(video_tmp.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 15.0, img.size());
+          if (!video.isOpened()) throw file_error(a.video, "cannot open the video for writing (MJPG)");
+        }
+        opencv::draw_tracks(img, tracker.live(), video_range, drawing);
+        video.write(img);
+      }
+      progress.update(i + 1);
+    }
+    tracker.finish(sink);
+    progress.finish();
+    if (video.isOpened()) video.release();
+
+    if (!a.visualize.empty()) {
+      // The tracks present in the last L frames (all of them for unbounded tracks), over the last frame.
+      const int last = static_cast<int>(n) - 1;
+      const int window = a.length > 0 ? a.length : last;
+      std::vector<trajectory> recent;
+      for (const auto& t : tracks)
+        if (t.end_frame() - 1 >= last - window) recent.push_back(t);
+      const cv::Mat figure = opencv::track_figure(colour_to_mat_bgr(frame), recent, drawing);
+      io::write_atomically(a.visualize, [&](const fs::path& tmp) { io::write_image_file(tmp, figure); });
+    }
+    io::write_trajectories(a.out, tracks);
+  };
+  if (a.video.empty()) process({});
+  else io::write_atomically(a.video, process);
+
+  const auto& st = tracker.statistics();
+  std::printf("%zu frames, %zu tracks started, %zu trajectories written to %s\n", n, st.seeded, tracks.size(),
+              a.out.c_str());
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(parse(argc, argv));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kintraj_track: %s\n", e.what());
+    return 1;
+  }
+}
