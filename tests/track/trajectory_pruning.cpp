@@ -131,3 +131,16 @@ TEST_CASE("trajectory_pruning validate rejects negative and NaN thresholds", "[t
   p.length = -1;
   CHECK_THROWS_AS(p.validate(), invalid_argument);
 }
+
+TEST_CASE("trajectory_pruning applies the 70 percent rule only from three steps on", "[track]") {
+  trajectory_pruning p;
+  p.length = 1;
+  trajectory one;
+  one.points = {Eigen::Vector3d(0, 0, 2), Eigen::Vector3d(-0.1, 0, 2)};
+  CHECK(p.judge(one) == verdict::accepted);  // its single step is all of its length
+  p.length = 3;
+  trajectory three;
+  three.points = {Eigen::Vector3d(0, 0, 2), Eigen::Vector3d(0.005, 0, 2), Eigen::Vector3d(0.105, 0, 2),
+                  Eigen::Vector3d(0.11, 0, 2)};
+  CHECK(p.judge(three) == verdict::erratic);  // 100 of 110 mm in one step
+}
