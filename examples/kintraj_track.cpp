@@ -5,6 +5,8 @@
 //                 [--video tracks.avi]
 //
 // DIR is a sequence folder (rgb/ + depth/ folders, or the TUM layout; docs/formats.md).
+// The scene flow between consecutive frames is solved with kintraj::flow::estimate_scene_flow
+// at --preset (default balanced).
 // --flows DIR reads precomputed scene flows instead of solving them: the i-th .pfm file in
 // natural order is the flow from frame i to frame i+1.  --length 0 keeps tracks as long as
 // they last.  The CSV has the header track_id,frame,x,y,z,u,v (docs/formats.md).
@@ -111,9 +113,8 @@ int run(const arguments& a) {
     if (flow_files.size() + 1 < n)
       throw file_error(a.flows, std::to_string(n) + " frames need " + std::to_string(n - 1) + " .pfm flows, found " +
                                     std::to_string(flow_files.size()));
-  } else {
-    throw invalid_argument("this build has no scene-flow solver yet: pass precomputed flows with --flows DIR");
   }
+  const flow::preset preset = flow::preset_from_string(a.preset);
 
   track::grid_sampling sampling;
   sampling.stride_px = a.stride;
@@ -129,19 +130,22 @@ int run(const arguments& a) {
   opencv::track_drawing_options drawing;
   auto process = [&](const fs::path& video_tmp) {
     detail::progress_bar progress = detail::progress_bar::on_stderr(n);
-    rgbd_frame frame;
+    rgbd_frame previous, frame;
     for (std::size_t i = 0; i < n; ++i) {
       frame = sequence.frame(i);
       if (i == 0) {
         tracker.push(frame, sink);
-      } else {
+      } else if (!flow_files.empty()) {
         const scene_flow_field flow = io::read_pfm(flow_files[i - 1]);
         if (flow.width() != frame.width() || flow.height() != frame.height())
           throw file_error(flow_files[i - 1], "flow is " + std::to_string(flow.width()) + "x" +
                                                   std::to_string(flow.height()) + " but the frames are " +
                                                   std::to_string(frame.width()) + "x" + std::to_string(frame.height()));
         tracker.push(frame, flow, nullptr, sink);
+      } else {
+        tracker.push(frame, flow::estimate_scene_flow(previous, frame, preset), nullptr, sink);
       }
+      if (flow_files.empty()) previous = frame;
       if (!video_tmp.empty()) {
         cv::Mat img = colour_to_mat_bgr(frame);
         if (i == 0) {

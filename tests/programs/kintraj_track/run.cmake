@@ -1,5 +1,6 @@
-# Runs kintraj_track on a two-frame folder sequence made of the Teddy pair and its exact scene
-# flow, then checks the CSV, the figure and the video, and that bad input fails with a message.
+# Runs kintraj_track on a two-frame folder sequence made of the Teddy pair, with its exact scene
+# flow and with the built-in solver, then checks the CSV, the figure and the video, and that bad
+# input fails with a one-line message.
 # Exits with 77 (skipped) when the shared data is absent.
 set(teddy "${DATA_DIR}/middlebury-teddy")
 if(NOT EXISTS "${teddy}/gt_scene_flow.pfm")
@@ -74,6 +75,20 @@ foreach(f tracks.png tracks.avi)
     message(FATAL_ERROR "${f} is too small (${size} bytes)")
   endif()
 endforeach()
+
+# The same pair through the built-in solver (realtime preset) instead of the exact flow.
+execute_process(
+  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --preset realtime
+          --out "${WORK_DIR}/solved.csv" --length 1
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "kintraj_track with the solver failed (${rc}): ${err}")
+endif()
+file(STRINGS "${WORK_DIR}/solved.csv" solved)
+list(LENGTH solved n_solved)
+if(n_solved LESS 201)
+  message(FATAL_ERROR "expected at least 100 tracks from the solved flow, got ${n_solved} rows")
+endif()
 
 expect_failure("missing sequence" "nowhere.*not found" --sequence "${WORK_DIR}/nowhere" --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/flows")
 expect_failure("bad stride" "--stride needs an integer" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --stride zero)
