@@ -2,8 +2,9 @@
 //
 //   track/step/<W>x<H>:   one push (advance every live track, prune, re-seed) in steady state;
 //   track/seed/<W>x<H>:   the sampling alone (structure tensor + grid) on an empty grid;
-//   peer/dis_optical_flow/<W>x<H>: OpenCV's DIS optical flow (medium preset) on the same frames,
-//                         a lower bound on what any scene-flow solve costs per frame.
+//   peer/dis_optical_flow/<W>x<H>: OpenCV's DIS optical flow (medium preset) on the same frames;
+//   peer/estimate_scene_flow/<preset>/<W>x<H>: kintraj's scene-flow solve of the same pair, the
+//                         cost the tracker should stay well under (10 %).
 //
 // The scene: a textured disc turning about its own normal in front of a wall.  Its depth map
 // is the same in every frame, so pushing the same frame and flow again and again is a
@@ -21,6 +22,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/flow/estimate_scene_flow.hpp"
 #include "kintraj/flow/scene_flow_field.hpp"
 #include "kintraj/opencv/convert.hpp"
 #include "kintraj/track/dense_tracker.hpp"
@@ -108,6 +110,16 @@ void track_seed(benchmark::State& state, int w, int h) {
   state.counters["seeds"] = static_cast<double>(n);
 }
 
+void peer_scene_flow(benchmark::State& state, int w, int h, flow::preset p) {
+  const scene s = make_scene(w, h);
+  scene_flow_field out;
+  for (auto _ : state) {
+    out = flow::estimate_scene_flow(s.frame, s.next, p);
+    benchmark::DoNotOptimize(out.vx.data());
+  }
+  state.counters["frames/s"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void peer_dis(benchmark::State& state, int w, int h) {
   const scene s = make_scene(w, h);
   cv::Mat a, b;
@@ -132,6 +144,10 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("track/step/" + size).c_str(), bind(track_step))->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("track/seed/" + size).c_str(), bind(track_seed))->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("peer/dis_optical_flow/" + size).c_str(), bind(peer_dis))->Unit(benchmark::kMillisecond);
+    for (const auto p : {flow::preset::realtime, flow::preset::balanced})
+      benchmark::RegisterBenchmark(("peer/estimate_scene_flow/" + std::string(flow::to_string(p)) + "/" + size).c_str(),
+                                   [w = w, h = h, p](benchmark::State& st) { peer_scene_flow(st, w, h, p); })
+          ->Unit(benchmark::kMillisecond);
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
