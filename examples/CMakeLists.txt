@@ -38,3 +38,9 @@ if(TARGET kintraj_flow_eval)
     target_compile_definitions(kintraj_flow_eval PRIVATE KINTRAJ_HAVE_OPTFLOW=1)
   endif()
 endif()
+
+# kintraj_track writes videos (cv::VideoWriter), the only program that needs videoio.
+if(TARGET kintraj_track)
+  find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
+  target_link_libraries(kintraj_track PRIVATE opencv_videoio)
+endif()
