@@ -5,6 +5,10 @@
 /// The umbrella header: every public kintraj header except kintraj/testing/ and
 /// the optional OpenNI2 adapter.
 
+#include "kintraj/bow/concepts.hpp"
+#include "kintraj/bow/encoding.hpp"
+#include "kintraj/bow/kmeans.hpp"
+#include "kintraj/bow/standardiser.hpp"
 #include "kintraj/core/camera.hpp"
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/image.hpp"
