@@ -29,6 +29,13 @@
 #include "kintraj/kinematics/statistics.hpp"
 #include "kintraj/kinematics/torsion.hpp"
 #include "kintraj/kinematics/velocity_angle.hpp"
+#include "kintraj/learn/bow_classifier.hpp"
+#include "kintraj/learn/descriptor_cache.hpp"
+#include "kintraj/learn/evaluate.hpp"
+#include "kintraj/learn/protocol.hpp"
+#include "kintraj/learn/report.hpp"
+#include "kintraj/learn/svm.hpp"
+#include "kintraj/learn/video_source.hpp"
 #include "kintraj/opencv/convert.hpp"
 #include "kintraj/track/trajectory.hpp"
 

@@ -1,0 +1,295 @@
+#ifndef KINTRAJ_LEARN_BOW_CLASSIFIER_HPP
+#define KINTRAJ_LEARN_BOW_CLASSIFIER_HPP
+
+/// \file
+/// `bow_classifier`: the trainable part of the gesture pipeline.  Per channel: a
+/// standardiser and a k-means codebook over the training descriptors; per video:
+/// the concatenated per-channel histograms; then a one-vs-rest SVM with C chosen
+/// by cross-validation inside the training set.  `fit` sees training videos only.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "kintraj/bow/encoding.hpp"
+#include "kintraj/bow/kmeans.hpp"
+#include "kintraj/bow/standardiser.hpp"
+#include "kintraj/core/error.hpp"
+#include "kintraj/io/atomic_file.hpp"
+#include "kintraj/learn/protocol.hpp"
+#include "kintraj/learn/svm.hpp"
+
+namespace kintraj::learn {
+
+/// The descriptors of one video, one matrix per channel (rows = descriptors,
+/// e.g. one per trajectory; channel = a joint group, an image region, ...).
+struct video_features {
+  std::vector<Eigen::MatrixXd> channels;
+};
+
+/// Parameters of `bow_classifier`.
+struct classifier_params {
+  bow::kmeans_params codebook{};              ///< per-channel k-means (k = 250 as the paper)
+  bow::assignment encoding = bow::assignment::hard;
+  double soft_sigma = 1.0;                    ///< soft assignment width (standardised units)
+  kernel_type kernel = kernel_type::chi2;
+  std::vector<double> c_grid{0.1, 1, 10, 100, 1000};  ///< C candidates (one value: no search)
+  int inner_folds = 3;                        ///< stratified folds of the C search
+  bool balanced = true;                       ///< inverse-frequency class weights per binary SVM
+};
+
+/// One prediction: the label index and a score per class (SVM decision values).
+struct prediction {
+  int label = -1;
+  Eigen::VectorXd scores;
+};
+
+/// The classifier.  `fit` -> `predict`; `write`/`read` for model files.
+class bow_classifier {
+ public:
+  bow_classifier() = default;
+  explicit bow_classifier(classifier_params p) : params_(std::move(p)) {}
+
+  /// Fits on `videos[i]` labelled `labels[i]` in [0, class_names.size()).  Every
+  /// video must have the same number of channels, and every channel descriptors
+  /// in some video.
+  void fit(const std::vector<const video_features*>& videos, const std::vector<int>& labels, std::vector<std::string> class_names) {
+    if (videos.empty() || videos.size() != labels.size()) throw invalid_argument("bow_classifier::fit: no videos or label count mismatch");
+    classes_ = std::move(class_names);
+    const std::size_t nc = videos.front()->channels.size();
+    if (nc == 0) throw invalid_argument("bow_classifier::fit: videos have no channels");
+    channels_.assign(nc, {});
+    for (std::size_t c = 0; c < nc; ++c) {
+      Eigen::Index rows = 0, cols = -1;
+      for (const auto* v : videos) {
+        if (v->channels.size() != nc) throw invalid_argument("bow_classifier::fit: videos differ in channel count");
+        rows += v->channels[c].rows();
+        if (v->channels[c].rows() > 0) cols = v->channels[c].cols();
+      }
+      if (rows == 0) throw invalid_argument("bow_classifier::fit: channel " + std::to_string(c) + " has no descriptors in the training videos");
+      Eigen::MatrixXd X(rows, cols);
+      Eigen::Index at = 0;
+      for (const auto* v : videos)
+        if (v->channels[c].rows() > 0) {
+          X.middleRows(at, v->channels[c].rows()) = v->channels[c];
+          at += v->channels[c].rows();
+        }
+      channels_[c].norm.fit(X);
+      auto kp = params_.codebook;
+      kp.seed += c;
+      channels_[c].codebook = bow::kmeans_codebook(kp);
+      channels_[c].codebook.fit(channels_[c].norm.transform(X));
+    }
+    // kernel normalisers from the training histograms only
+    std::vector<Eigen::MatrixXd> raw(nc);
+    for (std::size_t c = 0; c < nc; ++c) {
+      raw[c].resize(static_cast<Eigen::Index>(videos.size()), channels_[c].codebook.size());
+      for (std::size_t i = 0; i < videos.size(); ++i) raw[c].row(static_cast<Eigen::Index>(i)) = channel_histogram(c, *videos[i]).transpose();
+      channels_[c].weight = params_.kernel == kernel_type::chi2 ? 1.0 / chi2_normaliser(raw[c], params_.codebook.seed) : 1.0;
+    }
+    Eigen::MatrixXd H(static_cast<Eigen::Index>(videos.size()), total_words());
+    for (Eigen::Index col = 0, c = 0; c < static_cast<Eigen::Index>(nc); col += raw[static_cast<std::size_t>(c)].cols(), ++c)
+      H.middleCols(col, raw[static_cast<std::size_t>(c)].cols()) = channels_[static_cast<std::size_t>(c)].weight * raw[static_cast<std::size_t>(c)];
+    gamma_ = params_.kernel == kernel_type::chi2 ? 1.0 : params_.kernel == kernel_type::rbf ? 1.0 / mean_squared_distance(H) : 1.0;
+    chosen_c_ = select_c(H, labels);
+    svm_.train(H, labels, static_cast<int>(classes_.size()), {params_.kernel, chosen_c_, gamma_, params_.balanced});
+  }
+
+  /// The kernel-ready feature vector of a video: per-channel histograms, each
+  /// multiplied by its channel weight (1 / A_c for chi2), concatenated.
+  Eigen::VectorXd histogram(const video_features& v) const {
+    if (v.channels.size() != channels_.size()) throw invalid_argument("bow_classifier: video has " + std::to_string(v.channels.size()) + " channels, the model " + std::to_string(channels_.size()));
+    Eigen::VectorXd h(total_words());
+    Eigen::Index at = 0;
+    for (std::size_t c = 0; c < channels_.size(); ++c) {
+      const Eigen::VectorXd hc = channel_histogram(c, v);
+      h.segment(at, hc.size()) = channels_[c].weight * hc;
+      at += hc.size();
+    }
+    return h;
+  }
+
+  prediction predict(const video_features& v) const {
+    const Eigen::MatrixXd H = histogram(v).transpose();
+    prediction p;
+    p.scores = svm_.scores(H).row(0).transpose();
+    p.scores.maxCoeff(&p.label);
+    return p;
+  }
+
+  const std::vector<std::string>& class_names() const noexcept { return classes_; }
+  const classifier_params& params() const noexcept { return params_; }
+  double chosen_c() const noexcept { return chosen_c_; }
+  int channel_count() const noexcept { return static_cast<int>(channels_.size()); }
+  const bow::kmeans_codebook& codebook(int c) const { return channels_.at(static_cast<std::size_t>(c)).codebook; }
+  const bow::standardiser& normaliser(int c) const { return channels_.at(static_cast<std::size_t>(c)).norm; }
+
+  /// FNV-1a hash of every fitted number (normalisers, words, channel weights,
+  /// support vectors, C): equal fingerprints mean equal models.
+  std::uint64_t fingerprint() const {
+    std::uint64_t h = 1469598103934665603ull;
+    auto mix = [&](const void* p, std::size_t n) {
+      const auto* b = static_cast<const unsigned char*>(p);
+      for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+    };
+    for (const auto& c : channels_) {
+      mix(c.norm.mean().data(), sizeof(double) * static_cast<std::size_t>(c.norm.mean().size()));
+      mix(c.norm.scale().data(), sizeof(double) * static_cast<std::size_t>(c.norm.scale().size()));
+      mix(c.codebook.centroids().data(), sizeof(double) * static_cast<std::size_t>(c.codebook.centroids().size()));
+      mix(&c.weight, sizeof c.weight);
+    }
+    for (const auto& sv : svm_.support_vectors())
+      if (!sv.empty()) mix(sv.ptr(), sv.total() * sv.elemSize());
+    mix(&chosen_c_, sizeof chosen_c_);
+    return h;
+  }
+
+  /// Writes the model into the currently open map of `fs`.
+  void write(cv::FileStorage& fs) const {
+    fs << "classes" << "[";
+    for (const auto& c : classes_) fs << c;
+    fs << "]";
+    fs << "codebook_k" << params_.codebook.k << "encoding" << (params_.encoding == bow::assignment::hard ? "hard" : "soft")
+       << "soft_sigma" << params_.soft_sigma << "C" << chosen_c_ << "gamma" << gamma_;
+    fs << "channels" << "[";
+    for (const auto& c : channels_) {
+      cv::Mat mean, scale, words;
+      cv::eigen2cv(Eigen::MatrixXd(c.norm.mean()), mean);
+      cv::eigen2cv(Eigen::MatrixXd(c.norm.scale()), scale);
+      cv::eigen2cv(c.codebook.centroids(), words);
+      fs << "{" << "mean" << mean << "scale" << scale << "words" << words << "weight" << c.weight << "}";
+    }
+    fs << "]";
+    fs << "svm" << "{";
+    svm_.write(fs);
+    fs << "}";
+  }
+  void read(const cv::FileNode& n) {
+    if (n["classes"].empty() || n["channels"].empty() || n["svm"].empty()) throw error("model: missing classes, channels or svm");
+    classes_.clear();
+    for (const auto& c : n["classes"]) classes_.push_back(static_cast<std::string>(c));
+    params_.codebook.k = static_cast<int>(n["codebook_k"]);
+    params_.encoding = static_cast<std::string>(n["encoding"]) == "soft" ? bow::assignment::soft : bow::assignment::hard;
+    params_.soft_sigma = static_cast<double>(n["soft_sigma"]);
+    chosen_c_ = static_cast<double>(n["C"]);
+    gamma_ = static_cast<double>(n["gamma"]);
+    channels_.clear();
+    for (const auto& c : n["channels"]) {
+      cv::Mat mean, scale, words;
+      c["mean"] >> mean;
+      c["scale"] >> scale;
+      c["words"] >> words;
+      Eigen::MatrixXd m, s, w;
+      cv::cv2eigen(mean, m);
+      cv::cv2eigen(scale, s);
+      cv::cv2eigen(words, w);
+      channel ch;
+      ch.norm = bow::standardiser(m.row(0), s.row(0));
+      ch.codebook = bow::kmeans_codebook::from_centroids(w, params_.codebook);
+      ch.weight = static_cast<double>(c["weight"]);
+      channels_.push_back(std::move(ch));
+    }
+    svm_.read(n["svm"]);
+    params_.kernel = svm_.params().kernel;
+    if (svm_.classes() != static_cast<int>(classes_.size())) throw error("model: class count and SVM count differ");
+  }
+
+  /// Saves to a cv::FileStorage file (atomically); `extra` may add more keys at top level.
+  void save(const std::filesystem::path& path, const std::function<void(cv::FileStorage&)>& extra = {}) const {
+    io::write_atomically(path, [&](const std::filesystem::path& tmp) {
+      cv::FileStorage fs(tmp.string(), cv::FileStorage::WRITE);
+      if (!fs.isOpened()) throw file_error(path, "cannot open for writing");
+      fs << "kintraj_model" << 1;
+      fs << "classifier" << "{";
+      write(fs);
+      fs << "}";
+      if (extra) extra(fs);
+      fs.release();
+    });
+  }
+  /// Loads a model saved by `save`; `extra` may read the keys it added.
+  static bow_classifier load(const std::filesystem::path& path, const std::function<void(const cv::FileStorage&)>& extra = {}) {
+    if (!std::filesystem::is_regular_file(path)) throw file_error(path, "model file not found");
+    try {
+      cv::FileStorage fs(path.string(), cv::FileStorage::READ);
+      if (!fs.isOpened() || static_cast<int>(fs["kintraj_model"]) != 1) throw file_error(path, "not a kintraj model file");
+      bow_classifier m;
+      m.read(fs["classifier"]);
+      if (extra) extra(fs);
+      return m;
+    } catch (const file_error&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw file_error(path, std::string("cannot read model: ") + e.what());
+    }
+  }
+
+ private:
+  struct channel {
+    bow::standardiser norm;
+    bow::kmeans_codebook codebook;
+    double weight = 1;
+  };
+
+  Eigen::Index total_words() const {
+    Eigen::Index n = 0;
+    for (const auto& c : channels_) n += c.codebook.size();
+    return n;
+  }
+
+  Eigen::VectorXd channel_histogram(std::size_t c, const video_features& v) const {
+    const auto& ch = channels_[c];
+    const Eigen::MatrixXd& X = v.channels[c];
+    if (X.rows() == 0) return Eigen::VectorXd::Zero(ch.codebook.size());
+    const Eigen::MatrixXd Z = ch.norm.transform(X);
+    return params_.encoding == bow::assignment::hard ? bow::hard_histogram(ch.codebook, Z)
+                                                     : bow::soft_histogram(ch.codebook, Z, params_.soft_sigma);
+  }
+
+  /// C by stratified k-fold inside the training set (ties -> smaller C).  The
+  /// codebook is not refitted per inner fold (it saw the inner validation videos
+  /// but never the outer test ones): a mild optimism in the choice of C only.
+  double select_c(const Eigen::MatrixXd& H, const std::vector<int>& y) const {
+    if (params_.c_grid.empty()) throw invalid_argument("bow_classifier: empty C grid");
+    if (params_.c_grid.size() == 1 || params_.inner_folds < 2 || H.rows() < 2 * params_.inner_folds) return params_.c_grid.front();
+    protocol p;
+    p.type = protocol::kind::kfold;
+    p.k = params_.inner_folds;
+    p.spec = "kfold:" + std::to_string(p.k);
+    const auto folds = make_folds(p, std::vector<std::string>(y.size(), "s"), y, params_.codebook.seed + 1000);
+    double best_c = params_.c_grid.front();
+    int best_hits = -1;
+    for (double C : params_.c_grid) {
+      int hits = 0;
+      for (const auto& f : folds) {
+        Eigen::MatrixXd Ht(static_cast<Eigen::Index>(f.train.size()), H.cols()), Hv(static_cast<Eigen::Index>(f.test.size()), H.cols());
+        std::vector<int> yt;
+        for (std::size_t i = 0; i < f.train.size(); ++i) Ht.row(static_cast<Eigen::Index>(i)) = H.row(static_cast<Eigen::Index>(f.train[i])), yt.push_back(y[f.train[i]]);
+        for (std::size_t i = 0; i < f.test.size(); ++i) Hv.row(static_cast<Eigen::Index>(i)) = H.row(static_cast<Eigen::Index>(f.test[i]));
+        one_vs_rest_svm s;
+        s.train(Ht, yt, static_cast<int>(classes_.size()), {params_.kernel, C, gamma_, params_.balanced});
+        const auto pr = s.predict(Hv);
+        for (std::size_t i = 0; i < pr.size(); ++i) hits += pr[i] == y[f.test[i]];
+      }
+      if (hits > best_hits) best_hits = hits, best_c = C;
+    }
+    return best_c;
+  }
+
+  classifier_params params_{};
+  std::vector<std::string> classes_;
+  std::vector<channel> channels_;
+  double gamma_ = 1;
+  double chosen_c_ = 1;
+  one_vs_rest_svm svm_;
+};
+
+}  // namespace kintraj::learn
+
+#endif  // KINTRAJ_LEARN_BOW_CLASSIFIER_HPP

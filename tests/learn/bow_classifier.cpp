@@ -1,0 +1,65 @@
+#include "kintraj/learn/bow_classifier.hpp"
+
+#include <fstream>
+
+#include <catch2/catch.hpp>
+
+#include "learn/synthetic_data.hpp"
+#include "test_support.hpp"
+
+using namespace kintraj::learn;
+using namespace kintraj::testing_support;
+
+namespace {
+std::vector<const video_features*> pointers(const synthetic_set& s, int from, int to) {
+  std::vector<const video_features*> p;
+  for (int i = from; i < to; ++i) p.push_back(&s.videos[static_cast<std::size_t>(i)]);
+  return p;
+}
+}  // namespace
+
+TEST_CASE("the classifier learns synthetic gestures of new subjects well above chance", "[learn]") {
+  const auto train = synthetic_descriptors(3, 4, 1), test = synthetic_descriptors(1, 5, 2);
+  for (kernel_type k : {kernel_type::chi2, kernel_type::linear}) {
+    auto p = small_params();
+    p.kernel = k;
+    bow_classifier m(p);
+    m.fit(pointers(train, 0, static_cast<int>(train.videos.size())), train.labels, train.classes);
+    int hits = 0;
+    for (std::size_t i = 0; i < test.videos.size(); ++i) {
+      const auto pr = m.predict(test.videos[i]);
+      REQUIRE(pr.scores.size() == 4);
+      hits += pr.label == test.labels[i];
+    }
+    CHECK(hits >= 16);  // of 20; chance is 5
+  }
+}
+
+TEST_CASE("a saved model predicts exactly as the fitted one", "[learn]") {
+  const auto d = synthetic_descriptors(2, 3, 4);
+  auto p = small_params();
+  p.encoding = kintraj::bow::assignment::soft;
+  bow_classifier m(p);
+  m.fit(pointers(d, 0, static_cast<int>(d.videos.size())), d.labels, d.classes);
+  temp_dir tmp;
+  m.save(tmp / "model.yml", [](cv::FileStorage& fs) { fs << "note" << "hello"; });
+  std::string note;
+  const auto r = bow_classifier::load(tmp / "model.yml", [&](const cv::FileStorage& fs) { note = static_cast<std::string>(fs["note"]); });
+  CHECK(note == "hello");
+  CHECK(r.class_names() == d.classes);
+  CHECK(r.fingerprint() == m.fingerprint());
+  for (const auto& v : d.videos) CHECK((r.predict(v).scores - m.predict(v).scores).cwiseAbs().maxCoeff() < 1e-5);
+  std::ofstream(tmp / "bad.yml") << "%YAML:1.0\nfoo: 1\n";
+  CHECK_THROWS_AS(bow_classifier::load(tmp / "bad.yml"), kintraj::file_error);
+  CHECK_THROWS_AS(bow_classifier::load(tmp / "missing.yml"), kintraj::file_error);
+}
+
+TEST_CASE("the classifier rejects inconsistent training sets", "[learn]") {
+  const auto d = synthetic_descriptors(1, 2, 5);
+  bow_classifier m(small_params());
+  CHECK_THROWS_AS(m.fit({}, {}, d.classes), kintraj::invalid_argument);
+  video_features two{{d.videos[0].channels[0], d.videos[0].channels[0]}};
+  CHECK_THROWS_AS(m.fit({&d.videos[0], &two}, {0, 1}, d.classes), kintraj::invalid_argument);
+  video_features empty{{Eigen::MatrixXd(0, 8)}};
+  CHECK_THROWS_AS(m.fit({&empty}, {0}, d.classes), kintraj::invalid_argument);
+}
