@@ -207,7 +207,7 @@ inline cv::Mat render_confusion(const classification_report& r) {
   cv::rotate(col, colt, cv::ROTATE_90_CLOCKWISE);
   for (int j = 0; j < k; ++j) {
     const auto sz = cv::getTextSize(r.classes[static_cast<std::size_t>(j)], font, fs, 1, nullptr);
-    cv::putText(colt, r.classes[static_cast<std::size_t>(j)], {8, (k - 1 - j) * cell + (cell + sz.height) / 2}, font, fs, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(colt, r.classes[static_cast<std::size_t>(j)], {8, j * cell + (cell + sz.height) / 2}, font, fs, {0, 0, 0}, 1, cv::LINE_AA);
   }
   cv::rotate(colt, col, cv::ROTATE_90_COUNTERCLOCKWISE);
   col.copyTo(img(cv::Rect(left, top - label_w - 4, k * cell, label_w)));

@@ -1,0 +1,327 @@
+// kintraj_gesture: bag-of-kinematic-words gesture recognition on a dataset manifest.
+//   kintraj_gesture eval    --dataset manifest.csv [--protocol loso|kfold:K|subjects:a+b] [--report DIR]
+//   kintraj_gesture train   --dataset manifest.csv --model model.yml
+//   kintraj_gesture predict --model model.yml --tracks tracks.csv
+// Common options: --codebook K  --gestures a,b,c  --cache DIR  --preset paper|skeleton
+//   --kernel chi2|rbf|linear  --encoding hard|soft  --window L[:stride]  --channels all|0-3/4-7/...
+//   --step METRES  --sigma FRAMES  --fps F  --seed N  --C c1,c2,...
+// docs/learning.md describes the pipeline, the cache and the report.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <kintraj/kintraj.hpp>
+
+namespace fs = std::filesystem;
+using namespace kintraj;
+
+namespace {
+
+struct options {
+  std::string command, dataset, protocol = "loso", report, cache, model, tracks, sequence, preset = "paper";
+  std::string gestures, channels = "all", kernel = "chi2", encoding = "hard", c_grid;
+  int codebook = 250, window = 0, stride = 5;
+  unsigned seed = 1;
+  kinematics::kinematic_params kin{};
+};
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string x; std::getline(ss, x, sep);)
+    if (!x.empty()) out.push_back(x);
+  return out;
+}
+
+double number(const std::string& flag, const std::string& v) {
+  try {
+    std::size_t used = 0;
+    const double x = std::stod(v, &used);
+    if (used == v.size()) return x;
+  } catch (...) {
+  }
+  throw invalid_argument(flag + ": '" + v + "' is not a number");
+}
+
+/// Presets first, so that explicit flags override them.
+void apply_preset(options& o) {
+  if (o.preset == "paper") return;  // whole trajectories, one channel, k = 250 (Castillo et al.)
+  if (o.preset == "skeleton") {     // skeleton joints: 15-frame windows, joint-group channels (docs/learning.md)
+    o.window = 15;
+    o.stride = 5;
+    o.channels = "0-3/4-7/8-11/12-19";
+    o.codebook = 50;
+    return;
+  }
+  throw invalid_argument("--preset: unknown preset '" + o.preset + "' (expected paper or skeleton)");
+}
+
+options parse(int argc, char** argv) {
+  if (argc < 2) throw invalid_argument("usage: kintraj_gesture eval|train|predict --dataset manifest.csv ... (see docs/learning.md)");
+  options o;
+  o.command = argv[1];
+  if (o.command != "eval" && o.command != "train" && o.command != "predict") throw invalid_argument("unknown command '" + o.command + "' (expected eval, train or predict)");
+  std::map<std::string, std::string> kv;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--", 0) != 0 || i + 1 >= argc) throw invalid_argument("expected '--option value', got '" + a + "'");
+    kv[a] = argv[++i];
+  }
+  if (kv.count("--preset")) o.preset = kv["--preset"];
+  apply_preset(o);
+  for (const auto& [k, v] : kv) {
+    if (k == "--dataset") o.dataset = v;
+    else if (k == "--protocol") o.protocol = v;
+    else if (k == "--report") o.report = v;
+    else if (k == "--cache") o.cache = v;
+    else if (k == "--model") o.model = v;
+    else if (k == "--tracks") o.tracks = v;
+    else if (k == "--sequence") o.sequence = v;
+    else if (k == "--preset") continue;
+    else if (k == "--gestures") o.gestures = v;
+    else if (k == "--channels") o.channels = v;
+    else if (k == "--kernel") o.kernel = v;
+    else if (k == "--encoding") o.encoding = v;
+    else if (k == "--C") o.c_grid = v;
+    else if (k == "--codebook") o.codebook = static_cast<int>(number(k, v));
+    else if (k == "--seed") o.seed = static_cast<unsigned>(number(k, v));
+    else if (k == "--step") o.kin.step_m = number(k, v);
+    else if (k == "--sigma") o.kin.smoothing_sigma_frames = number(k, v);
+    else if (k == "--fps") o.kin.fps = number(k, v);
+    else if (k == "--window") {
+      const auto p = split(v, ':');
+      if (p.empty()) throw invalid_argument("--window: expected L or L:stride");
+      o.window = static_cast<int>(number(k, p[0]));
+      if (p.size() > 1) o.stride = static_cast<int>(number(k, p[1]));
+    } else throw invalid_argument("unknown option '" + k + "'");
+  }
+  if (o.codebook < 1) throw invalid_argument("--codebook must be at least 1");
+  if (o.window < 0 || o.stride < 1) throw invalid_argument("--window: need L >= 0 and stride >= 1");
+  if (!(o.kin.step_m > 0) || !(o.kin.fps > 0) || !(o.kin.smoothing_sigma_frames >= 0)) throw invalid_argument("--step and --fps must be > 0, --sigma >= 0");
+  return o;
+}
+
+/// Track id -> channel: "all" (one channel) or groups of id ranges "0-3/4-7/8".
+struct channel_map {
+  std::vector<std::vector<std::pair<long long, long long>>> groups;
+  explicit channel_map(const std::string& spec) {
+    if (spec == "all") return;
+    for (const auto& g : split(spec, '/')) {
+      groups.emplace_back();
+      for (const auto& r : split(g, ',')) {
+        const auto d = r.find('-', 1);
+        const long long a = static_cast<long long>(number("--channels", r.substr(0, d)));
+        const long long b = d == std::string::npos ? a : static_cast<long long>(number("--channels", r.substr(d + 1)));
+        groups.back().emplace_back(a, b);
+      }
+    }
+    if (groups.empty()) throw invalid_argument("--channels: no groups in '" + spec + "'");
+  }
+  std::size_t count() const { return groups.empty() ? 1 : groups.size(); }
+  int of(long long id) const {
+    if (groups.empty()) return 0;
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      for (const auto& [a, b] : groups[g])
+        if (id >= a && id <= b) return static_cast<int>(g);
+    return -1;
+  }
+};
+
+/// Everything that determines a video's descriptors (the cache key besides the input).
+std::string descriptor_key(const options& o) {
+  char b[256];
+  std::snprintf(b, sizeof b, "paper8|fps=%.9g|sigma=%.9g|step=%.9g|vmin=%.9g|hmin=%.9g|log=%d|win=%d:%d|ch=%s", o.kin.fps,
+                o.kin.smoothing_sigma_frames, o.kin.step_m, o.kin.min_speed_mps, o.kin.min_height_m, int(o.kin.compress_tails),
+                o.window, o.stride, o.channels.c_str());
+  return b;
+}
+
+learn::video_features describe(const std::vector<trajectory>& tracks, const options& o) {
+  const channel_map cm(o.channels);
+  std::vector<std::vector<trajectory>> by(cm.count());
+  for (const auto& t : tracks)
+    if (const int c = cm.of(t.id); c >= 0) by[static_cast<std::size_t>(c)].push_back(t);
+  const auto f = kinematics::make_paper_descriptor(o.kin);
+  learn::video_features v;
+  for (const auto& ts : by) v.channels.push_back(kinematics::descriptor_matrix(f, ts, o.window, o.stride));
+  return v;
+}
+
+/// Progress over videos with ETA, on stderr, only when stderr is a terminal.
+class progress_bar {
+ public:
+  progress_bar(std::string what, std::size_t total) : what_(std::move(what)), total_(total), tty_(::isatty(2) != 0), t0_(clock::now()) {}
+  void update(std::size_t done) {
+    if (!tty_ || total_ == 0) return;
+    const double el = std::chrono::duration<double>(clock::now() - t0_).count();
+    const double eta = done ? el * static_cast<double>(total_ - done) / static_cast<double>(done) : 0;
+    const int w = 30, fill = static_cast<int>(w * done / total_);
+    std::fprintf(stderr, "\r%s [%s%s] %zu/%zu  ETA %.0fs ", what_.c_str(), std::string(static_cast<std::size_t>(fill), '=').c_str(),
+                 std::string(static_cast<std::size_t>(w - fill), ' ').c_str(), done, total_, eta);
+    if (done == total_) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  std::string what_;
+  std::size_t total_;
+  bool tty_;
+  clock::time_point t0_;
+};
+
+struct dataset {
+  std::vector<learn::video_features> videos;
+  std::vector<int> labels;
+  std::vector<std::string> subjects, classes;
+};
+
+dataset load(const options& o) {
+  if (o.dataset.empty()) throw invalid_argument("--dataset manifest.csv is required");
+  const auto m = io::read_manifest(o.dataset);
+  const auto provider = learn::provider_for(m);
+  std::set<std::string> wanted;
+  for (const auto& g : split(o.gestures, ',')) wanted.insert(g);
+  const auto all = m.gestures();
+  for (const auto& g : wanted)
+    if (std::find(all.begin(), all.end(), g) == all.end()) throw file_error(o.dataset, "--gestures: gesture '" + g + "' is not in the manifest");
+  std::vector<io::manifest_entry> entries;
+  for (const auto& e : m.entries)
+    if (wanted.empty() || wanted.count(e.gesture)) entries.push_back(e);
+  dataset d;
+  for (const auto& e : entries) d.classes.push_back(e.gesture);
+  std::sort(d.classes.begin(), d.classes.end());
+  d.classes.erase(std::unique(d.classes.begin(), d.classes.end()), d.classes.end());
+  if (d.classes.size() < 2) throw file_error(o.dataset, "needs at least two gestures, found " + std::to_string(d.classes.size()));
+  std::map<std::string, int> per_class;
+  for (const auto& e : entries) ++per_class[e.gesture];
+  if (o.command == "eval")
+    for (const auto& [g, n] : per_class)
+      if (n < 2) throw file_error(o.dataset, "gesture '" + g + "' has only one video: it cannot be both trained and tested");
+  std::optional<learn::descriptor_cache> cache;
+  if (!o.cache.empty()) cache.emplace(o.cache);
+  const std::string params = descriptor_key(o);
+  progress_bar bar("descriptors", entries.size());
+  std::size_t hits = 0;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const auto path = m.resolve(entries[i]);
+    std::optional<learn::video_features> v;
+    std::string key;
+    if (cache) {
+      key = provider.content_key(path) + "|" + params;
+      v = cache->load(key);
+      hits += v.has_value();
+    }
+    if (!v) {
+      v = describe(provider.tracks(path), o);
+      if (cache) cache->store(key, *v);
+    }
+    d.videos.push_back(std::move(*v));
+    d.labels.push_back(static_cast<int>(std::lower_bound(d.classes.begin(), d.classes.end(), entries[i].gesture) - d.classes.begin()));
+    d.subjects.push_back(entries[i].subject);
+    bar.update(i + 1);
+  }
+  if (cache) std::fprintf(stderr, "cache: %zu of %zu videos reused\n", hits, entries.size());
+  return d;
+}
+
+learn::classifier_params classifier(const options& o) {
+  learn::classifier_params p;
+  p.codebook.k = o.codebook;
+  p.codebook.seed = o.seed;
+  p.kernel = learn::kernel_from_string(o.kernel);
+  if (o.encoding != "hard" && o.encoding != "soft") throw invalid_argument("--encoding: expected hard or soft");
+  p.encoding = o.encoding == "soft" ? bow::assignment::soft : bow::assignment::hard;
+  if (!o.c_grid.empty()) {
+    p.c_grid.clear();
+    for (const auto& c : split(o.c_grid, ',')) p.c_grid.push_back(number("--C", c));
+  }
+  return p;
+}
+
+std::vector<std::pair<std::string, std::string>> params_json(const options& o) {
+  auto q = [](const std::string& s) { return "\"" + s + "\""; };
+  return {{"preset", q(o.preset)},          {"codebook", std::to_string(o.codebook)}, {"kernel", q(o.kernel)},
+          {"encoding", q(o.encoding)},      {"window", std::to_string(o.window)},     {"stride", std::to_string(o.stride)},
+          {"channels", q(o.channels)},      {"step_m", std::to_string(o.kin.step_m)}, {"sigma_frames", std::to_string(o.kin.smoothing_sigma_frames)},
+          {"fps", std::to_string(o.kin.fps)}, {"seed", std::to_string(o.seed)}};
+}
+
+int eval(const options& o) {
+  const auto d = load(o);
+  const auto proto = learn::protocol::parse(o.protocol);
+  const auto folds = learn::make_folds(proto, d.subjects, d.labels, o.seed);
+  progress_bar bar("folds", folds.size());
+  const auto r = learn::cross_validate(d.videos, d.labels, d.classes, folds, classifier(o), [&](std::size_t a, std::size_t) { bar.update(a); });
+  const auto rep = learn::make_report(d.labels, r.predicted, d.subjects, d.classes, o.protocol, params_json(o));
+  learn::print_report(stdout, rep);
+  if (!o.report.empty()) {
+    learn::write_report(o.report, rep);
+    std::printf("\nreport written to %s\n", o.report.c_str());
+  }
+  return 0;
+}
+
+int train(const options& o) {
+  if (o.model.empty()) throw invalid_argument("--model model.yml is required");
+  const auto d = load(o);
+  std::vector<const learn::video_features*> v;
+  for (const auto& x : d.videos) v.push_back(&x);
+  learn::bow_classifier m(classifier(o));
+  m.fit(v, d.labels, d.classes);
+  m.save(o.model, [&](cv::FileStorage& fs) {
+    fs << "descriptor" << "{" << "fps" << o.kin.fps << "sigma_frames" << o.kin.smoothing_sigma_frames << "step_m" << o.kin.step_m
+       << "min_speed_mps" << o.kin.min_speed_mps << "min_height_m" << o.kin.min_height_m << "compress_tails" << int(o.kin.compress_tails)
+       << "window" << o.window << "stride" << o.stride << "channels" << o.channels << "}";
+  });
+  std::printf("trained on %zu videos, %zu classes (C = %g); model written to %s\n", d.videos.size(), d.classes.size(), m.chosen_c(), o.model.c_str());
+  return 0;
+}
+
+int predict(options o) {
+  if (o.model.empty()) throw invalid_argument("--model model.yml is required");
+  if (!o.sequence.empty()) throw invalid_argument("--sequence: RGB-D sequences need the scene-flow + tracker provider, not wired yet; use --tracks");
+  if (o.tracks.empty()) throw invalid_argument("--tracks tracks.csv is required");
+  const auto m = learn::bow_classifier::load(o.model, [&](const cv::FileStorage& fs) {
+    const auto n = fs["descriptor"];
+    if (n.empty()) throw file_error(o.model, "no 'descriptor' section");
+    o.kin.fps = static_cast<double>(n["fps"]);
+    o.kin.smoothing_sigma_frames = static_cast<double>(n["sigma_frames"]);
+    o.kin.step_m = static_cast<double>(n["step_m"]);
+    o.kin.min_speed_mps = static_cast<double>(n["min_speed_mps"]);
+    o.kin.min_height_m = static_cast<double>(n["min_height_m"]);
+    o.kin.compress_tails = static_cast<int>(n["compress_tails"]) != 0;
+    o.window = static_cast<int>(n["window"]);
+    o.stride = static_cast<int>(n["stride"]);
+    o.channels = static_cast<std::string>(n["channels"]);
+  });
+  const auto p = m.predict(describe(io::read_trajectories(o.tracks), o));
+  std::printf("%s\n", m.class_names()[static_cast<std::size_t>(p.label)].c_str());
+  for (std::size_t c = 0; c < m.class_names().size(); ++c)
+    std::printf("  %-20s %9.4f\n", m.class_names()[c].c_str(), p.scores(static_cast<Eigen::Index>(c)));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const auto o = parse(argc, argv);
+    if (o.command == "eval") return eval(o);
+    if (o.command == "train") return train(o);
+    return predict(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kintraj_gesture: %s\n", e.what());
+    return 1;
+  }
+}
