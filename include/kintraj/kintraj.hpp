@@ -18,6 +18,14 @@
 #include "kintraj/io/manifest.hpp"
 #include "kintraj/io/trajectory_io.hpp"
 #include "kintraj/opencv/convert.hpp"
+#include "kintraj/synth/body.hpp"
+#include "kintraj/synth/dataset.hpp"
+#include "kintraj/synth/gesture.hpp"
+#include "kintraj/synth/noise.hpp"
+#include "kintraj/synth/random.hpp"
+#include "kintraj/synth/render.hpp"
+#include "kintraj/synth/variation.hpp"
+#include "kintraj/synth/video.hpp"
 #include "kintraj/track/trajectory.hpp"
 
 #endif  // KINTRAJ_KINTRAJ_HPP
