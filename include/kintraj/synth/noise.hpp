@@ -8,6 +8,7 @@
 /// All draws are counter-based (kintraj/synth/random.hpp): a pure function of the key.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -72,7 +73,7 @@ struct kinect_v1_noise {
   /// The depth level nearest in disparity: 1 / (round(1 / (z q)) q); z itself when q = 0.
   double quantise(double z_m) const noexcept {
     if (disparity_step_per_m <= 0) return z_m;
-    const double k = std::max(1.0, std::round(1.0 / (z_m * disparity_step_per_m)));
+    const double k = std::max(1.0, std::floor(1.0 / (z_m * disparity_step_per_m) + 0.5));
     return 1.0 / (k * disparity_step_per_m);
   }
 
@@ -85,7 +86,7 @@ struct kinect_v1_noise {
 };
 
 /// Streams of the counter-based draws (so depth and colour noise never share a number).
-enum class noise_stream : std::uint64_t { depth = 1, dropout = 2, edge = 3, colour = 4 };
+enum class noise_stream : std::uint64_t { depth = 1, holes = 2, colour = 3 };
 
 /// Applies the depth model in place to a noise-free depth image (metres, NaN =
 /// nothing hit), in this order: holes where the surface is seen at more than
@@ -103,6 +104,25 @@ inline void apply_depth_noise(const kinect_v1_noise& m, image<float>& depth, con
   const image<float> clean = clone(depth);
   const double fb = cam.fx * m.baseline_m;
   const double cos_max = std::cos(m.max_incidence_rad);
+  const std::uint64_t k_hole = mix({key, std::uint64_t(noise_stream::holes)});
+  const double p_edge = m.edge_dropout_probability * 4294967296.0, p_drop = m.dropout_probability * 4294967296.0;
+  const float jump = static_cast<float>(m.edge_jump_m);
+  const std::uint64_t k_depth = mix({key, std::uint64_t(noise_stream::depth)});
+  // The angle term's factor theta^2 / (pi/2 - theta)^2 tabulated over cos(theta) in
+  // [cos_max, 1]: acos per pixel would dominate the cost.  Per-pixel arithmetic in
+  // float (the same formulas as axial_sigma, added_sigma and quantise).
+  constexpr int table_size = 512;
+  std::array<float, table_size + 2> angle_factor;
+  for (int i = 0; i <= table_size + 1; ++i) {
+    const double t = std::acos(std::min(1.0, cos_max + (1 - cos_max) * i / table_size));
+    const double c = std::min(t, std::numbers::pi / 2 - 1e-3);
+    angle_factor[static_cast<std::size_t>(i)] = static_cast<float>(c * c / ((std::numbers::pi / 2 - c) * (std::numbers::pi / 2 - c)));
+  }
+  const float to_table = static_cast<float>(table_size / std::max(1e-9, 1 - cos_max));
+  const float s_scale = static_cast<float>(m.depth_noise_scale), s0 = static_cast<float>(m.sigma_0_m),
+              s2 = static_cast<float>(m.sigma_2_per_m), z0 = static_cast<float>(m.sigma_z0_m),
+              sa = static_cast<float>(m.sigma_angle_m), q = static_cast<float>(m.disparity_step_per_m),
+              zmin = static_cast<float>(m.min_depth_m), zmax = static_cast<float>(m.max_depth_m);
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < h; ++y) {
     // Projector column of pixel u: p(u) = u - f b / z(u).  Scanning right to left,
@@ -124,35 +144,40 @@ inline void apply_depth_noise(const kinect_v1_noise& m, image<float>& depth, con
         depth(x, y) = nan;
         continue;
       }
+      // An edge pixel: some 8-neighbour is missing or differs by more than edge_jump_m.
       bool edge = false;
-      for (int dy = -1; dy <= 1 && !edge; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int xx = x + dx, yy = y + dy;
-          if (!clean.contains(xx, yy)) continue;
-          const float zn = clean(xx, yy);
-          if (std::isnan(zn) || std::abs(zn - z) > m.edge_jump_m) {
-            edge = true;
-            break;
-          }
-        }
-      if (edge && uniform01(mix({key, pix, std::uint64_t(noise_stream::edge)})) < m.edge_dropout_probability) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int yy = y + dy;
+        if (yy < 0 || yy >= h) continue;
+        const float* r = clean.row(yy);
+        for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx)
+          edge |= !(std::abs(r[xx] - z) <= jump);
+      }
+      // One hash decides both holes: low 32 bits the edge hole, high 32 bits the dropout.
+      const std::uint64_t hole = splitmix64(counter_key(k_hole, pix));
+      if ((edge && static_cast<double>(hole & 0xFFFFFFFFu) < p_edge) || static_cast<double>(hole >> 32) < p_drop) {
         depth(x, y) = nan;
         continue;
       }
-      if (uniform01(mix({key, pix, std::uint64_t(noise_stream::dropout)})) < m.dropout_probability) {
-        depth(x, y) = nan;
-        continue;
-      }
-      const double theta = std::acos(std::clamp(static_cast<double>(ci), 0.0, 1.0));
-      const double g = gaussian_approx(mix({key, pix, std::uint64_t(noise_stream::depth)}));
-      const double zn = m.quantise(z + m.added_sigma(z, theta) * g);
-      depth(x, y) = (zn >= m.min_depth_m && zn <= m.max_depth_m) ? static_cast<float>(zn) : nan;
+      const float c = (std::min(ci, 1.f) - static_cast<float>(cos_max)) * to_table;
+      const int i0 = std::clamp(static_cast<int>(c), 0, table_size);
+      const float af = angle_factor[static_cast<std::size_t>(i0)] +
+                       (c - i0) * (angle_factor[static_cast<std::size_t>(i0) + 1] - angle_factor[static_cast<std::size_t>(i0)]);
+      const float dz = z - z0;
+      const float sigma = s_scale * (s0 + s2 * dz * dz + sa * af / std::sqrt(z));
+      const float step = q * z * z;
+      const float var = sigma * sigma - step * step * (1.f / 12.f);
+      const float g = static_cast<float>(gaussian_approx(counter_key(k_depth, pix)));
+      float zn = z + (var > 0 ? std::sqrt(var) : 0.f) * g;
+      if (q > 0) zn = 1.f / (std::max(1.f, std::floor(1.f / (zn * q) + 0.5f)) * q);
+      depth(x, y) = (zn >= zmin && zn <= zmax) ? zn : nan;
     }
   }
 }
 
 /// Converts linear colour in 8-bit units (three floats per pixel, R G B) to `rgb8`
-/// with additive noise colour_sigma * g per channel, rounded and clamped to [0, 255].
+/// with additive noise colour_sigma * g per channel, rounded and clamped to
+/// [0, 255]; g has zero mean and unit variance (triangular: the sum of two uniforms).
 inline void apply_colour_noise(const kinect_v1_noise& m, const image<float>& r, const image<float>& g,
                                const image<float>& b, image<rgb8>& out, std::uint64_t key) {
   m.validate();
@@ -160,14 +185,22 @@ inline void apply_colour_noise(const kinect_v1_noise& m, const image<float>& r, 
   if (!out.same_size(r)) out = image<rgb8>(r.width(), r.height());
   const int w = r.width(), h = r.height();
   const double s = m.colour_sigma;
-  auto q = [](double v) { return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L)); };
+  const std::uint64_t k_colour = mix({key, std::uint64_t(noise_stream::colour)});
+  auto q = [](double v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0, 255.0) + 0.5); };
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const std::uint64_t pix = static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(w) + static_cast<std::uint64_t>(x);
-      const std::uint64_t k = mix({key, pix, std::uint64_t(noise_stream::colour)});
-      out(x, y) = s > 0 ? rgb8{q(r(x, y) + s * gaussian_approx(k)), q(g(x, y) + s * gaussian_approx(k + 1)),
-                               q(b(x, y) + s * gaussian_approx(k + 2))}
+      // One hash per pixel: six 10-bit uniforms, two per channel; their sum is
+      // triangular, scaled to unit variance: g = sqrt(6) (u1 + u2 - 1).
+      const std::uint64_t hh = splitmix64(counter_key(k_colour, pix));
+      auto tri = [hh](int c) {
+        constexpr double inv = 1.0 / 1024.0;
+        const double u1 = (static_cast<double>((hh >> (20 * c)) & 1023u) + 0.5) * inv;
+        const double u2 = (static_cast<double>((hh >> (20 * c + 10)) & 1023u) + 0.5) * inv;
+        return 2.449489742783178 * (u1 + u2 - 1.0);
+      };
+      out(x, y) = s > 0 ? rgb8{q(r(x, y) + s * tri(0)), q(g(x, y) + s * tri(1)), q(b(x, y) + s * tri(2))}
                         : rgb8{q(r(x, y)), q(g(x, y)), q(b(x, y))};
     }
 }

@@ -29,6 +29,13 @@ constexpr std::uint64_t mix(std::initializer_list<std::uint64_t> words) noexcept
   return h;
 }
 
+/// The key of draw `i` of a stream: stream + i * gamma (gamma = 2^64 / golden ratio),
+/// so that hashing it with `splitmix64` is exactly the SplitMix64 generator's i-th
+/// output: one hash per draw, independent of the order of draws.
+constexpr std::uint64_t counter_key(std::uint64_t stream, std::uint64_t i) noexcept {
+  return stream + i * 0x9E3779B97F4A7C15ull;
+}
+
 /// A uniform number in [0, 1) from the top 53 bits of `key`'s hash.
 constexpr double uniform01(std::uint64_t key) noexcept {
   return static_cast<double>(splitmix64(key) >> 11) * (1.0 / 9007199254740992.0);

@@ -294,22 +294,30 @@ inline void render(const scene& s, const pinhole_camera<double>& cam, int w, int
     row.reserve(cands.size());
     for (const auto& c : cands)
       if (y >= c.y0 && y <= c.y1) row.push_back(&c);
-    for (int x = 0; x < w; ++x) {
-      if (background) {
-        out.depth(x, y) = background->depth(x, y);
-        out.cos_incidence(x, y) = background->cos_incidence(x, y);
-        out.r(x, y) = background->r(x, y);
-        out.g(x, y) = background->g(x, y);
-        out.b(x, y) = background->b(x, y);
-        out.part(x, y) = background->part(x, y);
-        out.local(x, y) = background->local(x, y);
-      } else {
-        out.depth(x, y) = nan;
-        out.cos_incidence(x, y) = 0.f;
-        out.r(x, y) = out.g(x, y) = out.b(x, y) = 0.f;
-        out.part(x, y) = -1;
-        out.local(x, y) = Eigen::Vector3f::Zero();
-      }
+    if (background) {
+      std::copy(background->depth.row(y), background->depth.row(y) + w, out.depth.row(y));
+      std::copy(background->cos_incidence.row(y), background->cos_incidence.row(y) + w, out.cos_incidence.row(y));
+      std::copy(background->r.row(y), background->r.row(y) + w, out.r.row(y));
+      std::copy(background->g.row(y), background->g.row(y) + w, out.g.row(y));
+      std::copy(background->b.row(y), background->b.row(y) + w, out.b.row(y));
+      std::copy(background->part.row(y), background->part.row(y) + w, out.part.row(y));
+      std::copy(background->local.row(y), background->local.row(y) + w, out.local.row(y));
+    } else {
+      std::fill(out.depth.row(y), out.depth.row(y) + w, nan);
+      std::fill(out.cos_incidence.row(y), out.cos_incidence.row(y) + w, 0.f);
+      std::fill(out.r.row(y), out.r.row(y) + w, 0.f);
+      std::fill(out.g.row(y), out.g.row(y) + w, 0.f);
+      std::fill(out.b.row(y), out.b.row(y) + w, 0.f);
+      std::fill(out.part.row(y), out.part.row(y) + w, std::int16_t(-1));
+      std::fill(out.local.row(y), out.local.row(y) + w, Eigen::Vector3f::Zero());
+    }
+    if (row.empty()) continue;
+    int xa = w, xb = -1;
+    for (const candidate* c : row) {
+      xa = std::min(xa, c->x0);
+      xb = std::max(xb, c->x1);
+    }
+    for (int x = xa; x <= xb; ++x) {
       const Eigen::Vector3d d((x - cam.cx) / cam.fx, (y - cam.cy) / cam.fy, 1.0);
       double t_best = std::isnan(out.depth(x, y)) ? std::numeric_limits<double>::infinity() : out.depth(x, y);
       ray_hit best;
