@@ -58,6 +58,7 @@
 #include "kintraj/learn/evaluate.hpp"
 #include "kintraj/learn/protocol.hpp"
 #include "kintraj/learn/report.hpp"
+#include "kintraj/learn/rgbd_provider.hpp"
 #include "kintraj/learn/svm.hpp"
 #include "kintraj/learn/video_source.hpp"
 #include "kintraj/opencv/convert.hpp"
@@ -78,6 +79,7 @@
 #include "kintraj/track/median_flow_motion.hpp"
 #include "kintraj/track/surface_depth.hpp"
 #include "kintraj/track/track_step.hpp"
+#include "kintraj/track/track_video.hpp"
 #include "kintraj/track/trajectory.hpp"
 #include "kintraj/track/trajectory_pruning.hpp"
 

@@ -1,0 +1,101 @@
+#ifndef KINTRAJ_TRACK_TRACK_VIDEO_HPP
+#define KINTRAJ_TRACK_TRACK_VIDEO_HPP
+
+/// \file
+/// The RGB-D -> 3D+t trajectories pipeline: the scene flow between consecutive
+/// frames of any frame source, fed to a dense tracker (the seed paper's Sec. 2).
+
+#include <concepts>
+#include <cstddef>
+#include <cstdio>
+#include <functional>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "kintraj/core/error.hpp"
+#include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/flow/estimate_scene_flow.hpp"
+#include "kintraj/flow/scene_flow_solver.hpp"
+#include "kintraj/flow/solver_parameters.hpp"
+#include "kintraj/io/concepts.hpp"
+#include "kintraj/track/dense_tracker.hpp"
+#include "kintraj/track/grid_sampling.hpp"
+#include "kintraj/track/trajectory.hpp"
+#include "kintraj/track/trajectory_pruning.hpp"
+
+namespace kintraj::track {
+
+/// Everything that decides the trajectories of a video (a plain aggregate).
+struct video_tracking_params {
+  flow::preset flow_preset = flow::preset::balanced;  ///< the scene-flow solver's preset
+  /// Start each solve from the previous pair's flow (sequences move smoothly); off by default.
+  bool warm_start = false;
+  grid_sampling sampling{};
+  trajectory_pruning pruning{};
+  dense_tracker_options tracker{};
+
+  /// A compact, stable text of the parameters (part of cache keys).
+  std::string key() const {
+    char b[320];
+    std::snprintf(b, sizeof b, "flow=%s|warm=%d|W=%d|eig=%.6g|L=%d|minL=%d|dz=%.6g/%.6g|fb=%.6g|spread=%.6g|step=%.6g/%.6g|crowd=%d:%.6g",
+                  flow::to_string(flow_preset), int(warm_start), sampling.stride_px, sampling.min_eigen_quality,
+                  pruning.length, pruning.min_length, pruning.max_depth_jump_m, pruning.max_depth_jump_ratio,
+                  pruning.max_fb_error_m, pruning.min_spread_m, pruning.max_step_m, pruning.max_step_fraction,
+                  int(tracker.rule), tracker.min_separation_px);
+    return b;
+  }
+};
+
+/// Observer of the pipeline: called after each frame with its index, the frame, and the
+/// flow into it (nullptr for the first frame).  Used for progress and figures.
+using video_observer = std::function<void(std::size_t, const rgbd_frame&, const scene_flow_field*)>;
+
+/// The accepted trajectories of every frame `source` yields, in the order they finish, with
+/// the scene flow of `energy` (any `scene_flow_energy<Terms...>`) and the solver of the preset.
+/// Frames must share one size (a change throws `invalid_argument`); a source with fewer
+/// than two frames throws `invalid_argument` (no motion can be seen in it).
+template <io::FrameSource Source, class Energy>
+  requires(!std::same_as<std::remove_cvref_t<Energy>, video_tracking_params>)
+std::vector<trajectory> track_video(Source& source, Energy energy, const video_tracking_params& p = {},
+                                    const video_observer& observe = {}) {
+  flow::scene_flow_solver<Energy> solver(std::move(energy), flow::parameters_for(p.flow_preset));
+  dense_tracker<> tracker(p.sampling, {}, p.pruning, p.tracker);
+  std::vector<trajectory> out;
+  auto sink = [&](trajectory&& t) { out.push_back(std::move(t)); };
+  std::optional<rgbd_frame> previous = source.next();
+  if (!previous) throw invalid_argument("track_video: the video has no frames");
+  tracker.push(*previous, sink);
+  if (observe) observe(0, *previous, nullptr);
+  std::size_t i = 1;
+  std::optional<scene_flow_field> last_flow;
+  while (std::optional<rgbd_frame> frame = source.next()) {
+    if (frame->width() != previous->width() || frame->height() != previous->height())
+      throw invalid_argument("track_video: frame " + std::to_string(i) + " is " + std::to_string(frame->width()) + "x" +
+                             std::to_string(frame->height()) + ", frame 0 was " + std::to_string(previous->width()) +
+                             "x" + std::to_string(previous->height()));
+    scene_flow_field v = p.warm_start && last_flow ? solver.solve(*previous, *frame, *last_flow)
+                                                   : solver.solve(*previous, *frame);
+    tracker.push(*frame, v, nullptr, sink);
+    if (observe) observe(i, *frame, &v);
+    if (p.warm_start) last_flow = std::move(v);
+    previous = std::move(frame);
+    ++i;
+  }
+  if (i < 2) throw invalid_argument("track_video: a one-frame video has no motion to track");
+  tracker.finish(sink);
+  return out;
+}
+
+/// `track_video` with the default energy (flow::make_default_energy) of `p.flow_preset`.
+template <io::FrameSource Source>
+std::vector<trajectory> track_video(Source& source, const video_tracking_params& p = {},
+                                    const video_observer& observe = {}) {
+  return track_video(source, flow::make_default_energy(p.flow_preset), p, observe);
+}
+
+}  // namespace kintraj::track
+
+#endif  // KINTRAJ_TRACK_TRACK_VIDEO_HPP
