@@ -42,18 +42,22 @@ TEST_CASE("a video is deterministic for its spec and differs for another seed", 
   CHECK(same_frame(a.frame(i), b.frame(i)));
   CHECK_FALSE(same_frame(a.frame(i), c.frame(i)));
   // Random access and streaming give the same frames, in any order.
-  video s(small_spec(gesture::ring));
+  sequence_spec tiny = small_spec(gesture::ring);
+  tiny.width = 64;
+  tiny.height = 48;
+  const video t(tiny);
+  video s(tiny);
   rgbd_frame f;
   int n = 0;
   while (s.next(f)) {
-    if (n == i) CHECK(same_frame(f, a.frame(i)));
+    if (n == i) CHECK(same_frame(f, t.frame(i)));
     ++n;
   }
-  CHECK(n == a.size());
-  CHECK(s.position() == a.size());
+  CHECK(n == t.size());
+  CHECK(s.position() == t.size());
   s.rewind();
   CHECK(s.next(f));
-  CHECK(same_frame(f, a.frame(0)));
+  CHECK(same_frame(f, t.frame(0)));
 }
 
 TEST_CASE("frames do not depend on the number of threads", "[synth]") {

@@ -57,7 +57,7 @@ constexpr std::optional<gesture> parse_gesture(std::string_view name) noexcept {
 }
 
 /// The minimum-jerk position profile s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 on
-/// [0, 1] (Flash & Hogan 1985, Eq. 2 normalised), clamped outside: s(0) = 0,
+/// [0, 1] (Flash & Hogan 1985, normalised to unit time and distance), clamped outside: s(0) = 0,
 /// s(1) = 1, s'(0) = s'(1) = s''(0) = s''(1) = 0.
 constexpr double minimum_jerk(double tau) noexcept {
   const double t = std::clamp(tau, 0.0, 1.0);

@@ -24,19 +24,19 @@ namespace kintraj::synth {
 
 /// The Kinect v1 depth and colour noise model.  Defaults are the published values.
 ///
-/// Axial noise (Nguyen et al. 2012, Eq. 6, fitted for 10 deg < theta < 60 deg and
+/// Axial noise (Nguyen et al. 2012, fitted for 10 deg < theta < 60 deg and
 /// 0.5 m < z < 3 m; the angle term is the same paper's correction near grazing):
 ///   sigma_z(z, theta) = 0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2   [m].
 /// Quantisation: the sensor measures disparity in steps of 1/8 pixel, so depth takes
 /// the values z_k = 1 / (k q), k integer, whose spacing is q z^2 with
-/// q = 2.85e-3 1/m (Khoshelham & Elberink 2012, Eq. 10: 2.85e-3 z^2 m).
+/// q = 2.85e-3 1/m (Khoshelham & Elberink 2012: a step of 2.85e-3 z^2 m).
 /// Nguyen's sigma is what a real sensor outputs, quantisation included, so the
 /// Gaussian added before quantising has variance sigma_z^2 - (q z^2)^2 / 12
 /// (Sheppard's correction), and the output spread matches sigma_z.
 struct kinect_v1_noise {
-  double sigma_0_m = 0.0012;          ///< Nguyen Eq. 6 constant term [m]
-  double sigma_2_per_m = 0.0019;      ///< Nguyen Eq. 6 quadratic coefficient [1/m]
-  double sigma_z0_m = 0.4;            ///< Nguyen Eq. 6 offset [m]
+  double sigma_0_m = 0.0012;          ///< Nguyen axial model, constant term [m]
+  double sigma_2_per_m = 0.0019;      ///< Nguyen axial model, quadratic coefficient [1/m]
+  double sigma_z0_m = 0.4;            ///< Nguyen axial model, offset [m]
   double sigma_angle_m = 0.0001;      ///< Nguyen angle term coefficient [m^1.5]
   double disparity_step_per_m = 2.85e-3;  ///< q: depth levels 1 / (k q)  [1/m]
   double baseline_m = 0.075;          ///< IR projector to IR camera, along +x (projector shadows)
@@ -60,14 +60,14 @@ struct kinect_v1_noise {
     if (!(max_depth_m > min_depth_m)) throw invalid_argument("kinect_v1_noise: max_depth_m must exceed min_depth_m");
   }
 
-  /// sigma_z(z, theta) in metres (Nguyen 2012, Eq. 6 with the angle term), times depth_noise_scale.
+  /// sigma_z(z, theta) in metres (Nguyen 2012, with the angle term), times depth_noise_scale.
   double axial_sigma(double z_m, double theta_rad = 0) const noexcept {
     const double t = std::clamp(theta_rad, 0.0, std::numbers::pi / 2 - 1e-3);
     const double angle = sigma_angle_m / std::sqrt(z_m) * t * t / ((std::numbers::pi / 2 - t) * (std::numbers::pi / 2 - t));
     return depth_noise_scale * (sigma_0_m + sigma_2_per_m * (z_m - sigma_z0_m) * (z_m - sigma_z0_m) + angle);
   }
 
-  /// The spacing of depth levels near z: q z^2 metres (Khoshelham 2012, Eq. 10).
+  /// The spacing of depth levels near z: q z^2 metres (Khoshelham & Elberink 2012).
   double quantisation_step(double z_m) const noexcept { return disparity_step_per_m * z_m * z_m; }
 
   /// The depth level nearest in disparity: 1 / (round(1 / (z q)) q); z itself when q = 0.
