@@ -1,0 +1,101 @@
+# Runs kintraj_track on a two-frame folder sequence made of the Teddy pair, with its exact scene
+# flow and with the built-in solver, then checks the CSV, the figure and the video, and that bad
+# input fails with a one-line message.
+# Exits with 77 (skipped) when the shared data is absent.
+set(teddy "${DATA_DIR}/middlebury-teddy")
+if(NOT EXISTS "${teddy}/gt_scene_flow.pfm")
+  message("SKIPPED: shared data middlebury-teddy not found")
+  cmake_language(EXIT 77)
+endif()
+
+file(REMOVE_RECURSE "${WORK_DIR}")
+set(seq "${WORK_DIR}/seq")
+file(MAKE_DIRECTORY "${seq}/rgb" "${seq}/depth" "${WORK_DIR}/flows")
+file(COPY_FILE "${teddy}/rgb1.png" "${seq}/rgb/0.png")
+file(COPY_FILE "${teddy}/rgb2.png" "${seq}/rgb/1.png")
+file(COPY_FILE "${teddy}/depth1.png" "${seq}/depth/0.png")
+file(COPY_FILE "${teddy}/depth2.png" "${seq}/depth/1.png")
+file(COPY_FILE "${teddy}/gt_scene_flow.pfm" "${WORK_DIR}/flows/0.pfm")
+
+function(expect_failure what pattern)
+  execute_process(COMMAND "${PROGRAM}" ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "${what}: expected a failure, got exit 0")
+  endif()
+  if(NOT err MATCHES "${pattern}")
+    message(FATAL_ERROR "${what}: stderr does not match '${pattern}': ${err}")
+  endif()
+  string(REGEX MATCHALL "\n" lines "${err}")
+  list(LENGTH lines n)
+  if(NOT n EQUAL 1)
+    message(FATAL_ERROR "${what}: expected a one-line message, got: ${err}")
+  endif()
+endfunction()
+
+execute_process(
+  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --flows "${WORK_DIR}/flows"
+          --out "${WORK_DIR}/tracks.csv" --length 1 --visualize "${WORK_DIR}/tracks.png" --video "${WORK_DIR}/tracks.avi"
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "kintraj_track failed (${rc}): ${err}")
+endif()
+if(NOT err STREQUAL "")
+  message(FATAL_ERROR "stderr is not a terminal, the program must be quiet there, got: ${err}")
+endif()
+
+file(STRINGS "${WORK_DIR}/tracks.csv" rows)
+list(GET rows 0 header)
+if(NOT header STREQUAL "track_id,frame,x,y,z,u,v")
+  message(FATAL_ERROR "bad CSV header: ${header}")
+endif()
+list(LENGTH rows n)
+if(n LESS 2001)
+  message(FATAL_ERROR "expected at least 1000 two-point tracks, got ${n} rows")
+endif()
+# The first 200 tracks: two rows each, one id, frames 0 then 1 (the numbers themselves are
+# checked by the unit tests of the tracker and of the CSV writer).
+foreach(i RANGE 1 400 2)
+  math(EXPR j "${i} + 1")
+  list(GET rows ${i} a)
+  list(GET rows ${j} b)
+  string(REPLACE "," ";" a "${a}")
+  string(REPLACE "," ";" b "${b}")
+  list(LENGTH a fields)
+  list(GET a 0 id_a)
+  list(GET b 0 id_b)
+  list(GET a 1 f_a)
+  list(GET b 1 f_b)
+  if(NOT fields EQUAL 7 OR NOT id_a STREQUAL id_b OR NOT f_a EQUAL 0 OR NOT f_b EQUAL 1)
+    message(FATAL_ERROR "rows ${i}, ${j} are not one track over frames 0 and 1")
+  endif()
+endforeach()
+foreach(f tracks.png tracks.avi)
+  file(SIZE "${WORK_DIR}/${f}" size)
+  if(size LESS 1000)
+    message(FATAL_ERROR "${f} is too small (${size} bytes)")
+  endif()
+endforeach()
+
+# The same pair through the built-in solver (realtime preset) instead of the exact flow.
+execute_process(
+  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --preset realtime
+          --out "${WORK_DIR}/solved.csv" --length 1
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "kintraj_track with the solver failed (${rc}): ${err}")
+endif()
+file(STRINGS "${WORK_DIR}/solved.csv" solved)
+list(LENGTH solved n_solved)
+if(n_solved LESS 201)
+  message(FATAL_ERROR "expected at least 100 tracks from the solved flow, got ${n_solved} rows")
+endif()
+
+expect_failure("missing sequence" "nowhere.*not found" --sequence "${WORK_DIR}/nowhere" --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/flows")
+expect_failure("bad stride" "--stride needs an integer" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --stride zero)
+expect_failure("bad preset" "--preset must be" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --preset fast)
+expect_failure("unknown option" "unknown option --frobnicate" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --frobnicate 1)
+file(MAKE_DIRECTORY "${WORK_DIR}/noflows")
+expect_failure("too few flows" "noflows.*need 1 .pfm flows, found 0" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/noflows")
+if(EXISTS "${WORK_DIR}/x.csv")
+  message(FATAL_ERROR "a failed run left an output file")
+endif()
