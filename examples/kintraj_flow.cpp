@@ -78,7 +78,13 @@ int main(int argc, char** argv) {
     else if (a.count("--intrinsics")) cam = parse_intrinsics(a["--intrinsics"], a.count("--depth-scale") ? a["--depth-scale"] : "");
     else throw kintraj::invalid_argument("no camera: give --camera camera.yaml or --intrinsics fx,fy,cx,cy");
     const auto preset = kintraj::flow::preset_from_string(a.count("--preset") ? a["--preset"] : "balanced");
+    for (const char* k : {"--out", "--optical-flow", "--visualize"})
+      if (a.count(k)) kintraj::io::check_output_path(a[k]);
     const auto f1 = kintraj::io::read_rgbd_frame(a["--rgb1"], a["--depth1"], cam);
+    if (f1.width() < kintraj::flow::min_frame_side || f1.height() < kintraj::flow::min_frame_side)
+      throw kintraj::file_error(a["--rgb1"], "is " + std::to_string(f1.width()) + "x" + std::to_string(f1.height()) +
+                                                 ", too small: scene flow needs at least " +
+                                                 std::to_string(kintraj::flow::min_frame_side) + " pixels each way");
     const auto f2 = kintraj::io::read_rgbd_frame(a["--rgb2"], a["--depth2"], cam);
     if (f1.width() != f2.width() || f1.height() != f2.height())
       throw kintraj::file_error(a["--rgb2"], "is " + std::to_string(f2.width()) + "x" + std::to_string(f2.height()) +

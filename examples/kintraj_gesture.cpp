@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -47,10 +48,18 @@ double number(const std::string& flag, const std::string& v) {
   try {
     std::size_t used = 0;
     const double x = std::stod(v, &used);
-    if (used == v.size()) return x;
+    if (used == v.size() && std::isfinite(x)) return x;
   } catch (...) {
   }
-  throw invalid_argument(flag + ": '" + v + "' is not a number");
+  throw invalid_argument(flag + ": '" + v + "' is not a finite number");
+}
+
+/// An integer option in [lo, hi] (checked before any cast, so huge values cannot overflow).
+long long integer(const std::string& flag, const std::string& v, long long lo, long long hi) {
+  const double x = number(flag, v);
+  if (x != std::floor(x) || x < static_cast<double>(lo) || x > static_cast<double>(hi))
+    throw invalid_argument(flag + ": '" + v + "' is not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<long long>(x);
 }
 
 /// Presets first, so that explicit flags override them.
@@ -93,16 +102,16 @@ options parse(int argc, char** argv) {
     else if (k == "--kernel") o.kernel = v;
     else if (k == "--encoding") o.encoding = v;
     else if (k == "--C") o.c_grid = v;
-    else if (k == "--codebook") o.codebook = static_cast<int>(number(k, v));
-    else if (k == "--seed") o.seed = static_cast<unsigned>(number(k, v));
+    else if (k == "--codebook") o.codebook = static_cast<int>(integer(k, v, 1, 1000000));
+    else if (k == "--seed") o.seed = static_cast<unsigned>(integer(k, v, 0, 4294967295LL));
     else if (k == "--step") o.kin.step_m = number(k, v);
     else if (k == "--sigma") o.kin.smoothing_sigma_frames = number(k, v);
     else if (k == "--fps") o.kin.fps = number(k, v);
     else if (k == "--window") {
       const auto p = split(v, ':');
       if (p.empty()) throw invalid_argument("--window: expected L or L:stride");
-      o.window = static_cast<int>(number(k, p[0]));
-      if (p.size() > 1) o.stride = static_cast<int>(number(k, p[1]));
+      o.window = static_cast<int>(integer(k, p[0], 0, 1000000));
+      if (p.size() > 1) o.stride = static_cast<int>(integer(k, p[1], 1, 1000000));
     } else throw invalid_argument("unknown option '" + k + "'");
   }
   if (o.codebook < 1) throw invalid_argument("--codebook must be at least 1");
@@ -120,8 +129,8 @@ struct channel_map {
       groups.emplace_back();
       for (const auto& r : split(g, ',')) {
         const auto d = r.find('-', 1);
-        const long long a = static_cast<long long>(number("--channels", r.substr(0, d)));
-        const long long b = d == std::string::npos ? a : static_cast<long long>(number("--channels", r.substr(d + 1)));
+        const long long a = integer("--channels", r.substr(0, d), -(1LL << 53), 1LL << 53);
+        const long long b = d == std::string::npos ? a : integer("--channels", r.substr(d + 1), -(1LL << 53), 1LL << 53);
         groups.back().emplace_back(a, b);
       }
     }
@@ -258,6 +267,8 @@ std::vector<std::pair<std::string, std::string>> params_json(const options& o) {
 }
 
 int eval(const options& o) {
+  if (!o.report.empty() && fs::exists(o.report) && !fs::is_directory(o.report))
+    throw file_error(o.report, "report folder: exists and is not a folder");
   const auto d = load(o);
   const auto proto = learn::protocol::parse(o.protocol);
   const auto folds = learn::make_folds(proto, d.subjects, d.labels, o.seed);
@@ -274,6 +285,7 @@ int eval(const options& o) {
 
 int train(const options& o) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
+  io::check_output_path(o.model);
   const auto d = load(o);
   std::vector<const learn::video_features*> v;
   for (const auto& x : d.videos) v.push_back(&x);

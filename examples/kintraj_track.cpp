@@ -13,6 +13,7 @@
 // A progress bar goes to stderr when it is a terminal; errors are one line on stderr and a
 // non-zero exit.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -105,7 +106,9 @@ int run(const arguments& a) {
   if (!a.camera.empty()) options.camera = io::read_camera(a.camera);
   io::rgbd_sequence sequence(a.sequence, options);
   const std::size_t n = sequence.size();
-  if (n == 0) throw file_error(a.sequence, "the sequence has no frames");
+  sequence.require_frames(2, "tracking");
+  for (const fs::path& p : {a.out, a.visualize, a.video})
+    if (!p.empty()) io::check_output_path(p);
 
   std::vector<fs::path> flow_files;
   if (!a.flows.empty()) {
@@ -133,10 +136,21 @@ int run(const arguments& a) {
     rgbd_frame previous, frame;
     for (std::size_t i = 0; i < n; ++i) {
       frame = sequence.frame(i);
+      if (i == 0 && (frame.width() < flow::min_frame_side || frame.height() < flow::min_frame_side))
+        throw file_error(sequence.files(0).colour, "is " + std::to_string(frame.width()) + "x" +
+                                                       std::to_string(frame.height()) + ", too small: tracking needs at least " +
+                                                       std::to_string(flow::min_frame_side) + " pixels each way");
+      if (frame.valid_depth_count() == 0) throw file_error(sequence.files(i).depth, "no valid depth (every pixel is 0)");
       if (i == 0) {
         tracker.push(frame, sink);
       } else if (!flow_files.empty()) {
         const scene_flow_field flow = io::read_pfm(flow_files[i - 1]);
+        for (const image<float>* c : {&flow.vx, &flow.vy, &flow.vz})
+          for (int y = 0; y < c->height(); ++y)
+            for (int x = 0; x < c->width(); ++x)
+              if (std::isinf((*c)(x, y)))
+                throw file_error(flow_files[i - 1], "holds an infinite value at pixel (" + std::to_string(x) + ", " +
+                                                        std::to_string(y) + "); NaN marks a missing estimate");
         if (flow.width() != frame.width() || flow.height() != frame.height())
           throw file_error(flow_files[i - 1], "flow is " + std::to_string(flow.width()) + "x" +
                                                   std::to_string(flow.height()) + " but the frames are " +

@@ -6,7 +6,7 @@ include(Catch)
 add_library(kintraj_catch_main OBJECT catch_main.cpp)
 target_link_libraries(kintraj_catch_main PUBLIC Catch2::Catch2 kintraj::kintraj)
 
-set(KINTRAJ_TEST_AREAS core flow track kinematics bow learn io opencv synth testing detail)
+set(KINTRAJ_TEST_AREAS core flow track kinematics bow learn io opencv synth testing detail reliability)
 foreach(area IN LISTS KINTRAJ_TEST_AREAS)
   file(GLOB_RECURSE _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp")
   if(NOT _srcs)

@@ -5,7 +5,7 @@
 #  - KINTRAJ_BUILD_TESTS (any compiler): kintraj_fuzz_replay runs every harness on its
 #    seed corpus, so the seeds and the saved regression inputs are checked on every build.
 set(KINTRAJ_FUZZ_HARNESSES frame_pair pfm flo camera trajectory_csv manifest sequence msrc12_csv
-                           msrc12_tagstream msrc12_convert)
+                           msrc12_tagstream msrc12_convert descriptor_cache)
 
 if(KINTRAJ_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

@@ -148,6 +148,24 @@ def msrc12():
         "XQPCTick;Tag\n0;G5 x\n")
 
 
+def fnv1a(data):
+    h = 1469598103934665603
+    for b in data:
+        h = ((h ^ b) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def descriptor_cache():
+    payload = struct.pack("<IQQ", 2, 2, 2) + struct.pack("<4d", 1, -2, 0.5, 3) + struct.pack("<QQ", 0, 3)
+    entry = b"KTDC" + struct.pack("<IQQ", 1, len(payload), fnv1a(payload)) + payload
+    put("descriptor_cache", "valid", entry)
+    put("descriptor_cache", "truncated", entry[:-5])
+    put("descriptor_cache", "bad_checksum", entry[:-1] + b"\x01")
+    huge = struct.pack("<IQQ", 1, 0xFFFFFFFFFFFFFFFF, 0xFFFFFFFFFFFFFFFF)
+    put("descriptor_cache", "huge_matrix", b"KTDC" + struct.pack("<IQQ", 1, len(huge), fnv1a(huge)) + huge)
+    put("descriptor_cache", "huge_header", b"KTDC" + struct.pack("<IQQ", 1, 1 << 40, 0))
+
+
 if __name__ == "__main__":
     frame_pair()
     pfm()
@@ -157,3 +175,4 @@ if __name__ == "__main__":
     manifest()
     sequence()
     msrc12()
+    descriptor_cache()

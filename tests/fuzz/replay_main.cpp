@@ -14,7 +14,7 @@
 
 #define KINTRAJ_FUZZ_HARNESSES(X) \
   X(frame_pair) X(pfm) X(flo) X(camera) X(trajectory_csv) X(manifest) X(sequence) X(msrc12_csv) \
-  X(msrc12_tagstream) X(msrc12_convert)
+  X(msrc12_tagstream) X(msrc12_convert) X(descriptor_cache)
 
 #define KINTRAJ_FUZZ_DECLARE(name)                                                \
   extern "C" int kintraj_fuzz_init_##name(int*, char***);                         \

@@ -49,3 +49,13 @@ TEST_CASE("malformed camera files fail naming the file and the problem", "[io]")
   write("this is { not yaml ::: [");
   CHECK_THROWS_AS(kintraj::io::read_camera(p), kintraj::file_error);
 }
+
+TEST_CASE("a camera file whose top level is not a map fails as a file_error", "[io]") {
+  // Found by fuzz_camera: cv::FileStorage's operator[] asserts (cv::Exception) on a sequence root.
+  temp_dir tmp;
+  const auto p = tmp / "camera.yaml";
+  std::ofstream(p) << "%YAML:1.0\n--- [1, 2, 3]\n";
+  CHECK_THROWS_AS(kintraj::io::read_camera(p), kintraj::file_error);
+  std::ofstream(p, std::ios::trunc) << "%YAML:1.0\n--f\n-x: 525.\n";
+  CHECK_THROWS_WITH(kintraj::io::read_camera(p), Catch::Contains("camera.yaml"));
+}

@@ -139,3 +139,12 @@ TEST_CASE("a failed write leaves the previous file untouched", "[io]") {
   for (const auto& e : std::filesystem::directory_iterator(tmp.path())) files += e.is_regular_file();
   CHECK(files == 1);  // no temporary left behind
 }
+
+TEST_CASE("a PFM header whose size overflows is rejected before any arithmetic wraps", "[io]") {
+  // Found by fuzz_pfm: w * h overflowed long (undefined behaviour) for w = 1.01e17, h = 1000.
+  temp_dir tmp;
+  std::ofstream(tmp / "f.pfm", std::ios::binary) << "PF\n101000000010000000 1000\n-1\n0000";
+  CHECK_THROWS_WITH(kintraj::io::read_pfm(tmp / "f.pfm"), Catch::Contains("f.pfm") && Catch::Contains("malformed PFM header"));
+  std::ofstream(tmp / "g.pfm", std::ios::binary) << "PF\n9223372036854775807 9223372036854775807\n-1\n";
+  CHECK_THROWS_AS(kintraj::io::read_pfm(tmp / "g.pfm"), kintraj::file_error);
+}

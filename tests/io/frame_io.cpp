@@ -3,8 +3,14 @@
 #include "kintraj/io/camera_io.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <iterator>
 #include <random>
+#include <string>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -99,4 +105,30 @@ TEST_CASE("the shared TUM frames read with depth scale 5000 and real holes", "[i
     if (!std::isnan(z)) zmin = std::min<double>(zmin, z), zmax = std::max<double>(zmax, z);
   CHECK(zmin > 0.3);  // a desk scene seen by a Kinect: metres, not millimetres
   CHECK(zmax < 10.0);
+}
+
+TEST_CASE("a PNG truncated at any length or with a flipped byte fails naming the file", "[io]") {
+  temp_dir tmp;
+  cv::Mat depth(9, 7, CV_16UC1);
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) depth.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(1000 + 37 * x + 11 * y);
+  REQUIRE(cv::imwrite((tmp / "good.png").string(), depth));
+  std::ifstream in(tmp / "good.png", std::ios::binary);
+  const std::string full{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const auto p = tmp / "bad.png";
+  for (std::size_t n = 1; n < full.size(); ++n) {
+    std::ofstream(p, std::ios::binary | std::ios::trunc) << full.substr(0, n);
+    INFO("truncated to " << n << " of " << full.size() << " bytes");
+    CHECK_THROWS_WITH(kintraj::io::read_image_file(p), Catch::Contains("bad.png"));
+  }
+  for (std::size_t i = 8; i < full.size(); i += 3) {
+    std::string flipped = full;
+    flipped[i] = static_cast<char>(flipped[i] ^ 0x20);
+    std::ofstream(p, std::ios::binary | std::ios::trunc) << flipped;
+    INFO("byte " << i << " flipped");
+    CHECK_THROWS_WITH(kintraj::io::read_image_file(p), Catch::Contains("bad.png"));
+  }
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << full;
+  const cv::Mat back = kintraj::io::read_image_file(p);
+  CHECK(cv::norm(back, depth, cv::NORM_INF) == 0);
 }

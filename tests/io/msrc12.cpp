@@ -330,3 +330,23 @@ TEST_CASE("the shared MSRC-12 subset converts completely", "[io]") {
     for (const auto& p : tr.points) CHECK((p.z() > 1.0 && p.z() < 4.0));
   }
 }
+
+TEST_CASE("skeleton csv times outside 0 to max_time_us are rejected", "[io]") {
+  // Found by fuzz_msrc12_convert: a time near INT64_MIN overflowed the window check of
+  // convert_dataset (front time - slack).
+  temp_dir tmp;
+  const auto p = tmp / "P1_1_5_p01.csv";
+  const std::string row = csv_text(1);
+  const std::string joints = row.substr(row.find(' '));
+  write_text(p, "-1" + joints);
+  CHECK_THROWS_WITH(msrc12::read_skeleton_csv(p), Contains("line 1") && Contains("outside 0-"));
+  write_text(p, "-9223372036854775807" + joints + "0" + joints);
+  CHECK_THROWS_WITH(msrc12::read_skeleton_csv(p), Contains("line 1") && Contains("outside 0-"));
+  write_text(p, std::to_string(msrc12::max_time_us + 1) + joints);
+  CHECK_THROWS_WITH(msrc12::read_skeleton_csv(p), Contains("line 1") && Contains("outside 0-"));
+  write_text(p, "0" + joints + std::to_string(msrc12::max_time_us) + joints);
+  const auto r = msrc12::read_skeleton_csv(p);
+  REQUIRE(r.frames.size() == 2);
+  CHECK(msrc12::nearest_frame(r, msrc12::max_time_us) == 1);
+  CHECK(msrc12::nearest_frame(r, 0) == 0);
+}

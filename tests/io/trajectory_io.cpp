@@ -85,3 +85,15 @@ TEST_CASE("malformed trajectory CSV fails with file and line", "[io]") {
   write_text(p, "track_id,frame,x,y,z,u,v\n1,0,0,0,1,3,4\n1,1,0,0,1,,\n");
   CHECK_THROWS_WITH(kintraj::io::read_trajectories(p), Contains("some rows only"));
 }
+
+TEST_CASE("pixel coordinates beyond the float range are rejected, so what reads writes back readable", "[io]") {
+  // Found by fuzz_trajectory_csv: v = -3e39 became -inf as a float and was written as "-inf".
+  temp_dir tmp;
+  const auto p = tmp / "t.csv";
+  std::ofstream(p) << "track_id,frame,x,y,z,u,v\n1,0,0,0,1,3e38,-3e39\n";
+  CHECK_THROWS_WITH(kintraj::io::read_trajectories(p), Catch::Contains("t.csv, line 2") && Catch::Contains("float range"));
+  std::ofstream(p, std::ios::trunc) << "track_id,frame,x,y,z,u,v\n1,0,0,0,1,3e38,-3e38\n";
+  const auto t = kintraj::io::read_trajectories(p);
+  kintraj::io::write_trajectories(tmp / "again.csv", t);
+  CHECK(kintraj::io::read_trajectories(tmp / "again.csv").front().pixels.front().y() == t.front().pixels.front().y());
+}

@@ -33,6 +33,10 @@
 
 namespace kintraj::flow {
 
+/// The smallest frame width and height the solver accepts, pixels: below it the image
+/// gradients, the 3x3 regulariser stencil and the matching have no interior to work on.
+inline constexpr int min_frame_side = 8;
+
 /// E(v) at one level after one warp (warp 0 = before the first warp of that level).
 struct energy_record {
   int level = 0;
@@ -128,6 +132,10 @@ class scene_flow_solver {
       throw invalid_argument("scene_flow_solver: frame t is " + std::to_string(t.width()) + "x" +
                              std::to_string(t.height()) + " but frame t+1 is " + std::to_string(t1.width()) + "x" +
                              std::to_string(t1.height()));
+    if (t.width() < min_frame_side || t.height() < min_frame_side)
+      throw invalid_argument("scene_flow_solver: frames are " + std::to_string(t.width()) + "x" +
+                             std::to_string(t.height()) + ", too small (at least " + std::to_string(min_frame_side) +
+                             " pixels each way)");
     if (t.valid_depth_count() == 0) throw invalid_argument("scene_flow_solver: frame t has no depth at any pixel");
   }
 

@@ -38,6 +38,20 @@ inline void write_atomically(const std::filesystem::path& path,
   }
 }
 
+/// Throws `file_error` naming `path` unless a file can be created there: its folder
+/// exists, is a folder and is writable, and `path` is not itself a folder.  Programs
+/// call it for every output before the long work, so a bad output path fails at once
+/// and leaves nothing behind.
+inline void check_output_path(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  if (!fs::exists(dir, ec)) throw file_error(path, "output folder '" + dir.string() + "' does not exist");
+  if (!fs::is_directory(dir, ec)) throw file_error(path, "'" + dir.string() + "' is not a folder");
+  if (::access(dir.c_str(), W_OK) != 0) throw file_error(path, "output folder '" + dir.string() + "' is not writable");
+  if (fs::is_directory(path, ec)) throw file_error(path, "is a folder, expected a file name");
+}
+
 }  // namespace kintraj::io
 
 #endif  // KINTRAJ_IO_ATOMIC_FILE_HPP

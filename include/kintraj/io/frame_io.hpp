@@ -4,9 +4,14 @@
 /// \file
 /// One RGB-D frame from / to two PNG files (8-bit colour or grey, 16-bit depth).
 
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -16,15 +21,58 @@
 
 namespace kintraj::io {
 
-/// Reads an image with `cv::imread(IMREAD_UNCHANGED)`; throws `file_error` when
-/// the file is missing, empty, or not a decodable image (e.g. truncated).
+namespace detail {
+
+/// CRC-32 of PNG chunks (ISO 3309 / ITU-T V.42 polynomial 0xEDB88320, PNG spec section 5.5).
+inline std::uint32_t png_crc32(const unsigned char* p, std::size_t n, std::uint32_t crc = 0xFFFFFFFFu) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    crc ^= p[i];
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return crc;
+}
+
+/// Throws `file_error` when a PNG's chunk structure is broken: a chunk running past the end
+/// of the file (truncation), a CRC mismatch (corruption), or no IEND chunk.  Checked before
+/// decoding so the diagnostic is ours, one line, instead of libpng's message on stderr.
+inline void check_png_structure(const std::filesystem::path& path, const std::vector<unsigned char>& b) {
+  std::size_t at = 8;  // after the signature
+  for (;;) {
+    if (b.size() - at < 12)
+      throw file_error(path, "truncated PNG: " + std::to_string(b.size()) + " bytes, no IEND chunk");
+    const std::uint32_t len = (std::uint32_t(b[at]) << 24) | (std::uint32_t(b[at + 1]) << 16) |
+                              (std::uint32_t(b[at + 2]) << 8) | std::uint32_t(b[at + 3]);
+    const std::string type(reinterpret_cast<const char*>(&b[at + 4]), 4);
+    if (len > b.size() - at - 12)
+      throw file_error(path, "truncated PNG: chunk " + type + " at byte " + std::to_string(at) + " runs past the end (" +
+                                 std::to_string(b.size()) + " bytes)");
+    const std::uint32_t stored = (std::uint32_t(b[at + 8 + len]) << 24) | (std::uint32_t(b[at + 9 + len]) << 16) |
+                                 (std::uint32_t(b[at + 10 + len]) << 8) | std::uint32_t(b[at + 11 + len]);
+    if ((png_crc32(&b[at + 4], len + 4) ^ 0xFFFFFFFFu) != stored)
+      throw file_error(path, "corrupt PNG: CRC mismatch in chunk " + type + " at byte " + std::to_string(at));
+    at += 12 + static_cast<std::size_t>(len);
+    if (type == "IEND") return;
+  }
+}
+
+}  // namespace detail
+
+/// Reads an image with `cv::imdecode(IMREAD_UNCHANGED)`; throws `file_error` when
+/// the file is missing, empty, or not a decodable image.  PNG files have their chunk
+/// structure checked first (`detail::check_png_structure`): truncated or corrupt.
 inline cv::Mat read_image_file(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw file_error(path, "file not found");
   if (std::filesystem::file_size(path, ec) == 0) throw file_error(path, "file is empty");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw file_error(path, "cannot open");
+  const std::vector<unsigned char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  static constexpr unsigned char png_signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() >= 8 && std::equal(png_signature, png_signature + 8, bytes.begin()))
+    detail::check_png_structure(path, bytes);
   cv::Mat m;
   try {
-    m = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+    m = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     throw file_error(path, std::string("cannot decode image: ") + e.err);
   }

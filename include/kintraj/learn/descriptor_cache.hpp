@@ -53,7 +53,12 @@ class descriptor_cache {
     in.read(reinterpret_cast<char*>(&version), 4);
     in.read(reinterpret_cast<char*>(&bytes), 8);
     in.read(reinterpret_cast<char*>(&sum), 8);
-    if (!in || std::memcmp(magic, "KTDC", 4) != 0 || version != 1 || bytes > (std::uint64_t(1) << 34)) return std::nullopt;
+    if (!in || std::memcmp(magic, "KTDC", 4) != 0 || version != 1) return std::nullopt;
+    // The header's size must match the file before anything is allocated (a truncated or
+    // corrupt header must not ask for gigabytes).
+    std::error_code ec;
+    const std::uintmax_t file_bytes = std::filesystem::file_size(entry(key), ec);
+    if (ec || file_bytes < 24 || bytes != file_bytes - 24) return std::nullopt;
     std::string payload(bytes, '\0');
     in.read(payload.data(), static_cast<std::streamsize>(bytes));
     if (static_cast<std::uint64_t>(in.gcount()) != bytes || in.peek() != std::char_traits<char>::eof()) return std::nullopt;
@@ -70,7 +75,8 @@ class descriptor_cache {
     if (!take(&nc, 4)) return std::nullopt;
     for (std::uint32_t c = 0; c < nc; ++c) {
       std::uint64_t r = 0, k = 0;
-      if (!take(&r, 8) || !take(&k, 8) || r * k * 8 > payload.size()) return std::nullopt;
+      if (!take(&r, 8) || !take(&k, 8)) return std::nullopt;
+      if (r > payload.size() || k > payload.size() || (r != 0 && k > (payload.size() - at) / 8 / r)) return std::nullopt;
       Eigen::MatrixXd M(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k));
       if (!take(M.data(), static_cast<std::size_t>(r * k * 8))) return std::nullopt;
       v.channels.push_back(std::move(M));

@@ -54,9 +54,9 @@ struct sequence_spec {
   /// Throws `invalid_argument` on a bad size (not 4:3, < 16x12), fps <= 0, a wall
   /// not behind the person, or invalid body / motion / sensor parameters.
   void validate() const {
-    if (width < 16 || height < 12 || width * 3 != height * 4)
-      throw invalid_argument("sequence_spec: size must be 4:3 and at least 16x12, got " + std::to_string(width) + "x" +
-                             std::to_string(height));
+    if (width < 16 || height < 12 || width > 4096 || height > 3072 || width * 3 != height * 4)
+      throw invalid_argument("sequence_spec: size must be 4:3, at least 16x12 and at most 4096x3072, got " +
+                             std::to_string(width) + "x" + std::to_string(height));
     if (!(fps > 0 && fps <= 1000)) throw invalid_argument("sequence_spec: fps must lie in (0, 1000]");
     if (!(stage.distance_m > 0.3)) throw invalid_argument("sequence_spec: the person must stand > 0.3 m from the camera");
     if (!(wall_distance_m > stage.distance_m + 0.3))
