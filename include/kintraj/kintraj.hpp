@@ -25,6 +25,7 @@
 #include "kintraj/flow/l2.hpp"
 #include "kintraj/flow/lift_optical_flow.hpp"
 #include "kintraj/flow/linearisation.hpp"
+#include "kintraj/flow/motion_region.hpp"
 #include "kintraj/flow/lorentzian.hpp"
 #include "kintraj/flow/pyramid.hpp"
 #include "kintraj/flow/scene_flow_energy.hpp"

@@ -18,6 +18,7 @@
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
 #include "kintraj/flow/estimate_scene_flow.hpp"
+#include "kintraj/flow/motion_region.hpp"
 #include "kintraj/flow/scene_flow_solver.hpp"
 #include "kintraj/flow/solver_parameters.hpp"
 #include "kintraj/io/concepts.hpp"
@@ -31,17 +32,24 @@ namespace kintraj::track {
 /// Everything that decides the trajectories of a video (a plain aggregate).
 struct video_tracking_params {
   flow::preset flow_preset = flow::preset::balanced;  ///< the scene-flow solver's preset
-  /// Start each solve from the previous pair's flow (sequences move smoothly); off by default.
+  /// Start each solve from the previous pair's flow (sequences move smoothly); off by
+  /// default; not combined with `static_camera`.
   bool warm_start = false;
+  /// Fixed camera: solve only where the frames change, zero motion elsewhere
+  /// (flow/motion_region.hpp).  Off (nullopt) by default; wrong for a moving camera.
+  std::optional<flow::motion_region_params> static_camera;
   grid_sampling sampling{};
   trajectory_pruning pruning{};
   dense_tracker_options tracker{};
 
   /// A compact, stable text of the parameters (part of cache keys).
   std::string key() const {
-    char b[320];
-    std::snprintf(b, sizeof b, "flow=%s|warm=%d|W=%d|eig=%.6g|L=%d|minL=%d|dz=%.6g/%.6g|fb=%.6g|spread=%.6g|step=%.6g/%.6g|crowd=%d:%.6g",
-                  flow::to_string(flow_preset), int(warm_start), sampling.stride_px, sampling.min_eigen_quality,
+    char b[400];
+    const auto& m = static_camera;
+    std::snprintf(b, sizeof b, "flow=%s|warm=%d|static=%d:%.6g:%.6g:%d:%d:%d|W=%d|eig=%.6g|L=%d|minL=%d|dz=%.6g/%.6g|fb=%.6g|spread=%.6g|step=%.6g/%.6g|crowd=%d:%.6g",
+                  flow::to_string(flow_preset), int(warm_start), int(m.has_value()),
+                  m ? m->intensity_change : 0.f, m ? m->depth_change_m : 0.f, m ? m->opening_radius_px : 0, m ? m->margin_px : 0,
+                  m ? m->min_size_px : 0, sampling.stride_px, sampling.min_eigen_quality,
                   pruning.length, pruning.min_length, pruning.max_depth_jump_m, pruning.max_depth_jump_ratio,
                   pruning.max_fb_error_m, pruning.min_spread_m, pruning.max_step_m, pruning.max_step_fraction,
                   int(tracker.rule), tracker.min_separation_px);
@@ -76,8 +84,9 @@ std::vector<trajectory> track_video(Source& source, Energy energy, const video_t
       throw invalid_argument("track_video: frame " + std::to_string(i) + " is " + std::to_string(frame->width()) + "x" +
                              std::to_string(frame->height()) + ", frame 0 was " + std::to_string(previous->width()) +
                              "x" + std::to_string(previous->height()));
-    scene_flow_field v = p.warm_start && last_flow ? solver.solve(*previous, *frame, *last_flow)
-                                                   : solver.solve(*previous, *frame);
+    scene_flow_field v = p.static_camera ? flow::solve_in_motion_region(solver, *previous, *frame, *p.static_camera)
+                         : p.warm_start && last_flow ? solver.solve(*previous, *frame, *last_flow)
+                                                     : solver.solve(*previous, *frame);
     tracker.push(*frame, v, nullptr, sink);
     if (observe) observe(i, *frame, &v);
     if (p.warm_start) last_flow = std::move(v);

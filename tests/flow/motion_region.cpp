@@ -1,0 +1,86 @@
+#include "kintraj/flow/motion_region.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "kintraj/flow/estimate_scene_flow.hpp"
+
+namespace {
+
+// A wall at 2 m with a textured square patch 0.3 m in front of it, the patch moved by
+// `shift` metres along x in the second frame; mild noise in both frames.
+std::pair<kintraj::rgbd_frame, kintraj::rgbd_frame> patch_scene(double shift, unsigned seed = 1) {
+  const int w = 160, h = 120;
+  const auto cam = kintraj::kinect_v1_camera<double>().scaled(w / 640.0);
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> n(0.f, 0.004f);
+  auto render = [&](double dx) {
+    kintraj::rgbd_frame f;
+    f.camera = cam;
+    f.intensity = kintraj::image<float>(w, h);
+    f.depth_m = kintraj::image<float>(w, h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const auto P = cam.back_project(x, y, 1.7);
+        const bool on_patch = std::abs(P.x() - 0.05 - dx) < 0.12 && std::abs(P.y() + 0.02) < 0.12;
+        const double X = on_patch ? P.x() - dx : cam.back_project(x, y, 2.0).x();
+        const double Y = on_patch ? P.y() : cam.back_project(x, y, 2.0).y();
+        const double tex = on_patch ? 0.5 + 0.25 * std::sin(60 * X) * std::cos(50 * Y) : 0.4 + 0.1 * std::sin(9 * X + 4 * Y);
+        f.intensity(x, y) = std::clamp(static_cast<float>(tex) + n(rng), 0.f, 1.f);
+        f.depth_m(x, y) = on_patch ? 1.7f : 2.0f;
+      }
+    return f;
+  };
+  return {render(0), render(shift)};
+}
+
+}  // namespace
+
+TEST_CASE("motion_region is empty for a static scene and covers a moving patch", "[flow]") {
+  const auto [a, a2] = patch_scene(0.0);
+  CHECK(kintraj::flow::motion_region(a, a2).empty());
+  const auto [b0, b1] = patch_scene(0.02);
+  const auto r = kintraj::flow::motion_region(b0, b1);
+  REQUIRE_FALSE(r.empty());
+  CHECK(r.width < 160);
+  // the patch's pixels (x about 60..115, y about 35..80 at this size) lie inside
+  const auto c0 = b0.camera.project({0.05 - 0.12, -0.02 - 0.12, 1.7}), c1 = b0.camera.project({0.05 + 0.14, -0.02 + 0.12, 1.7});
+  CHECK(r.x <= c0.x());
+  CHECK(r.y <= c0.y());
+  CHECK(r.x + r.width >= c1.x());
+  CHECK(r.y + r.height >= c1.y());
+}
+
+TEST_CASE("crop keeps every pixel's ray", "[flow]") {
+  const auto [f, g] = patch_scene(0.0);
+  const kintraj::flow::pixel_rect r{13, 7, 50, 40};
+  const auto c = kintraj::flow::crop(f, r);
+  for (int y = 0; y < r.height; y += 9)
+    for (int x = 0; x < r.width; x += 11) {
+      CHECK((c.camera.back_project(x, y, 1.0) - f.camera.back_project(x + r.x, y + r.y, 1.0)).norm() < 1e-12);
+      CHECK(c.intensity(x, y) == f.intensity(x + r.x, y + r.y));
+    }
+  CHECK_THROWS_AS(kintraj::flow::crop(f, {150, 0, 20, 10}), kintraj::invalid_argument);
+}
+
+TEST_CASE("solving in the motion region agrees with the full solve on the moving patch", "[flow]") {
+  const auto [t, t1] = patch_scene(0.01);
+  kintraj::flow::scene_flow_solver<kintraj::flow::default_energy> solver(
+      kintraj::flow::make_default_energy(kintraj::flow::preset::realtime),
+      kintraj::flow::parameters_for(kintraj::flow::preset::realtime));
+  kintraj::flow::pixel_rect r;
+  const auto part = kintraj::flow::solve_in_motion_region(solver, t, t1, {}, &r);
+  REQUIRE_FALSE(r.empty());
+  // Outside the region: exactly zero motion.
+  CHECK(part.vx(0, 0) == 0.f);
+  CHECK(part.vz(159, 119) == 0.f);
+  // On the patch centre both estimates find the 1 cm shift.
+  const auto centre = t.camera.project({0.05, -0.02, 1.7});
+  const int cx = static_cast<int>(std::lround(centre.x())), cy = static_cast<int>(std::lround(centre.y()));
+  CHECK(part.vx(cx, cy) == Approx(0.01).margin(2e-3));
+  CHECK(std::abs(part.vz(cx, cy)) < 2e-3);
+  const auto full = solver.solve(t, t1);
+  CHECK(std::abs(part.vx(cx, cy) - full.vx(cx, cy)) < 2e-3);
+}
