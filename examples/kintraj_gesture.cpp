@@ -2,6 +2,8 @@
 //   kintraj_gesture eval    --dataset manifest.csv [--protocol loso|kfold:K|subjects:a+b] [--report DIR]
 //   kintraj_gesture train   --dataset manifest.csv --model model.yml
 //   kintraj_gesture predict --model model.yml --tracks tracks.csv
+//   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
+//                           [--difficulty X] [--flow-preset realtime|balanced|accurate] [--roi on|off]
 // Common options: --codebook K  --gestures a,b,c  --cache DIR  --preset paper|skeleton
 //   --kernel chi2|rbf|linear  --encoding hard|soft  --window L[:stride]  --channels all|0-3/4-7/...
 //   --step METRES  --sigma FRAMES  --fps F  --seed N  --C c1,c2,...
@@ -10,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -20,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include <kintraj/detail/progress.hpp>
 #include <kintraj/kintraj.hpp>
 
 namespace fs = std::filesystem;
@@ -312,10 +316,171 @@ int predict(options o) {
   return 0;
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// demo: render the built-in synthetic RGB-D gesture dataset (kintraj/synth), run the whole
+// pipeline (scene flow, dense 3D+t trajectories, kinematic words, SVM) on every video, and
+// evaluate leave-one-subject-out, as the paper's Tables 1-3 and Fig. 7.
+
+struct demo_options {
+  std::string report = "kintraj-demo";
+  synth::dataset_options data{};
+  flow::preset flow_preset = flow::preset::realtime;
+  int stride = 5, length = 15;
+  bool roi = true;
+  options learning{};
+};
+
+demo_options parse_demo(int argc, char** argv) {
+  demo_options d;
+  d.learning.command = "eval";
+  for (int i = 2; i < argc; ++i) {
+    const std::string k = argv[i];
+    if (k.rfind("--", 0) != 0 || i + 1 >= argc) throw invalid_argument("demo: expected '--option value', got '" + k + "'");
+    const std::string v = argv[++i];
+    if (k == "--report") d.report = v;
+    else if (k == "--size") {
+      const auto x = v.find('x');
+      if (x == std::string::npos) throw invalid_argument("--size: expected WxH, got '" + v + "'");
+      d.data.width = static_cast<int>(number(k, v.substr(0, x)));
+      d.data.height = static_cast<int>(number(k, v.substr(x + 1)));
+    } else if (k == "--subjects") d.data.subjects = static_cast<int>(number(k, v));
+    else if (k == "--reps") d.data.repetitions = static_cast<int>(number(k, v));
+    else if (k == "--seed") d.data.seed = static_cast<std::uint64_t>(number(k, v));
+    else if (k == "--difficulty") d.data.difficulty = number(k, v);
+    else if (k == "--fps") d.data.fps = number(k, v);
+    else if (k == "--flow-preset") d.flow_preset = flow::preset_from_string(v);
+    else if (k == "--stride") d.stride = static_cast<int>(number(k, v));
+    else if (k == "--length") d.length = static_cast<int>(number(k, v));
+    else if (k == "--roi") d.roi = v != "off";
+    else if (k == "--codebook") d.learning.codebook = static_cast<int>(number(k, v));
+    else if (k == "--kernel") d.learning.kernel = v;
+    else if (k == "--gestures") {
+      d.data.gestures.clear();
+      for (const auto& g : split(v, ',')) {
+        const auto parsed = synth::parse_gesture(g);
+        if (!parsed) throw invalid_argument("--gestures: unknown gesture '" + g + "' (ring, triangle, flexion, rotation, push)");
+        d.data.gestures.push_back(*parsed);
+      }
+    } else throw invalid_argument("demo: unknown option '" + k + "'");
+  }
+  d.data.validate();
+  d.learning.kin.fps = d.data.fps;
+  return d;
+}
+
+/// A synthetic video as a frame source (frames rendered on demand).
+struct rendered_source {
+  const synth::video* video;
+  int next_index = 0;
+  std::optional<rgbd_frame> next() {
+    if (next_index >= video->size()) return std::nullopt;
+    return video->frame(next_index++);
+  }
+};
+
+int demo(int argc, char** argv) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const demo_options d = parse_demo(argc, argv);
+  const auto specs = synth::make_dataset(d.data);
+  std::size_t total_frames = 0;
+  for (const auto& s : specs) total_frames += static_cast<std::size_t>(s.frame_count());
+  std::printf("kintraj demo: %zu synthetic RGB-D videos (%d subjects x %zu gestures x %d repetitions), %dx%d at %g fps, %zu frames\n",
+              specs.size(), d.data.subjects, d.data.gestures.size(), d.data.repetitions, d.data.width, d.data.height,
+              d.data.fps, total_frames);
+  std::printf("pipeline: scene flow (%s preset%s) -> dense trajectories (W = %d px, L = %d) -> kinematic words (k = %d) -> %s SVM\n",
+              flow::to_string(d.flow_preset), d.roi ? ", static-camera motion region" : "", d.stride, d.length,
+              d.learning.codebook, d.learning.kernel.c_str());
+  std::fflush(stdout);
+
+  track::video_tracking_params tp;
+  tp.flow_preset = d.flow_preset;
+  tp.sampling.stride_px = d.stride;
+  tp.pruning.length = d.length;
+  if (d.roi) tp.static_camera = flow::motion_region_params{};
+
+  std::vector<learn::video_features> videos(specs.size());
+  std::vector<std::size_t> track_counts(specs.size());
+  std::vector<trajectory> figure_tracks;
+  std::size_t done_frames = 0;
+  auto bar = kintraj::detail::progress_bar::on_stderr(total_frames);
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    try {
+      const synth::video v(specs[i]);
+      rendered_source src{&v};
+      auto tracks = track::track_video(src, tp);
+      track_counts[i] = tracks.size();
+      videos[i] = describe(tracks, d.learning);
+      if (i == 0) figure_tracks = std::move(tracks);
+#pragma omp critical(kintraj_demo_progress)
+      {
+        done_frames += static_cast<std::size_t>(v.size());
+        bar.update(done_frames);
+      }
+    } catch (...) {
+#pragma omp critical(kintraj_demo_failure)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  bar.finish();
+  const double t_tracks = std::chrono::duration<double>(clock::now() - t0).count();
+  std::size_t all_tracks = 0;
+  for (auto n : track_counts) all_tracks += n;
+  std::printf("trajectories: %zu accepted (%.0f per video) in %.1f s (%.0f frames/s)\n", all_tracks,
+              double(all_tracks) / double(specs.size()), t_tracks, double(total_frames) / t_tracks);
+
+  std::vector<std::string> classes;
+  for (const auto g : d.data.gestures) classes.emplace_back(synth::to_string(g));
+  std::vector<std::string> sorted = classes;
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<int> labels;
+  std::vector<std::string> subjects;
+  for (const auto& s : specs) {
+    const std::string g(synth::to_string(s.motion.kind));
+    labels.push_back(static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), g) - sorted.begin()));
+    subjects.push_back(s.subject);
+  }
+  const auto proto = learn::protocol::parse("loso");
+  const auto folds = learn::make_folds(proto, subjects, labels, d.learning.seed);
+  const auto r = learn::cross_validate(videos, labels, sorted, folds, classifier(d.learning));
+  auto params = params_json(d.learning);
+  params.emplace_back("flow_preset", std::string("\"") + flow::to_string(d.flow_preset) + "\"");
+  params.emplace_back("difficulty", std::to_string(d.data.difficulty));
+  params.emplace_back("size", "\"" + std::to_string(d.data.width) + "x" + std::to_string(d.data.height) + "\"");
+  params.emplace_back("tracker_stride", std::to_string(d.stride));
+  params.emplace_back("tracker_length", std::to_string(d.length));
+  const auto rep = learn::make_report(labels, r.predicted, subjects, sorted, "loso", params);
+  std::printf("\n");
+  learn::print_report(stdout, rep);
+
+  // Figures: the scene flow of one frame pair (the paper's Fig. 1) and one video's
+  // trajectories (Fig. 5), both from the first video.
+  fs::create_directories(d.report);
+  learn::write_report(d.report, rep);
+  const synth::video v0(specs.front());
+  const int mid = v0.size() / 2;
+  const rgbd_frame fa = v0.frame(mid), fb = v0.frame(mid + 1);
+  flow::scene_flow_solver<flow::default_energy> solver(flow::make_default_energy(d.flow_preset), flow::parameters_for(d.flow_preset));
+  const scene_flow_field sf = solver.solve(fa, fb);
+  const cv::Mat panel = scene_flow_panel(sf, to_optical_flow(sf, fa.depth_m, fa.camera));
+  io::write_atomically(fs::path(d.report) / "scene_flow.png", [&](const fs::path& tmp) { io::write_image_file(tmp, panel); });
+  const cv::Mat fig = opencv::track_figure(colour_to_mat_bgr(fa), figure_tracks);
+  io::write_atomically(fs::path(d.report) / "trajectories.png", [&](const fs::path& tmp) { io::write_image_file(tmp, fig); });
+  const double total = std::chrono::duration<double>(clock::now() - t0).count();
+  std::printf("\nreport, confusion.png, scene_flow.png and trajectories.png written to %s\n", d.report.c_str());
+  std::printf("mean leave-one-subject-out accuracy %.1f%%; total %.1f s wall\n", 100.0 * rep.mean_subject_accuracy, total);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
+    if (argc >= 2 && std::string(argv[1]) == "demo") return demo(argc, argv);
     const auto o = parse(argc, argv);
     if (o.command == "eval") return eval(o);
     if (o.command == "train") return train(o);
