@@ -112,10 +112,12 @@ TEST_CASE("missing depth: NaN out exactly where frame t has no depth, the rest s
     for (int x = 40; x < 52; ++x) s.t.depth_m(x, y) = nan;  // a hole in frame t
   for (int y = 10; y < 20; ++y)
     for (int x = 10; x < 30; ++x) s.t1.depth_m(x, y) = nan;  // another in frame t+1
-  auto solver = make_solver();
+  auto solver = make_solver(flow::preset::accurate);
   const auto v = solver.solve(s.t, s.t1);
   CHECK(all_finite_where_depth(v, s.t.depth_m));
-  CHECK(test_scenes::mean_epe(v, s.truth, 6) < 1.5e-3);
+  const double epe = test_scenes::mean_epe(v, s.truth, 6);
+  INFO("mean EPE " << epe * 1e3 << " mm for a motion of 22 mm");
+  CHECK(epe < 1.5e-3);
 }
 
 TEST_CASE("the energy does not increase across warps", "[flow]") {
@@ -126,7 +128,7 @@ TEST_CASE("the energy does not increase across warps", "[flow]") {
   solver_t solver(flow::make_default_energy(), params);
   solver.solve(s.t, s.t1);
   const auto& e = solver.report().energy;
-  REQUIRE(e.size() == static_cast<std::size_t>(solver.report().levels * (params.warps + 1)));
+  REQUIRE(e.size() == static_cast<std::size_t>((solver.report().levels - params.finest_level) * (params.warps + 1)));
   for (std::size_t i = 1; i < e.size(); ++i) {
     if (e[i].level != e[i - 1].level) continue;
     INFO("level " << e[i].level << " warp " << e[i].warp << ": " << e[i - 1].energy << " -> " << e[i].energy);

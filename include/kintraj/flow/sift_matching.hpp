@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "kintraj/core/rgbd_frame.hpp"
 #include "kintraj/detail/bilinear.hpp"
@@ -32,6 +33,7 @@ struct match_3d {
 /// How SIFT matches are found and filtered.
 struct sift_match_options {
   int max_features = 1500;    ///< strongest SIFT keypoints kept per image (0 = all)
+  float image_scale = 1.f;    ///< detect on the intensity resized by this factor, in (0, 1] (0.5: ~4x faster)
   float ratio = 0.8f;         ///< Lowe's ratio test: best distance < ratio * second best
   bool mutual = true;         ///< keep a match only if it is also the best match backwards
   float max_motion_m = 0.5f;  ///< drop matches whose |delta| exceeds this (metres per frame)
@@ -77,7 +79,12 @@ inline std::vector<match_3d> sift_matches_3d(const rgbd_frame& t, const rgbd_fra
         m.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(I(x, y) * 255.f + 0.5f);
     return m;
   };
-  const cv::Mat a = to8(t.intensity), b = to8(t1.intensity);
+  cv::Mat a = to8(t.intensity), b = to8(t1.intensity);
+  const float s = o.image_scale > 0.f && o.image_scale < 1.f ? o.image_scale : 1.f;
+  if (s < 1.f) {
+    cv::resize(a, a, cv::Size(), s, s, cv::INTER_AREA);
+    cv::resize(b, b, cv::Size(), s, s, cv::INTER_AREA);
+  }
   cv::Ptr<cv::SIFT> sift = cv::SIFT::create(o.max_features);
   std::vector<cv::KeyPoint> ka, kb;
   cv::Mat da, db;
@@ -96,8 +103,11 @@ inline std::vector<match_3d> sift_matches_3d(const rgbd_frame& t, const rgbd_fra
     if (o.mutual && (ba[static_cast<std::size_t>(m[0].trainIdx)].empty() ||
                      ba[static_cast<std::size_t>(m[0].trainIdx)][0].trainIdx != m[0].queryIdx))
       continue;
-    const cv::Point2f pa = ka[static_cast<std::size_t>(m[0].queryIdx)].pt;
-    const cv::Point2f pb = kb[static_cast<std::size_t>(m[0].trainIdx)].pt;
+    // Back to full-resolution pixel centres: x = (x_s + 0.5) / s - 0.5.
+    const cv::Point2f pa = (ka[static_cast<std::size_t>(m[0].queryIdx)].pt + cv::Point2f(0.5f, 0.5f)) / s -
+                           cv::Point2f(0.5f, 0.5f);
+    const cv::Point2f pb = (kb[static_cast<std::size_t>(m[0].trainIdx)].pt + cv::Point2f(0.5f, 0.5f)) / s -
+                           cv::Point2f(0.5f, 0.5f);
     const float za = kintraj::detail::bilinear(t.depth_m, pa.x, pa.y);
     const float zb = kintraj::detail::bilinear(t1.depth_m, pb.x, pb.y);
     if (std::isnan(za) || std::isnan(zb)) continue;

@@ -34,10 +34,10 @@ inline const char* to_string(preset p) noexcept {
 /// How the coarse-to-fine solver iterates (docs/scene_flow.md, "Solver").  Defaults = `balanced`.
 struct solver_parameters {
   pyramid_parameters pyramid{};  ///< levels, scale factor, smallest level, pre-smoothing
-  int finest_level = 0;          ///< last level solved (0 = full resolution; 1 = half, then upsampled)
+  int finest_level = 1;          ///< last level solved (0 = full resolution; 1 = half, then upsampled)
   int warps = 4;                 ///< re-linearisations (warps) per level (>= 1)
-  int irls_iterations = 2;       ///< lagged-weight IRLS iterations per warp (>= 1)
-  int sor_iterations = 6;        ///< red-black SOR sweeps per IRLS iteration (>= 1)
+  int irls_iterations = 1;       ///< lagged-weight IRLS iterations per warp (>= 1)
+  int sor_iterations = 8;        ///< red-black SOR sweeps per IRLS iteration (>= 1)
   float sor_relaxation = 1.6f;   ///< SOR over-relaxation omega, in (0, 2)
   int median_radius = 2;         ///< (2r+1)^2 median filter of the flow after each warp; 0 = off
   bool record_energy = false;    ///< evaluate E(v) after each warp into solve_report::energy (costs time)
@@ -58,7 +58,10 @@ struct solver_parameters {
   }
 };
 
-/// The solver parameters of a preset.
+/// The solver parameters of a preset (docs/scene_flow.md, "Presets"):
+///   realtime: 4 levels, stop at half resolution, 2 warps x 1 IRLS x 15 SOR sweeps, 3x3 median;
+///   balanced: 5 levels, stop at half resolution, 4 warps x 1 IRLS x 8 SOR sweeps, 5x5 median;
+///   accurate: as balanced but solved down to full resolution.
 inline solver_parameters parameters_for(preset p) {
   solver_parameters s;
   switch (p) {
@@ -71,11 +74,7 @@ inline solver_parameters parameters_for(preset p) {
       s.median_radius = 1;
       break;
     case preset::accurate:
-      s.pyramid = {7, 0.75f, 20, 0.f};
-      s.warps = 6;
-      s.irls_iterations = 3;
-      s.sor_iterations = 10;
-      s.median_radius = 2;
+      s.finest_level = 0;
       break;
     case preset::balanced:
       break;
