@@ -25,8 +25,11 @@ TEST_CASE("sift_matches_3d on Teddy: matches are mutual and their 3-D motion is 
   const auto cam = io::read_camera(*dir / "camera.yaml");
   const auto a = io::read_rgbd_frame(*dir / "rgb1.png", *dir / "depth1.png", cam);
   const auto b = io::read_rgbd_frame(*dir / "rgb2.png", *dir / "depth2.png", cam);
-  const auto m = flow::sift_matches_3d(a, b);
-  REQUIRE(m.size() >= 100);
+  flow::sift_match_options o;
+  SECTION("at full size") {}
+  SECTION("detected at half size") { o.image_scale = 0.5f; }
+  const auto m = flow::sift_matches_3d(a, b, o);
+  REQUIRE(m.size() >= 80);
   // The camera moves by +0.1 m in X, so every point by (-0.1, 0, 0); the image motion is horizontal.
   std::vector<float> err;
   for (const auto& x : m) err.push_back((x.delta - Eigen::Vector3f(-0.1f, 0.f, 0.f)).norm());

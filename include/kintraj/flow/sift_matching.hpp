@@ -34,6 +34,7 @@ struct match_3d {
 struct sift_match_options {
   int max_features = 1500;    ///< strongest SIFT keypoints kept per image (0 = all)
   float image_scale = 1.f;    ///< detect on the intensity resized by this factor, in (0, 1] (0.5: ~4x faster)
+  int min_scaled_width = 160; ///< ...but only while the resized image stays at least this wide, pixels
   float ratio = 0.8f;         ///< Lowe's ratio test: best distance < ratio * second best
   bool mutual = true;         ///< keep a match only if it is also the best match backwards
   float max_motion_m = 0.5f;  ///< drop matches whose |delta| exceeds this (metres per frame)
@@ -80,7 +81,9 @@ inline std::vector<match_3d> sift_matches_3d(const rgbd_frame& t, const rgbd_fra
     return m;
   };
   cv::Mat a = to8(t.intensity), b = to8(t1.intensity);
-  const float s = o.image_scale > 0.f && o.image_scale < 1.f ? o.image_scale : 1.f;
+  const bool shrink = o.image_scale > 0.f && o.image_scale < 1.f &&
+                      static_cast<float>(a.cols) * o.image_scale >= static_cast<float>(o.min_scaled_width);
+  const float s = shrink ? o.image_scale : 1.f;
   if (s < 1.f) {
     cv::resize(a, a, cv::Size(), s, s, cv::INTER_AREA);
     cv::resize(b, b, cv::Size(), s, s, cv::INTER_AREA);
