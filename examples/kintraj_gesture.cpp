@@ -327,6 +327,9 @@ struct demo_options {
   synth::dataset_options data{};
   flow::preset flow_preset = flow::preset::realtime;
   int stride = 5, length = 15;
+  /// Static-track threshold, metres: above the Kinect's axial noise at the wall (about
+  /// 1.6 cm at 3.2 m), so sensor jitter on the static background is not taken for motion.
+  double min_spread_m = 0.03;
   bool roi = true;
   options learning{};
 };
@@ -353,6 +356,11 @@ demo_options parse_demo(int argc, char** argv) {
     else if (k == "--stride") d.stride = static_cast<int>(number(k, v));
     else if (k == "--length") d.length = static_cast<int>(number(k, v));
     else if (k == "--roi") d.roi = v != "off";
+    else if (k == "--min-spread") d.min_spread_m = number(k, v);
+    else if (k == "--encoding") d.learning.encoding = v;
+    else if (k == "--step") d.learning.kin.step_m = number(k, v);
+    else if (k == "--sigma") d.learning.kin.smoothing_sigma_frames = number(k, v);
+    else if (k == "--window") d.learning.window = static_cast<int>(number(k, v));
     else if (k == "--codebook") d.learning.codebook = static_cast<int>(number(k, v));
     else if (k == "--kernel") d.learning.kernel = v;
     else if (k == "--gestures") {
@@ -398,6 +406,7 @@ int demo(int argc, char** argv) {
   tp.flow_preset = d.flow_preset;
   tp.sampling.stride_px = d.stride;
   tp.pruning.length = d.length;
+  tp.pruning.min_spread_m = d.min_spread_m;
   if (d.roi) tp.static_camera = flow::motion_region_params{};
 
   std::vector<learn::video_features> videos(specs.size());

@@ -1,0 +1,9 @@
+# The main job, small: kintraj_gesture demo on 2 subjects x 3 gestures x 2 repetitions at
+# 160x120 (a few hundred frames), checking the report, the figures and the bad-argument path.
+if(NOT TARGET kintraj_gesture)
+  return()
+endif()
+add_test(NAME programs.kintraj_gesture.demo_small
+  COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_gesture> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/kintraj_gesture_demo
+          -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_gesture_demo_run.cmake")
+set_tests_properties(programs.kintraj_gesture.demo_small PROPERTIES TIMEOUT 600 LABELS programs)
