@@ -1,7 +1,9 @@
 // kintraj_gesture: bag-of-kinematic-words gesture recognition on a dataset manifest.
 //   kintraj_gesture eval    --dataset manifest.csv [--protocol loso|kfold:K|subjects:a+b] [--report DIR]
 //   kintraj_gesture train   --dataset manifest.csv --model model.yml
-//   kintraj_gesture predict --model model.yml --tracks tracks.csv
+//   kintraj_gesture predict --model model.yml --tracks tracks.csv | --sequence DIR
+// Sequence manifests and --sequence run scene flow + the dense tracker: --flow-preset P
+//   --static-camera on|off  --track-stride W  --track-length L  --min-spread M
 //   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
 //                           [--difficulty X] [--flow-preset realtime|balanced|accurate] [--roi on|off]
 // Common options: --codebook K  --gestures a,b,c  --cache DIR  --preset paper|skeleton
@@ -37,7 +39,17 @@ struct options {
   int codebook = 250, window = 0, stride = 5;
   unsigned seed = 1;
   kinematics::kinematic_params kin{};
+  /// RGB-D sequences (sequence manifests, predict --sequence): scene flow + dense tracker.
+  track::video_tracking_params tracking{};
 };
+
+/// The tracker defaults of sequence inputs: Kinect-noise-aware static threshold (docs/learning.md).
+track::video_tracking_params default_tracking() {
+  track::video_tracking_params t;
+  t.flow_preset = flow::preset::realtime;
+  t.pruning.min_spread_m = 0.03;
+  return t;
+}
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -73,6 +85,7 @@ void apply_preset(options& o) {
 options parse(int argc, char** argv) {
   if (argc < 2) throw invalid_argument("usage: kintraj_gesture eval|train|predict --dataset manifest.csv ... (see docs/learning.md)");
   options o;
+  o.tracking = default_tracking();
   o.command = argv[1];
   if (o.command != "eval" && o.command != "train" && o.command != "predict") throw invalid_argument("unknown command '" + o.command + "' (expected eval, train or predict)");
   std::map<std::string, std::string> kv;
@@ -93,6 +106,13 @@ options parse(int argc, char** argv) {
     else if (k == "--sequence") o.sequence = v;
     else if (k == "--preset") continue;
     else if (k == "--gestures") o.gestures = v;
+    else if (k == "--flow-preset") o.tracking.flow_preset = flow::preset_from_string(v);
+    else if (k == "--static-camera") {
+      if (v != "on" && v != "off") throw invalid_argument("--static-camera: expected on or off");
+      o.tracking.static_camera = v == "on" ? std::optional<flow::motion_region_params>(flow::motion_region_params{}) : std::nullopt;
+    } else if (k == "--track-stride") o.tracking.sampling.stride_px = static_cast<int>(number(k, v));
+    else if (k == "--track-length") o.tracking.pruning.length = static_cast<int>(number(k, v));
+    else if (k == "--min-spread") o.tracking.pruning.min_spread_m = number(k, v);
     else if (k == "--channels") o.channels = v;
     else if (k == "--kernel") o.kernel = v;
     else if (k == "--encoding") o.encoding = v;
@@ -193,7 +213,8 @@ struct dataset {
 dataset load(const options& o) {
   if (o.dataset.empty()) throw invalid_argument("--dataset manifest.csv is required");
   const auto m = io::read_manifest(o.dataset);
-  const auto provider = learn::provider_for(m);
+  const auto sequences = learn::rgbd_sequence_provider(o.tracking);
+  const auto provider = learn::provider_for(m, &sequences);
   std::set<std::string> wanted;
   for (const auto& g : split(o.gestures, ',')) wanted.insert(g);
   const auto all = m.gestures();
@@ -287,6 +308,9 @@ int train(const options& o) {
     fs << "descriptor" << "{" << "fps" << o.kin.fps << "sigma_frames" << o.kin.smoothing_sigma_frames << "step_m" << o.kin.step_m
        << "min_speed_mps" << o.kin.min_speed_mps << "min_height_m" << o.kin.min_height_m << "compress_tails" << int(o.kin.compress_tails)
        << "window" << o.window << "stride" << o.stride << "channels" << o.channels << "}";
+    fs << "tracking" << "{" << "flow_preset" << flow::to_string(o.tracking.flow_preset)
+       << "static_camera" << int(o.tracking.static_camera.has_value()) << "stride_px" << o.tracking.sampling.stride_px
+       << "length" << o.tracking.pruning.length << "min_spread_m" << o.tracking.pruning.min_spread_m << "}";
   });
   std::printf("trained on %zu videos, %zu classes (C = %g); model written to %s\n", d.videos.size(), d.classes.size(), m.chosen_c(), o.model.c_str());
   return 0;
@@ -294,8 +318,7 @@ int train(const options& o) {
 
 int predict(options o) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
-  if (!o.sequence.empty()) throw invalid_argument("--sequence: RGB-D sequences need the scene-flow + tracker provider, not wired yet; use --tracks");
-  if (o.tracks.empty()) throw invalid_argument("--tracks tracks.csv is required");
+  if (o.tracks.empty() == o.sequence.empty()) throw invalid_argument("predict needs exactly one of --tracks tracks.csv and --sequence DIR");
   const auto m = learn::bow_classifier::load(o.model, [&](const cv::FileStorage& fs) {
     const auto n = fs["descriptor"];
     if (n.empty()) throw file_error(o.model, "no 'descriptor' section");
@@ -308,8 +331,16 @@ int predict(options o) {
     o.window = static_cast<int>(n["window"]);
     o.stride = static_cast<int>(n["stride"]);
     o.channels = static_cast<std::string>(n["channels"]);
+    if (const auto t = fs["tracking"]; !t.empty()) {  // the tracker the model was trained with
+      o.tracking.flow_preset = flow::preset_from_string(static_cast<std::string>(t["flow_preset"]));
+      o.tracking.static_camera = static_cast<int>(t["static_camera"]) ? std::optional<flow::motion_region_params>(flow::motion_region_params{}) : std::nullopt;
+      o.tracking.sampling.stride_px = static_cast<int>(t["stride_px"]);
+      o.tracking.pruning.length = static_cast<int>(t["length"]);
+      o.tracking.pruning.min_spread_m = static_cast<double>(t["min_spread_m"]);
+    }
   });
-  const auto p = m.predict(describe(io::read_trajectories(o.tracks), o));
+  const auto tracks = o.tracks.empty() ? learn::rgbd_sequence_provider(o.tracking).tracks(o.sequence) : io::read_trajectories(o.tracks);
+  const auto p = m.predict(describe(tracks, o));
   std::printf("%s\n", m.class_names()[static_cast<std::size_t>(p.label)].c_str());
   for (std::size_t c = 0; c < m.class_names().size(); ++c)
     std::printf("  %-20s %9.4f\n", m.class_names()[c].c_str(), p.scores(static_cast<Eigen::Index>(c)));

@@ -7,3 +7,13 @@ add_test(NAME programs.kintraj_gesture.demo_small
   COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_gesture> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/kintraj_gesture_demo
           -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_gesture_demo_run.cmake")
 set_tests_properties(programs.kintraj_gesture.demo_small PROPERTIES TIMEOUT 600 LABELS programs)
+
+# Sequence manifests: kintraj_synth writes RGB-D folders, kintraj_gesture runs scene flow and
+# the tracker on them (eval, train, predict --sequence).
+if(TARGET kintraj_synth)
+  add_test(NAME programs.kintraj_gesture.sequence_manifest
+    COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_gesture> -DSYNTH=$<TARGET_FILE:kintraj_synth>
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/kintraj_gesture_sequences
+            -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_gesture_sequences_run.cmake")
+  set_tests_properties(programs.kintraj_gesture.sequence_manifest PROPERTIES TIMEOUT 600 LABELS programs)
+endif()
