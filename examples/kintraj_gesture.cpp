@@ -1,7 +1,11 @@
 // kintraj_gesture: bag-of-kinematic-words gesture recognition on a dataset manifest.
 //   kintraj_gesture eval    --dataset manifest.csv [--protocol loso|kfold:K|subjects:a+b] [--report DIR]
 //   kintraj_gesture train   --dataset manifest.csv --model model.yml
-//   kintraj_gesture predict --model model.yml --tracks tracks.csv
+//   kintraj_gesture predict --model model.yml --tracks tracks.csv | --sequence DIR
+// Sequence manifests and --sequence run scene flow + the dense tracker: --flow-preset P
+//   --static-camera on|off  --track-stride W  --track-length L  --min-spread M
+//   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
+//                           [--difficulty X] [--flow-preset realtime|balanced|accurate] [--roi on|off]
 // Common options: --codebook K  --gestures a,b,c  --cache DIR  --preset paper|skeleton
 //   --kernel chi2|rbf|linear  --encoding hard|soft  --window L[:stride]  --channels all|0-3/4-7/...
 //   --step METRES  --sigma FRAMES  --fps F  --seed N  --C c1,c2,...
@@ -11,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -21,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include <kintraj/detail/progress.hpp>
 #include <kintraj/kintraj.hpp>
 
 namespace fs = std::filesystem;
@@ -34,7 +40,17 @@ struct options {
   int codebook = 250, window = 0, stride = 5;
   unsigned seed = 1;
   kinematics::kinematic_params kin{};
+  /// RGB-D sequences (sequence manifests, predict --sequence): scene flow + dense tracker.
+  track::video_tracking_params tracking{};
 };
+
+/// The tracker defaults of sequence inputs: Kinect-noise-aware static threshold (docs/learning.md).
+track::video_tracking_params default_tracking() {
+  track::video_tracking_params t;
+  t.flow_preset = flow::preset::realtime;
+  t.pruning.min_spread_m = 0.03;
+  return t;
+}
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -78,6 +94,7 @@ void apply_preset(options& o) {
 options parse(int argc, char** argv) {
   if (argc < 2) throw invalid_argument("usage: kintraj_gesture eval|train|predict --dataset manifest.csv ... (see docs/learning.md)");
   options o;
+  o.tracking = default_tracking();
   o.command = argv[1];
   if (o.command != "eval" && o.command != "train" && o.command != "predict") throw invalid_argument("unknown command '" + o.command + "' (expected eval, train or predict)");
   std::map<std::string, std::string> kv;
@@ -98,6 +115,13 @@ options parse(int argc, char** argv) {
     else if (k == "--sequence") o.sequence = v;
     else if (k == "--preset") continue;
     else if (k == "--gestures") o.gestures = v;
+    else if (k == "--flow-preset") o.tracking.flow_preset = flow::preset_from_string(v);
+    else if (k == "--static-camera") {
+      if (v != "on" && v != "off") throw invalid_argument("--static-camera: expected on or off");
+      o.tracking.static_camera = v == "on" ? std::optional<flow::motion_region_params>(flow::motion_region_params{}) : std::nullopt;
+    } else if (k == "--track-stride") o.tracking.sampling.stride_px = static_cast<int>(integer(k, v, 1, 1000000));
+    else if (k == "--track-length") o.tracking.pruning.length = static_cast<int>(integer(k, v, 0, 1000000));
+    else if (k == "--min-spread") o.tracking.pruning.min_spread_m = number(k, v);
     else if (k == "--channels") o.channels = v;
     else if (k == "--kernel") o.kernel = v;
     else if (k == "--encoding") o.encoding = v;
@@ -198,7 +222,8 @@ struct dataset {
 dataset load(const options& o) {
   if (o.dataset.empty()) throw invalid_argument("--dataset manifest.csv is required");
   const auto m = io::read_manifest(o.dataset);
-  const auto provider = learn::provider_for(m);
+  const auto sequences = learn::rgbd_sequence_provider(o.tracking);
+  const auto provider = learn::provider_for(m, &sequences);
   std::set<std::string> wanted;
   for (const auto& g : split(o.gestures, ',')) wanted.insert(g);
   const auto all = m.gestures();
@@ -295,6 +320,9 @@ int train(const options& o) {
     fs << "descriptor" << "{" << "fps" << o.kin.fps << "sigma_frames" << o.kin.smoothing_sigma_frames << "step_m" << o.kin.step_m
        << "min_speed_mps" << o.kin.min_speed_mps << "min_height_m" << o.kin.min_height_m << "compress_tails" << int(o.kin.compress_tails)
        << "window" << o.window << "stride" << o.stride << "channels" << o.channels << "}";
+    fs << "tracking" << "{" << "flow_preset" << flow::to_string(o.tracking.flow_preset)
+       << "static_camera" << int(o.tracking.static_camera.has_value()) << "stride_px" << o.tracking.sampling.stride_px
+       << "length" << o.tracking.pruning.length << "min_spread_m" << o.tracking.pruning.min_spread_m << "}";
   });
   std::printf("trained on %zu videos, %zu classes (C = %g); model written to %s\n", d.videos.size(), d.classes.size(), m.chosen_c(), o.model.c_str());
   return 0;
@@ -302,8 +330,7 @@ int train(const options& o) {
 
 int predict(options o) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
-  if (!o.sequence.empty()) throw invalid_argument("--sequence: RGB-D sequences need the scene-flow + tracker provider, not wired yet; use --tracks");
-  if (o.tracks.empty()) throw invalid_argument("--tracks tracks.csv is required");
+  if (o.tracks.empty() == o.sequence.empty()) throw invalid_argument("predict needs exactly one of --tracks tracks.csv and --sequence DIR");
   const auto m = learn::bow_classifier::load(o.model, [&](const cv::FileStorage& fs) {
     const auto n = fs["descriptor"];
     if (n.empty()) throw file_error(o.model, "no 'descriptor' section");
@@ -316,11 +343,188 @@ int predict(options o) {
     o.window = static_cast<int>(n["window"]);
     o.stride = static_cast<int>(n["stride"]);
     o.channels = static_cast<std::string>(n["channels"]);
+    if (const auto t = fs["tracking"]; !t.empty()) {  // the tracker the model was trained with
+      o.tracking.flow_preset = flow::preset_from_string(static_cast<std::string>(t["flow_preset"]));
+      o.tracking.static_camera = static_cast<int>(t["static_camera"]) ? std::optional<flow::motion_region_params>(flow::motion_region_params{}) : std::nullopt;
+      o.tracking.sampling.stride_px = static_cast<int>(t["stride_px"]);
+      o.tracking.pruning.length = static_cast<int>(t["length"]);
+      o.tracking.pruning.min_spread_m = static_cast<double>(t["min_spread_m"]);
+    }
   });
-  const auto p = m.predict(describe(io::read_trajectories(o.tracks), o));
+  const auto tracks = o.tracks.empty() ? learn::rgbd_sequence_provider(o.tracking).tracks(o.sequence) : io::read_trajectories(o.tracks);
+  const auto p = m.predict(describe(tracks, o));
   std::printf("%s\n", m.class_names()[static_cast<std::size_t>(p.label)].c_str());
   for (std::size_t c = 0; c < m.class_names().size(); ++c)
     std::printf("  %-20s %9.4f\n", m.class_names()[c].c_str(), p.scores(static_cast<Eigen::Index>(c)));
+  return 0;
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// demo: render the built-in synthetic RGB-D gesture dataset (kintraj/synth), run the whole
+// pipeline (scene flow, dense 3D+t trajectories, kinematic words, SVM) on every video, and
+// evaluate leave-one-subject-out, as the paper's Tables 1-3 and Fig. 7.
+
+struct demo_options {
+  std::string report = "kintraj-demo";
+  synth::dataset_options data{};
+  flow::preset flow_preset = flow::preset::realtime;
+  int stride = 5, length = 15;
+  /// Static-track threshold, metres: above the Kinect's axial noise at the wall (about
+  /// 1.6 cm at 3.2 m), so sensor jitter on the static background is not taken for motion.
+  double min_spread_m = 0.03;
+  bool roi = true;
+  options learning{};
+};
+
+demo_options parse_demo(int argc, char** argv) {
+  demo_options d;
+  d.learning.command = "eval";
+  for (int i = 2; i < argc; ++i) {
+    const std::string k = argv[i];
+    if (k.rfind("--", 0) != 0 || i + 1 >= argc) throw invalid_argument("demo: expected '--option value', got '" + k + "'");
+    const std::string v = argv[++i];
+    if (k == "--report") d.report = v;
+    else if (k == "--size") {
+      const auto x = v.find('x');
+      if (x == std::string::npos) throw invalid_argument("--size: expected WxH, got '" + v + "'");
+      d.data.width = static_cast<int>(integer(k, v.substr(0, x), 1, 100000));
+      d.data.height = static_cast<int>(integer(k, v.substr(x + 1), 1, 100000));
+    } else if (k == "--subjects") d.data.subjects = static_cast<int>(integer(k, v, 1, 99));
+    else if (k == "--reps") d.data.repetitions = static_cast<int>(integer(k, v, 1, 999));
+    else if (k == "--seed") d.data.seed = static_cast<std::uint64_t>(integer(k, v, 0, 1LL << 53));
+    else if (k == "--difficulty") d.data.difficulty = number(k, v);
+    else if (k == "--fps") d.data.fps = number(k, v);
+    else if (k == "--flow-preset") d.flow_preset = flow::preset_from_string(v);
+    else if (k == "--stride") d.stride = static_cast<int>(integer(k, v, 1, 1000000));
+    else if (k == "--length") d.length = static_cast<int>(integer(k, v, 0, 1000000));
+    else if (k == "--roi") d.roi = v != "off";
+    else if (k == "--min-spread") d.min_spread_m = number(k, v);
+    else if (k == "--encoding") d.learning.encoding = v;
+    else if (k == "--step") d.learning.kin.step_m = number(k, v);
+    else if (k == "--sigma") d.learning.kin.smoothing_sigma_frames = number(k, v);
+    else if (k == "--window") d.learning.window = static_cast<int>(integer(k, v, 0, 1000000));
+    else if (k == "--codebook") d.learning.codebook = static_cast<int>(integer(k, v, 1, 1000000));
+    else if (k == "--kernel") d.learning.kernel = v;
+    else if (k == "--gestures") {
+      d.data.gestures.clear();
+      for (const auto& g : split(v, ',')) {
+        const auto parsed = synth::parse_gesture(g);
+        if (!parsed) throw invalid_argument("--gestures: unknown gesture '" + g + "' (ring, triangle, flexion, rotation, push)");
+        d.data.gestures.push_back(*parsed);
+      }
+    } else throw invalid_argument("demo: unknown option '" + k + "'");
+  }
+  d.data.validate();
+  d.learning.kin.fps = d.data.fps;
+  return d;
+}
+
+/// A synthetic video as a frame source (frames rendered on demand).
+struct rendered_source {
+  const synth::video* video;
+  int next_index = 0;
+  std::optional<rgbd_frame> next() {
+    if (next_index >= video->size()) return std::nullopt;
+    return video->frame(next_index++);
+  }
+};
+
+int demo(int argc, char** argv) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const demo_options d = parse_demo(argc, argv);
+  const auto specs = synth::make_dataset(d.data);
+  std::size_t total_frames = 0;
+  for (const auto& s : specs) total_frames += static_cast<std::size_t>(s.frame_count());
+  std::printf("kintraj demo: %zu synthetic RGB-D videos (%d subjects x %zu gestures x %d repetitions), %dx%d at %g fps, %zu frames\n",
+              specs.size(), d.data.subjects, d.data.gestures.size(), d.data.repetitions, d.data.width, d.data.height,
+              d.data.fps, total_frames);
+  std::printf("pipeline: scene flow (%s preset%s) -> dense trajectories (W = %d px, L = %d) -> kinematic words (k = %d) -> %s SVM\n",
+              flow::to_string(d.flow_preset), d.roi ? ", static-camera motion region" : "", d.stride, d.length,
+              d.learning.codebook, d.learning.kernel.c_str());
+  std::fflush(stdout);
+
+  track::video_tracking_params tp;
+  tp.flow_preset = d.flow_preset;
+  tp.sampling.stride_px = d.stride;
+  tp.pruning.length = d.length;
+  tp.pruning.min_spread_m = d.min_spread_m;
+  if (d.roi) tp.static_camera = flow::motion_region_params{};
+
+  std::vector<learn::video_features> videos(specs.size());
+  std::vector<std::size_t> track_counts(specs.size());
+  std::vector<trajectory> figure_tracks;
+  std::size_t done_frames = 0;
+  auto bar = kintraj::detail::progress_bar::on_stderr(total_frames);
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    try {
+      const synth::video v(specs[i]);
+      rendered_source src{&v};
+      auto tracks = track::track_video(src, tp);
+      track_counts[i] = tracks.size();
+      videos[i] = describe(tracks, d.learning);
+      if (i == 0) figure_tracks = std::move(tracks);
+#pragma omp critical(kintraj_demo_progress)
+      {
+        done_frames += static_cast<std::size_t>(v.size());
+        bar.update(done_frames);
+      }
+    } catch (...) {
+#pragma omp critical(kintraj_demo_failure)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  bar.finish();
+  const double t_tracks = std::chrono::duration<double>(clock::now() - t0).count();
+  std::size_t all_tracks = 0;
+  for (auto n : track_counts) all_tracks += n;
+  std::printf("trajectories: %zu accepted (%.0f per video) in %.1f s (%.0f frames/s)\n", all_tracks,
+              double(all_tracks) / double(specs.size()), t_tracks, double(total_frames) / t_tracks);
+
+  std::vector<std::string> classes;
+  for (const auto g : d.data.gestures) classes.emplace_back(synth::to_string(g));
+  std::vector<std::string> sorted = classes;
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<int> labels;
+  std::vector<std::string> subjects;
+  for (const auto& s : specs) {
+    const std::string g(synth::to_string(s.motion.kind));
+    labels.push_back(static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), g) - sorted.begin()));
+    subjects.push_back(s.subject);
+  }
+  const auto proto = learn::protocol::parse("loso");
+  const auto folds = learn::make_folds(proto, subjects, labels, d.learning.seed);
+  const auto r = learn::cross_validate(videos, labels, sorted, folds, classifier(d.learning));
+  auto params = params_json(d.learning);
+  params.emplace_back("flow_preset", std::string("\"") + flow::to_string(d.flow_preset) + "\"");
+  params.emplace_back("difficulty", std::to_string(d.data.difficulty));
+  params.emplace_back("size", "\"" + std::to_string(d.data.width) + "x" + std::to_string(d.data.height) + "\"");
+  params.emplace_back("tracker_stride", std::to_string(d.stride));
+  params.emplace_back("tracker_length", std::to_string(d.length));
+  const auto rep = learn::make_report(labels, r.predicted, subjects, sorted, "loso", params);
+  std::printf("\n");
+  learn::print_report(stdout, rep);
+
+  // Figures: the scene flow of one frame pair (the paper's Fig. 1) and one video's
+  // trajectories (Fig. 5), both from the first video.
+  fs::create_directories(d.report);
+  learn::write_report(d.report, rep);
+  const synth::video v0(specs.front());
+  const int mid = v0.size() / 2;
+  const rgbd_frame fa = v0.frame(mid), fb = v0.frame(mid + 1);
+  flow::scene_flow_solver<flow::default_energy> solver(flow::make_default_energy(d.flow_preset), flow::parameters_for(d.flow_preset));
+  const scene_flow_field sf = solver.solve(fa, fb);
+  const cv::Mat panel = scene_flow_panel(sf, to_optical_flow(sf, fa.depth_m, fa.camera));
+  io::write_atomically(fs::path(d.report) / "scene_flow.png", [&](const fs::path& tmp) { io::write_image_file(tmp, panel); });
+  const cv::Mat fig = opencv::track_figure(colour_to_mat_bgr(fa), figure_tracks);
+  io::write_atomically(fs::path(d.report) / "trajectories.png", [&](const fs::path& tmp) { io::write_image_file(tmp, fig); });
+  const double total = std::chrono::duration<double>(clock::now() - t0).count();
+  std::printf("\nreport, confusion.png, scene_flow.png and trajectories.png written to %s\n", d.report.c_str());
+  std::printf("mean leave-one-subject-out accuracy %.1f%%; total %.1f s wall\n", 100.0 * rep.mean_subject_accuracy, total);
   return 0;
 }
 
@@ -328,6 +532,7 @@ int predict(options o) {
 
 int main(int argc, char** argv) {
   try {
+    if (argc >= 2 && std::string(argv[1]) == "demo") return demo(argc, argv);
     const auto o = parse(argc, argv);
     if (o.command == "eval") return eval(o);
     if (o.command == "train") return train(o);
