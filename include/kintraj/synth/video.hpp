@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "kintraj/core/image.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
 #include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/io/concepts.hpp"
 #include "kintraj/synth/body.hpp"
 #include "kintraj/synth/gesture.hpp"
 #include "kintraj/synth/noise.hpp"
@@ -74,8 +76,9 @@ struct sequence_spec {
 /// deterministic: frame(i) depends only on the spec and i (not on the order of
 /// calls or on the number of OpenMP threads).
 ///
-/// Streaming (FrameSource shape): `size()`, random access `frame(i)`, and
-/// `next(f)` returning frames 0, 1, ... then false; `rewind()` starts again.
+/// Streaming: a `io::SizedFrameSource` (`next()` yields frames 0, 1, ... then
+/// nullopt; `size()` frames), also `next(f)` filling a frame in place, random access
+/// `frame(i)`, and `rewind()` to start again.
 class video {
  public:
   /// Index of the wall and of the floor in scene::parts (after the body's primitives).
@@ -218,6 +221,11 @@ class video {
     f = frame(cursor_++);
     return true;
   }
+  /// The next frame of the stream, or nullopt after the last (io::FrameSource).
+  std::optional<rgbd_frame> next() {
+    if (cursor_ >= size()) return std::nullopt;
+    return frame(cursor_++);
+  }
   /// Index of the frame `next` returns next.
   int position() const noexcept { return cursor_; }
   void rewind() noexcept { cursor_ = 0; }
@@ -236,6 +244,8 @@ class video {
   render_buffers background_;
   int cursor_ = 0;
 };
+
+static_assert(io::SizedFrameSource<video>);
 
 }  // namespace kintraj::synth
 

@@ -1,0 +1,321 @@
+#ifndef KINTRAJ_LEARN_ONLINE_RECOGNIZER_HPP
+#define KINTRAJ_LEARN_ONLINE_RECOGNIZER_HPP
+
+/// \file
+/// Online gesture recognition over any frame source: the scene flow of each new
+/// frame pair feeds a streaming dense tracker; every N frames the track parts inside
+/// a sliding window (default 2 s) are described and classified by a trained
+/// `bow_classifier`, giving a (frame, label, score) decision or "no gesture".
+/// docs/capture.md describes the method and its measured accuracy and latency.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <deque>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "kintraj/core/error.hpp"
+#include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/flow/estimate_scene_flow.hpp"
+#include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/flow/scene_flow_solver.hpp"
+#include "kintraj/flow/solver_parameters.hpp"
+#include "kintraj/io/concepts.hpp"
+#include "kintraj/kinematics/descriptor.hpp"
+#include "kintraj/learn/bow_classifier.hpp"
+#include "kintraj/track/dense_tracker.hpp"
+#include "kintraj/track/track_video.hpp"
+#include "kintraj/track/trajectory.hpp"
+
+namespace kintraj::learn {
+
+/// How trajectories become descriptors: the `descriptor` section of a model file, with the
+/// keys `kintraj_gesture train` writes (so its one-channel models serve online too).
+struct descriptor_settings {
+  kinematics::kinematic_params kin{};  ///< kin.fps is also the frame rate of the stream
+  int window = 0;                      ///< descriptor window L (0: each part whole)
+  int stride = 5;                      ///< its stride, frames
+  std::string channels = "all";        ///< only "all": dense tracks carry no joint identity
+
+  /// Writes the `descriptor` map at top level of `fs`.
+  void write(cv::FileStorage& fs) const {
+    fs << "descriptor" << "{" << "fps" << kin.fps << "sigma_frames" << kin.smoothing_sigma_frames << "step_m" << kin.step_m
+       << "min_speed_mps" << kin.min_speed_mps << "min_height_m" << kin.min_height_m << "compress_tails"
+       << int(kin.compress_tails) << "window" << window << "stride" << stride << "channels" << channels << "}";
+  }
+  /// Reads the `descriptor` map of `fs`; `file` names the model in errors.
+  static descriptor_settings read(const cv::FileStorage& fs, const std::filesystem::path& file) {
+    const cv::FileNode n = fs["descriptor"];
+    if (n.empty()) throw file_error(file, "no 'descriptor' section (train the model with kintraj_gesture or save_online_model)");
+    descriptor_settings d;
+    d.kin.fps = static_cast<double>(n["fps"]);
+    d.kin.smoothing_sigma_frames = static_cast<double>(n["sigma_frames"]);
+    d.kin.step_m = static_cast<double>(n["step_m"]);
+    d.kin.min_speed_mps = static_cast<double>(n["min_speed_mps"]);
+    d.kin.min_height_m = static_cast<double>(n["min_height_m"]);
+    d.kin.compress_tails = static_cast<int>(n["compress_tails"]) != 0;
+    d.window = static_cast<int>(n["window"]);
+    d.stride = static_cast<int>(n["stride"]);
+    d.channels = n["channels"].empty() ? std::string("all") : static_cast<std::string>(n["channels"]);
+    if (!(d.kin.fps > 0) || !(d.kin.step_m > 0) || d.window < 0 || d.stride < 1)
+      throw file_error(file, "bad 'descriptor' section (fps and step_m must be > 0, window >= 0, stride >= 1)");
+    return d;
+  }
+};
+
+/// A classifier and the settings of its descriptors, as one model file holds them.
+struct online_model {
+  bow_classifier classifier;
+  descriptor_settings descriptors;
+};
+
+/// Saves `m` (atomically) in the model-file format of `bow_classifier::save` plus the
+/// `descriptor` section.
+inline void save_online_model(const std::filesystem::path& path, const online_model& m) {
+  m.classifier.save(path, [&](cv::FileStorage& fs) { m.descriptors.write(fs); });
+}
+
+/// Loads a model file written by `save_online_model` or `kintraj_gesture train`.
+inline online_model load_online_model(const std::filesystem::path& path) {
+  online_model m;
+  m.classifier = bow_classifier::load(path, [&](const cv::FileStorage& fs) { m.descriptors = descriptor_settings::read(fs, path); });
+  if (m.classifier.channel_count() != 1 || m.descriptors.channels != "all")
+    throw file_error(path, "online recognition needs a one-channel model (--channels all): dense tracks have no joint ids");
+  return m;
+}
+
+/// The parameters of online recognition (a plain aggregate).
+struct online_params {
+  double window_s = 2.0;   ///< sliding window, seconds (frames: round(window_s * fps))
+  int every_frames = 10;   ///< a decision after every N-th frame
+  /// A track part counts when it has at least this many points inside the window...
+  int min_part_points = 8;
+  /// ...and moves there: RMS spread sqrt(1/n sum |P_i - mean|^2) >= this, metres.
+  double min_spread_m = 0.01;
+  int min_parts = 15;  ///< fewer counting parts in the window: "no gesture" (too little motion)
+  /// Best SVM score below this: "no gesture" (rejected).  -inf: never reject.
+  double min_score = -std::numeric_limits<double>::infinity();
+  /// Flow and tracker; the realtime preset by default (docs/capture.md has the costs).
+  track::video_tracking_params tracking = realtime_tracking();
+
+  static track::video_tracking_params realtime_tracking() {
+    track::video_tracking_params p;
+    p.flow_preset = flow::preset::realtime;
+    return p;
+  }
+  /// Throws `invalid_argument` on a non-positive window or N, or min_part_points < 4.
+  void validate() const {
+    if (!(window_s > 0 && std::isfinite(window_s))) throw invalid_argument("online_params: window_s must be > 0");
+    if (every_frames < 1) throw invalid_argument("online_params: every_frames must be >= 1");
+    if (min_part_points < 4) throw invalid_argument("online_params: min_part_points must be >= 4");
+    if (min_parts < 1) throw invalid_argument("online_params: min_parts must be >= 1");
+    if (!(min_spread_m >= 0)) throw invalid_argument("online_params: min_spread_m must be >= 0");
+  }
+  /// Window length in frames at `fps`, at least 2.
+  int window_frames(double fps) const { return std::max(2, static_cast<int>(std::lround(window_s * fps))); }
+};
+
+/// Why a decision is what it is.
+enum class decision_kind { gesture, too_little_motion, rejected };
+
+inline const char* to_string(decision_kind k) noexcept {
+  switch (k) {
+    case decision_kind::gesture: return "gesture";
+    case decision_kind::too_little_motion: return "too_little_motion";
+    case decision_kind::rejected: return "rejected";
+  }
+  return "?";
+}
+
+/// One decision: the window [first_frame, frame] of the stream was classified.
+struct online_decision {
+  int frame = 0;        ///< last frame of the window (0-based index in the stream)
+  int first_frame = 0;  ///< first frame of the window
+  double time_s = std::numeric_limits<double>::quiet_NaN();  ///< timestamp of `frame` (NaN if unknown)
+  int label = -1;       ///< class index, -1 = no gesture
+  double score = std::numeric_limits<double>::quiet_NaN();  ///< SVM decision value of the best class
+  std::size_t parts = 0;  ///< counting track parts in the window
+  decision_kind kind = decision_kind::too_little_motion;
+  /// The label's name in `classes`, or "none".
+  std::string name(const std::vector<std::string>& classes) const {
+    return label >= 0 && label < static_cast<int>(classes.size()) ? classes[static_cast<std::size_t>(label)] : std::string("none");
+  }
+};
+
+/// The parts of `tracks` inside frames [first, last]: track k covers frames
+/// start_frame .. start_frame + size - 1; its clip to the window is kept when it has at
+/// least `min_points` points and an RMS spread >= `min_spread_m` (a part that does not
+/// move inside the window says nothing about the gesture there).  Tracks that straddle
+/// an edge of the window count with their inside part only.
+inline std::vector<trajectory> window_parts(const std::vector<trajectory>& tracks, int first, int last, int min_points,
+                                            double min_spread_m) {
+  std::vector<trajectory> out;
+  for (const auto& t : tracks) {
+    const int n = static_cast<int>(t.points.size());
+    const int a = std::max(first, t.start_frame), b = std::min(last, t.start_frame + n - 1);
+    if (b - a + 1 < min_points) continue;
+    const auto i0 = static_cast<std::ptrdiff_t>(a - t.start_frame), i1 = static_cast<std::ptrdiff_t>(b - t.start_frame + 1);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (auto i = i0; i < i1; ++i) mean += t.points[static_cast<std::size_t>(i)];
+    mean /= static_cast<double>(i1 - i0);
+    double ss = 0;
+    for (auto i = i0; i < i1; ++i) ss += (t.points[static_cast<std::size_t>(i)] - mean).squaredNorm();
+    if (!(std::sqrt(ss / static_cast<double>(i1 - i0)) >= min_spread_m)) continue;
+    trajectory w;
+    w.id = t.id;
+    w.start_frame = a;
+    w.points.assign(t.points.begin() + i0, t.points.begin() + i1);
+    if (static_cast<int>(t.pixels.size()) == n) w.pixels.assign(t.pixels.begin() + i0, t.pixels.begin() + i1);
+    out.push_back(std::move(w));
+  }
+  return out;
+}
+
+/// One-channel features of track parts (the paper's 8-scalar descriptor per part or per
+/// descriptor window of it).
+inline video_features describe_parts(const std::vector<trajectory>& parts, const descriptor_settings& d) {
+  video_features v;
+  v.channels.push_back(kinematics::descriptor_matrix(kinematics::make_paper_descriptor(d.kin), parts, d.window, d.stride));
+  return v;
+}
+
+/// Training samples for online recognition cut from one labelled video of `frames` frames
+/// whose trajectories are `tracks`: the windows the recogniser would see, ending at frames
+/// N-1, 2N-1, ... (N = p.every_frames) and at the last frame, keeping those with at least
+/// p.min_parts counting parts (the others would be "no gesture" online).
+inline std::vector<video_features> training_windows(const std::vector<trajectory>& tracks, int frames, const online_params& p,
+                                                    const descriptor_settings& d) {
+  p.validate();
+  const int w = p.window_frames(d.kin.fps);
+  std::vector<video_features> out;
+  for (int end = p.every_frames - 1; end < frames + p.every_frames - 1; end += p.every_frames) {
+    const int last = std::min(end, frames - 1);
+    const auto parts = window_parts(tracks, last - w + 1, last, p.min_part_points, p.min_spread_m);
+    if (static_cast<int>(parts.size()) >= p.min_parts) out.push_back(describe_parts(parts, d));
+    if (last == frames - 1) break;
+  }
+  return out;
+}
+
+/// Recognises gestures in a stream, one frame at a time.
+///
+/// For each pushed frame t: the scene flow from t-1 to t (`Energy`, solver of the preset)
+/// advances a `track::dense_tracker`; finished tracks are kept while they reach into the
+/// window.  After every N-th frame (frame index t with (t + 1) % N == 0) the window is frames
+/// [t - W + 1, t] (W = round(window_s * fps), fps = the model's kin.fps); its parts are the
+/// clips of the finished *and the live* tracks (`window_parts`): a track counts as soon as it
+/// has min_part_points points in the window, so the decision does not wait for tracks to end.
+/// Fewer than min_parts parts: "no gesture" (too_little_motion); else the classifier's label
+/// with its SVM score, "no gesture" (rejected) when the score is below min_score.
+/// Frames must keep one size (else `invalid_argument`).  Not thread-safe.
+template <class Energy = flow::default_energy>
+class online_recognizer {
+ public:
+  online_recognizer(online_model model, online_params p = {})
+      : online_recognizer(std::move(model), p, flow::make_default_energy(p.tracking.flow_preset)) {}
+  online_recognizer(online_model model, online_params p, Energy energy)
+      : model_(std::move(model)),
+        params_(p),
+        solver_(std::move(energy), flow::parameters_for(p.tracking.flow_preset)),
+        tracker_(p.tracking.sampling, {}, p.tracking.pruning, p.tracking.tracker) {
+    params_.validate();
+    if (model_.classifier.channel_count() != 1)
+      throw invalid_argument("online_recognizer: the model must have one channel, it has " +
+                             std::to_string(model_.classifier.channel_count()));
+    window_ = params_.window_frames(model_.descriptors.kin.fps);
+  }
+
+  /// Pushes the next frame; returns a decision after every N-th frame.
+  std::optional<online_decision> push(rgbd_frame frame) {
+    auto sink = [&](trajectory&& t) { finished_.push_back(std::move(t)); };
+    if (!previous_) {
+      tracker_.push(frame, sink);
+    } else {
+      if (frame.width() != previous_->width() || frame.height() != previous_->height())
+        throw invalid_argument("online_recognizer: frame " + std::to_string(frames_) + " is " + std::to_string(frame.width()) +
+                               "x" + std::to_string(frame.height()) + ", the stream is " + std::to_string(previous_->width()) +
+                               "x" + std::to_string(previous_->height()));
+      const scene_flow_field v = solver_.solve(*previous_, frame);
+      tracker_.push(frame, v, nullptr, sink);
+    }
+    const int t = frames_++;
+    const double stamp = frame.timestamp_s;
+    previous_ = std::move(frame);
+    while (!finished_.empty() && finished_.front().start_frame + static_cast<int>(finished_.front().size()) - 1 < t - window_ + 1)
+      finished_.pop_front();
+    if ((t + 1) % params_.every_frames != 0) return std::nullopt;
+    return decide(t, stamp);
+  }
+
+  /// The track parts of the current window (for drawing).
+  std::vector<trajectory> window_tracks() const { return parts(frames_ - 1); }
+  /// Live tracks of the tracker (oldest first).
+  const std::vector<trajectory>& live() const noexcept { return tracker_.live(); }
+  int frames() const noexcept { return frames_; }
+  int window_frames() const noexcept { return window_; }
+  const online_model& model() const noexcept { return model_; }
+  const online_params& params() const noexcept { return params_; }
+  const std::vector<std::string>& class_names() const noexcept { return model_.classifier.class_names(); }
+
+ private:
+  std::vector<trajectory> parts(int t) const {
+    std::vector<trajectory> all(finished_.begin(), finished_.end());
+    all.insert(all.end(), tracker_.live().begin(), tracker_.live().end());
+    return window_parts(all, t - window_ + 1, t, params_.min_part_points, params_.min_spread_m);
+  }
+
+  online_decision decide(int t, double stamp) const {
+    online_decision d;
+    d.frame = t;
+    d.first_frame = std::max(0, t - window_ + 1);
+    d.time_s = stamp;
+    const auto p = parts(t);
+    d.parts = p.size();
+    if (static_cast<int>(p.size()) < params_.min_parts) return d;
+    const prediction r = model_.classifier.predict(describe_parts(p, model_.descriptors));
+    d.score = r.scores(r.label);
+    if (d.score < params_.min_score) {
+      d.kind = decision_kind::rejected;
+      return d;
+    }
+    d.label = r.label;
+    d.kind = decision_kind::gesture;
+    return d;
+  }
+
+  online_model model_;
+  online_params params_;
+  flow::scene_flow_solver<Energy> solver_;
+  track::dense_tracker<> tracker_;
+  std::deque<trajectory> finished_;
+  std::optional<rgbd_frame> previous_;
+  int frames_ = 0;
+  int window_ = 2;
+};
+
+/// Runs `r` over `source` (at most `max_frames` frames; unbounded sources stop there),
+/// calling `on_decision(const online_decision&)` for each decision; returns the frames pushed.
+template <io::FrameSource Source, class Energy, class OnDecision>
+std::size_t recognise(Source& source, online_recognizer<Energy>& r, OnDecision&& on_decision,
+                      std::size_t max_frames = std::numeric_limits<std::size_t>::max()) {
+  std::size_t n = 0;
+  while (n < max_frames) {
+    std::optional<rgbd_frame> f = source.next();
+    if (!f) break;
+    ++n;
+    if (const auto d = r.push(std::move(*f))) on_decision(*d);
+  }
+  return n;
+}
+
+}  // namespace kintraj::learn
+
+#endif  // KINTRAJ_LEARN_ONLINE_RECOGNIZER_HPP
