@@ -44,3 +44,9 @@ if(TARGET kintraj_track)
   find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
   target_link_libraries(kintraj_track PRIVATE opencv_videoio)
 endif()
+
+# kintraj_capture shows a window (cv::imshow) with --show: it alone needs highgui.
+if(TARGET kintraj_capture)
+  find_package(OpenCV 4 REQUIRED COMPONENTS highgui)
+  target_link_libraries(kintraj_capture PRIVATE opencv_highgui)
+endif()

@@ -152,8 +152,19 @@ TEST_CASE("a still scene gives no gesture decisions, one every N frames", "[lear
                   invalid_argument);
 }
 
-// The end-to-end test: train on single-gesture synthetic videos, then recognise a held-out
-// person playing the five gestures in a row.  Sizes are small so that it stays under a minute.
+TEST_CASE("smoothing replaces isolated labels by the local majority", "[learn]") {
+  std::vector<learn::online_decision> ds(9);
+  const int labels[] = {-1, 1, 1, 2, 1, 0, 1, -1, 3};
+  for (std::size_t i = 0; i < ds.size(); ++i) ds[i].label = labels[i];
+  const auto s = learn::smooth_decisions(ds, 1);
+  const int expected[] = {-1, 1, 1, 1, 1, 1, 1, -1, 3};
+  for (std::size_t i = 0; i < ds.size(); ++i) CHECK(s[i].label == expected[i]);
+  CHECK(learn::smooth_decisions(ds, 0)[3].label == 2);
+}
+
+// The end-to-end test: train on the sliding windows of single-gesture synthetic videos of two
+// people, then recognise a third person playing the five gestures in a row.  160x120, sampling
+// stride 3, difficulty 0.3; about 2 minutes on a loaded 2-core machine (label slow).
 TEST_CASE("online recognition finds the gestures played one after another", "[learn][slow]") {
   synth::dataset_options o;
   o.subjects = 2;
@@ -161,7 +172,11 @@ TEST_CASE("online recognition finds the gestures played one after another", "[le
   o.width = 160;
   o.height = 120;
   o.seed = 5;
+  o.difficulty = 0.3;
   learn::online_params p;
+  p.tracking.sampling.stride_px = 3;
+  p.min_parts = 4;
+  p.min_spread_m = 0.015;
   learn::descriptor_settings d;
   d.kin.fps = o.fps;
   std::vector<learn::video_features> samples;
@@ -196,7 +211,7 @@ TEST_CASE("online recognition finds the gestures played one after another", "[le
 
   std::vector<learn::labelled_segment> played;
   for (const auto& g : stream.played()) played.push_back({static_cast<int>(g.kind), g.first_frame, g.last_frame});
-  const auto matches = learn::match_segments(played, learn::decision_segments(ds, p.every_frames));
+  const auto matches = learn::match_segments(played, learn::decision_segments(learn::smooth_decisions(ds, 2), p.every_frames));
   const int tolerance = static_cast<int>(std::lround(1.0 * o.fps));  // 1 s
   int correct = 0, within = 0;
   for (const auto& x : matches) {

@@ -1,5 +1,7 @@
 #include <kintraj/synth/video.hpp>
 
+#include <kintraj/testing/frame_source_laws.hpp>
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -171,4 +173,22 @@ TEST_CASE("video rejects bad specs and frame indices", "[synth]") {
   CHECK_THROWS_AS(v.frame(-1), invalid_argument);
   CHECK_THROWS_AS(v.frame(v.size()), invalid_argument);
   CHECK_THROWS_AS(v.scene_flow(v.size() - 1), invalid_argument);
+}
+
+TEST_CASE("a video is a sized frame source that keeps the frame source laws", "[synth]") {
+  sequence_spec s = small_spec(gesture::push);
+  s.width = 32;
+  s.height = 24;
+  video v(s);
+  static_assert(io::SizedFrameSource<video>);
+  const auto r = testing::check_frame_source_laws(v);
+  INFO(r.message());
+  CHECK(r.ok());
+  CHECK(r.exhausted);
+  CHECK(static_cast<int>(r.frames) == v.size());
+  v.rewind();
+  const std::optional<rgbd_frame> f = v.next();
+  REQUIRE(f);
+  CHECK(same_frame(*f, v.frame(0)));
+  CHECK(f->timestamp_s == 0.0);
 }

@@ -23,11 +23,33 @@ struct labelled_segment {
   int last_frame = 0;
 };
 
+/// The decisions with each gesture label replaced by the most frequent gesture label among
+/// the decisions within `radius` of it (a mode filter over 2 radius + 1 decisions; ties and
+/// "no gesture" decisions keep their own), which removes isolated flips inside a gesture.
+inline std::vector<online_decision> smooth_decisions(const std::vector<online_decision>& decisions, int radius) {
+  if (radius < 0) throw invalid_argument("smooth_decisions: radius must be >= 0");
+  std::vector<online_decision> out = decisions;
+  const int n = static_cast<int>(decisions.size());
+  for (int i = 0; i < n; ++i) {
+    if (decisions[static_cast<std::size_t>(i)].label < 0) continue;
+    std::map<int, int> votes;
+    for (int j = std::max(0, i - radius); j <= std::min(n - 1, i + radius); ++j)
+      if (const int l = decisions[static_cast<std::size_t>(j)].label; l >= 0) ++votes[l];
+    const int own = decisions[static_cast<std::size_t>(i)].label;
+    int best = own, most = votes[own];
+    for (const auto& [l, v] : votes)
+      if (v > most) best = l, most = v;
+    out[static_cast<std::size_t>(i)].label = best;
+  }
+  return out;
+}
+
 /// The segments the decisions describe.  A decision speaks for the centre of its window,
 /// c = round((first_frame + frame) / 2), and labels the N frames [c - N/2, c - N/2 + N - 1]
 /// (N = `every_frames`, the spacing of decisions), so the segments are aligned with the
 /// motion rather than delayed by half a window.  Runs of consecutive decisions with one
-/// label merge; "no gesture" decisions make no segment.
+/// label merge; "no gesture" decisions make no segment.  Apply `smooth_decisions` first to
+/// remove isolated flips.
 inline std::vector<labelled_segment> decision_segments(const std::vector<online_decision>& decisions, int every_frames) {
   if (every_frames < 1) throw invalid_argument("decision_segments: every_frames must be >= 1");
   std::vector<labelled_segment> out;

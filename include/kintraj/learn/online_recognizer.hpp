@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -98,8 +99,8 @@ struct online_params {
   int every_frames = 10;   ///< a decision after every N-th frame
   /// A track part counts when it has at least this many points inside the window...
   int min_part_points = 8;
-  /// ...and moves there: RMS spread sqrt(1/n sum |P_i - mean|^2) >= this, metres.
-  double min_spread_m = 0.01;
+  /// ...and moves there: lateral RMS spread (`lateral_spread_m`) >= this, metres.
+  double min_spread_m = 0.02;
   int min_parts = 15;  ///< fewer counting parts in the window: "no gesture" (too little motion)
   /// Best SVM score below this: "no gesture" (rejected).  -inf: never reject.
   double min_score = -std::numeric_limits<double>::infinity();
@@ -150,11 +151,31 @@ struct online_decision {
   }
 };
 
+/// RMS lateral spread of points, metres: the spread of their viewing rays (X/Z, Y/Z),
+///   s = mean(Z) sqrt(1/n sum |r_i - mean r|^2),  r_i = (X_i / Z_i, Y_i / Z_i),
+/// i.e. the image-plane motion at the points' depth.  Unlike the 3-D spread it ignores
+/// motion along the rays, so the sensor's axial noise (sigma_z ~ 1.6 cm at 3 m on a
+/// Kinect v1, Nguyen et al. 2012) does not make still points look as if they moved.
+inline double lateral_spread_m(std::span<const Eigen::Vector3d> points) {
+  if (points.empty()) return 0;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  double z = 0;
+  for (const auto& p : points) {
+    mean += p.head<2>() / p.z();
+    z += p.z();
+  }
+  const double n = static_cast<double>(points.size());
+  mean /= n;
+  double ss = 0;
+  for (const auto& p : points) ss += (p.head<2>() / p.z() - mean).squaredNorm();
+  return z / n * std::sqrt(ss / n);
+}
+
 /// The parts of `tracks` inside frames [first, last]: track k covers frames
 /// start_frame .. start_frame + size - 1; its clip to the window is kept when it has at
-/// least `min_points` points and an RMS spread >= `min_spread_m` (a part that does not
-/// move inside the window says nothing about the gesture there).  Tracks that straddle
-/// an edge of the window count with their inside part only.
+/// least `min_points` points and a lateral spread (`lateral_spread_m`) >= `min_spread_m`
+/// (a part that does not move inside the window says nothing about the gesture there).
+/// Tracks that straddle an edge of the window count with their inside part only.
 inline std::vector<trajectory> window_parts(const std::vector<trajectory>& tracks, int first, int last, int min_points,
                                             double min_spread_m) {
   std::vector<trajectory> out;
@@ -163,16 +184,12 @@ inline std::vector<trajectory> window_parts(const std::vector<trajectory>& track
     const int a = std::max(first, t.start_frame), b = std::min(last, t.start_frame + n - 1);
     if (b - a + 1 < min_points) continue;
     const auto i0 = static_cast<std::ptrdiff_t>(a - t.start_frame), i1 = static_cast<std::ptrdiff_t>(b - t.start_frame + 1);
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (auto i = i0; i < i1; ++i) mean += t.points[static_cast<std::size_t>(i)];
-    mean /= static_cast<double>(i1 - i0);
-    double ss = 0;
-    for (auto i = i0; i < i1; ++i) ss += (t.points[static_cast<std::size_t>(i)] - mean).squaredNorm();
-    if (!(std::sqrt(ss / static_cast<double>(i1 - i0)) >= min_spread_m)) continue;
+    const std::span<const Eigen::Vector3d> inside(t.points.data() + i0, static_cast<std::size_t>(i1 - i0));
+    if (!(lateral_spread_m(inside) >= min_spread_m)) continue;
     trajectory w;
     w.id = t.id;
     w.start_frame = a;
-    w.points.assign(t.points.begin() + i0, t.points.begin() + i1);
+    w.points.assign(inside.begin(), inside.end());
     if (static_cast<int>(t.pixels.size()) == n) w.pixels.assign(t.pixels.begin() + i0, t.pixels.begin() + i1);
     out.push_back(std::move(w));
   }

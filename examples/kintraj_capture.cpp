@@ -1,0 +1,162 @@
+// kintraj_capture: RGB-D capture from an OpenNI2 device (Kinect v1, Xtion) or an .oni file.
+//   kintraj_capture [--oni FILE] [--record DIR] [--model model.yml] [--show] [--frames N]
+//                   [--timeout-ms MS] [--every N] [--window S] [--min-parts N] [--min-score X]
+// --record writes the folder layout (rgb/, depth/, camera.yaml from the device);
+// --model runs online gesture recognition and prints "frame time label score";
+// --show opens a window with the tracks and the label (needs a display).
+// No device: prints "no OpenNI2 device found" and exits with code 2.  docs/capture.md.
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <optional>
+#include <string>
+
+#include <opencv2/highgui.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <kintraj/io/openni2.hpp>
+#include <kintraj/kintraj.hpp>
+
+using namespace kintraj;
+
+static_assert(io::FrameSource<io::openni2_source>);
+
+namespace {
+
+volatile std::sig_atomic_t stop_requested = 0;
+void on_signal(int) { stop_requested = 1; }
+
+struct options {
+  std::string oni, record, model;
+  bool show = false;
+  long long frames = -1;
+  int timeout_ms = 2000;
+  learn::online_params online{};
+};
+
+double number(const std::string& flag, const std::string& v) {
+  try {
+    std::size_t used = 0;
+    const double x = std::stod(v, &used);
+    if (used == v.size()) return x;
+  } catch (...) {
+  }
+  throw invalid_argument(flag + ": '" + v + "' is not a number");
+}
+
+options parse(int argc, char** argv) {
+  options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--show") {
+      o.show = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0 || i + 1 >= argc) throw invalid_argument("expected '--option value', got '" + a + "'");
+    const std::string v = argv[++i];
+    if (a == "--oni") o.oni = v;
+    else if (a == "--record") o.record = v;
+    else if (a == "--model") o.model = v;
+    else if (a == "--frames") o.frames = static_cast<long long>(number(a, v));
+    else if (a == "--timeout-ms") o.timeout_ms = static_cast<int>(number(a, v));
+    else if (a == "--every") o.online.every_frames = static_cast<int>(number(a, v));
+    else if (a == "--window") o.online.window_s = number(a, v);
+    else if (a == "--min-parts") o.online.min_parts = static_cast<int>(number(a, v));
+    else if (a == "--min-score") o.online.min_score = number(a, v);
+    else throw invalid_argument("unknown option '" + a + "'");
+  }
+  if (o.timeout_ms < 1 || o.timeout_ms > 60000) throw invalid_argument("--timeout-ms must lie in [1, 60000]");
+  o.online.validate();
+  return o;
+}
+
+/// `s` with runs of whitespace (OpenNI2's messages hold newlines and tabs) as one space, trimmed.
+std::string one_line(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    const bool space = c == '\n' || c == '\t' || c == '\r' || c == ' ';
+    if (space) {
+      if (!out.empty() && out.back() != ' ') out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+bool have_display() {
+  const char* x = std::getenv("DISPLAY");
+  const char* w = std::getenv("WAYLAND_DISPLAY");
+  return (x && *x) || (w && *w);
+}
+
+int run(const options& o) {
+  std::optional<io::openni2_source> source;
+  try {
+    source.emplace(o.oni, o.timeout_ms);
+  } catch (const io::device_not_found& e) {
+    std::string why = one_line(e.what());
+    if (o.oni.empty() && why.find("no OpenNI2 device found") == std::string::npos) why = "no OpenNI2 device found (" + why + ")";
+    std::fprintf(stderr, "kintraj_capture: %s\n", why.c_str());
+    return 2;
+  }
+  const pinhole_camera<double> camera = source->camera();
+  std::printf("capturing from %s: fx %.1f fy %.1f cx %.1f cy %.1f%s\n", o.oni.empty() ? "the first OpenNI2 device" : o.oni.c_str(),
+              camera.fx, camera.fy, camera.cx, camera.cy, source->has_colour() ? "" : " (no colour stream)");
+  std::optional<learn::online_recognizer<>> recogniser;
+  if (!o.model.empty()) recogniser.emplace(learn::load_online_model(o.model), o.online);
+  bool show = o.show;
+  if (show && !have_display()) {
+    std::fprintf(stderr, "kintraj_capture: --show: no display (DISPLAY is not set); continuing without a window\n");
+    show = false;
+  }
+  std::optional<io::sequence_writer> writer;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::string label = "-";
+  long long n = 0;
+  while (!stop_requested && (o.frames < 0 || n < o.frames)) {
+    std::optional<rgbd_frame> f = source->next();
+    if (!f) break;
+    ++n;
+    if (!o.record.empty()) {
+      if (!writer) writer.emplace(o.record, f->camera);
+      writer->append(*f);
+    }
+    cv::Mat bgr;
+    if (show) bgr = kintraj::colour_to_mat_bgr(*f);
+    if (recogniser) {
+      if (const auto d = recogniser->push(std::move(*f))) {
+        label = d->name(recogniser->class_names());
+        std::printf("frame %6d  t %8.3f s  %-12s %8.4f  (%zu parts, %s)\n", d->frame, d->time_s, label.c_str(), d->score, d->parts,
+                    learn::to_string(d->kind));
+        std::fflush(stdout);
+      }
+    }
+    if (show) {
+      if (recogniser) {
+        const auto tracks = recogniser->window_tracks();
+        kintraj::opencv::draw_tracks(bgr, tracks, kintraj::opencv::depth_range(tracks));
+      }
+      cv::putText(bgr, label, {10, 30}, cv::FONT_HERSHEY_SIMPLEX, 1.0, {0, 255, 255}, 2);
+      cv::imshow("kintraj_capture", bgr);
+      if (const int key = cv::waitKey(1); key == 27 || key == 'q') break;
+    }
+  }
+  if (writer) std::printf("recorded %zu frames to %s\n", writer->size(), o.record.c_str());
+  std::printf("%lld frames\n", n);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(parse(argc, argv));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kintraj_capture: %s\n", e.what());
+    return 1;
+  }
+}

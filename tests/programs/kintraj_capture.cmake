@@ -1,0 +1,15 @@
+# kintraj_capture is built only with OpenNI2 (examples/CMakeLists.txt); building it is the
+# compile test of kintraj/io/openni2.hpp.  Without a device it must say so and exit with 2.
+if(NOT TARGET kintraj_capture)
+  return()
+endif()
+add_test(NAME programs.kintraj_capture.no_device
+  COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_capture> "-DARGS=--timeout-ms|500"
+          "-DMESSAGE=^kintraj_capture: no OpenNI2 device found" -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_capture_no_device.cmake")
+add_test(NAME programs.kintraj_capture.missing_oni
+  COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_capture> "-DARGS=--oni|${CMAKE_CURRENT_BINARY_DIR}/no_such.oni"
+          "-DMESSAGE=no_such.oni" -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_capture_no_device.cmake")
+set_tests_properties(programs.kintraj_capture.no_device programs.kintraj_capture.missing_oni PROPERTIES TIMEOUT 90 LABELS programs)
+add_test(NAME programs.kintraj_capture.rejects_bad_flag COMMAND $<TARGET_FILE:kintraj_capture> --colour red)
+set_tests_properties(programs.kintraj_capture.rejects_bad_flag PROPERTIES
+  PASS_REGULAR_EXPRESSION "^kintraj_capture: unknown option '--colour'" TIMEOUT 30)

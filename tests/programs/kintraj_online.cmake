@@ -1,0 +1,26 @@
+# kintraj_online end to end on a small synthetic sequence (no camera), and bad inputs.
+if(NOT TARGET kintraj_online)
+  return()
+endif()
+add_executable(make_online_demo "${CMAKE_CURRENT_LIST_DIR}/make_online_demo.cpp")
+target_link_libraries(make_online_demo PRIVATE kintraj::kintraj)
+add_test(NAME programs.kintraj_online.end_to_end
+  COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_online> -DMAKE_DATA=$<TARGET_FILE:make_online_demo>
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/kintraj_online_test -DEVERY=10
+          -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_online_run.cmake")
+set_tests_properties(programs.kintraj_online.end_to_end PROPERTIES TIMEOUT 400 LABELS "programs;slow")
+set(_ko_missing_model --model "${CMAKE_CURRENT_BINARY_DIR}/no_model.yml" --sequence "${CMAKE_CURRENT_BINARY_DIR}")
+set(_ko_missing_sequence --model "${CMAKE_CURRENT_LIST_DIR}/data/tiny_rgb.png")
+set(_ko_bad_every --model m.yml --sequence s --every 0)
+foreach(case missing_model missing_sequence bad_every)
+  string(REPLACE ";" "|" _a "${_ko_${case}}")
+  add_test(NAME programs.kintraj_online.rejects_${case}
+    COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_online> "-DARGS=${_a}" -DEXPECT_FAIL=ON
+            "-DSTDERR_REGEX=^kintraj_online: " -P "${CMAKE_CURRENT_LIST_DIR}/scripts/run_expect.cmake")
+  set_tests_properties(programs.kintraj_online.rejects_${case} PROPERTIES TIMEOUT 30 LABELS programs)
+endforeach()
+string(REPLACE ";" "|" _a "${_ko_missing_model}")
+add_test(NAME programs.kintraj_online.names_the_model
+  COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_online> "-DARGS=${_a}" -DEXPECT_FAIL=ON
+          "-DSTDERR_REGEX=no_model.yml: model file not found" -P "${CMAKE_CURRENT_LIST_DIR}/scripts/run_expect.cmake")
+set_tests_properties(programs.kintraj_online.names_the_model PROPERTIES TIMEOUT 30 LABELS programs)
