@@ -57,12 +57,12 @@ TEST_CASE("the played segments are the motion between the rests", "[synth]") {
     CHECK(g.first_frame == offset + static_cast<int>(std::lround(0.8 * o.fps)));
     CHECK(g.last_frame - g.first_frame == static_cast<int>(std::lround((m.duration_s() - 0.8) * o.fps)) -
                                                static_cast<int>(std::lround(0.8 * o.fps)));
-    // The person is at rest outside the segment: the hand does not move there.
+    // The person is at rest before the segment (only sway and wobble, < 4 cm) and moves in it.
     const auto hands = p.videos()[j].hand_paths();
     const auto& hand = hands[static_cast<std::size_t>(m.hand)];
     const int rest_end = g.first_frame - offset;
-    CHECK((hand.points[static_cast<std::size_t>(rest_end - 1)] - hand.points[0]).norm() < 0.02);
-    CHECK((hand.points[static_cast<std::size_t>(rest_end + 15)] - hand.points[0]).norm() > 0.02);
+    CHECK((hand.points[static_cast<std::size_t>(rest_end - 1)] - hand.points[0]).norm() < 0.04);
+    CHECK((hand.points[static_cast<std::size_t>(rest_end + 15)] - hand.points[0]).norm() > 0.05);
     offset += p.videos()[j].size();
   }
   CHECK_THROWS_AS(gesture_sequence(o, 0, {}, 0, 1.0), invalid_argument);
