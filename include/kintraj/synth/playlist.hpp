@@ -6,9 +6,9 @@
 /// (a person performing gestures in a row, with rest between them), and the ground
 /// truth of when each gesture is played.  For testing online recognition.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
