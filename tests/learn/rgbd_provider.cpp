@@ -37,7 +37,7 @@ void write_plane_sequence(const std::filesystem::path& dir, int frames, double s
 
 TEST_CASE("the RGB-D provider tracks a sequence folder and keys it by content", "[learn]") {
   temp_dir tmp;
-  write_plane_sequence(tmp / "a", 7);
+  write_plane_sequence(tmp / "a", 7, 0.012);
   kintraj::track::video_tracking_params p;
   p.flow_preset = kintraj::flow::preset::realtime;
   p.pruning.length = 5;
@@ -48,11 +48,11 @@ TEST_CASE("the RGB-D provider tracks a sequence folder and keys it by content", 
   std::size_t n = 0;
   for (const auto& t : tracks)
     for (std::size_t i = 1; i < t.size(); ++i, ++n) mean_dx += t.points[i].x() - t.points[i - 1].x();
-  CHECK(mean_dx / n == Approx(0.005).margin(1e-3));
+  CHECK(mean_dx / n == Approx(0.012).margin(1.5e-3));
 
   const std::string k1 = provider.content_key(tmp / "a");
   CHECK(provider.content_key(tmp / "a") == k1);  // deterministic
-  write_plane_sequence(tmp / "a", 7, 0.006);     // same names, other content
+  write_plane_sequence(tmp / "a", 7, 0.013);     // same names, other content
   CHECK(provider.content_key(tmp / "a") != k1);
   auto q = p;
   q.pruning.length = 6;

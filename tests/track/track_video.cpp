@@ -39,7 +39,7 @@ std::vector<kintraj::rgbd_frame> translating_plane(int frames, const Eigen::Vect
 }  // namespace
 
 TEST_CASE("track_video follows a translating plane with its true motion", "[track]") {
-  const Eigen::Vector3d t(0.004, -0.002, 0.0);
+  const Eigen::Vector3d t(0.012, -0.006, 0.0);  // 13 mm per frame: moving, not static
   kintraj::io::vector_frame_source src(translating_plane(8, t));
   kintraj::track::video_tracking_params p;
   p.flow_preset = kintraj::flow::preset::realtime;
@@ -57,7 +57,7 @@ TEST_CASE("track_video follows a translating plane with its true motion", "[trac
     REQUIRE(tr.size() >= 2);
     for (std::size_t i = 1; i < tr.size(); ++i) worst = std::max(worst, (tr.points[i] - tr.points[i - 1] - t).norm());
   }
-  CHECK(worst < 1.5e-3);  // metres per step; the motion is 4.5 mm per frame
+  CHECK(worst < 2e-3);  // metres per step; the motion is 13.4 mm per frame
 }
 
 TEST_CASE("track_video rejects empty, one-frame and size-changing videos", "[track]") {

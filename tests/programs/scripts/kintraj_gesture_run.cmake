@@ -77,8 +77,9 @@ run_fails("gesture 'circle' has only one video" eval --dataset "${WORK}/bad/sing
 run_fails("subject 'p9' is not in the dataset" eval --dataset "${WORK}/data/manifest.csv" --protocol subjects:p9 --report "${WORK}/bad/report")
 run_fails("unknown protocol" eval --dataset "${WORK}/data/manifest.csv" --protocol lopo)
 run_fails("model file not found" predict --model "${WORK}/nomodel.yml" --tracks "${WORK}/data/tracks/p0_helix1.csv")
-file(WRITE "${WORK}/bad/seq.csv" "sequence,subject,gesture\n.,p0,circle\n.,p1,swipe\n")
-run_fails("not yet supported" eval --dataset "${WORK}/bad/seq.csv")
+# a sequence manifest whose folder is no RGB-D sequence: the message names what is missing
+file(WRITE "${WORK}/bad/seq.csv" "sequence,subject,gesture\n.,p0,circle\n.,p1,circle\n.,p0,swipe\n.,p1,swipe\n")
+run_fails("rgb" eval --dataset "${WORK}/bad/seq.csv")
 if(EXISTS "${WORK}/bad/report")
   message(FATAL_ERROR "a failed run left a report behind")
 endif()
