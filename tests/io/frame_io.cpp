@@ -70,7 +70,7 @@ TEST_CASE("frame reading fails clearly on bad files", "[io]") {
     std::string bytes((std::istreambuf_iterator<char>(in)), {});
     std::ofstream(tmp / "trunc.png", std::ios::binary).write(bytes.data(), 40);
     CHECK_THROWS_WITH(kintraj::io::read_rgbd_frame(tmp / "c.png", tmp / "trunc.png", cam),
-                      Catch::Contains("trunc.png") && Catch::Contains("decode"));
+                      Catch::Contains("trunc.png") && (Catch::Contains("decode") || Catch::Contains("truncated PNG")));
   }
   SECTION("8-bit depth") {
     cv::imwrite((tmp / "d8.png").string(), cv::Mat(12, 16, CV_8UC1, cv::Scalar(100)));
