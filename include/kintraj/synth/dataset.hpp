@@ -49,6 +49,16 @@ struct dataset_options {
   }
 };
 
+/// Gives `q` the dataset's image size, frame rate and sensor (`sensor_at(o.sensor, o.difficulty)`);
+/// difficulty 0 renders noise-free.
+inline void apply_rendering(const dataset_options& o, const kinect_v1_noise& sensor, sequence_spec& q) {
+  q.width = o.width;
+  q.height = o.height;
+  q.fps = o.fps;
+  q.sensor = sensor;
+  q.noisy = o.difficulty > 0;
+}
+
 /// The videos of the dataset, ordered by subject, then gesture (in the order
 /// given), then repetition.  Deterministic for the options.
 inline std::vector<sequence_spec> make_dataset(const dataset_options& o) {
@@ -60,11 +70,7 @@ inline std::vector<sequence_spec> make_dataset(const dataset_options& o) {
     for (const gesture g : o.gestures)
       for (int r = 0; r < o.repetitions; ++r) {
         sequence_spec q = sample_repetition(o.ranges, o.difficulty, person, g, r, o.seed);
-        q.width = o.width;
-        q.height = o.height;
-        q.fps = o.fps;
-        q.sensor = sensor;
-        q.noisy = o.difficulty > 0;
+        apply_rendering(o, sensor, q);
         out.push_back(std::move(q));
       }
   }

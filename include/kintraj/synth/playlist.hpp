@@ -106,11 +106,7 @@ inline std::vector<sequence_spec> gesture_sequence(const dataset_options& o, int
     }
     q.motion.idle_before_s = q.motion.idle_after_s = idle_s;
     q.name = person.id + "_seq" + std::to_string(out.size() + 1) + "_" + std::string(to_string(g));
-    q.width = o.width;
-    q.height = o.height;
-    q.fps = o.fps;
-    q.sensor = sensor;
-    q.noisy = o.difficulty > 0;
+    apply_rendering(o, sensor, q);
     out.push_back(std::move(q));
   }
   return out;
