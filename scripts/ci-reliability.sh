@@ -2,9 +2,10 @@
 # Reliability CI (docs/reliability.md): the whole test suite under AddressSanitizer +
 # UndefinedBehaviorSanitizer, then every libFuzzer harness for a bounded time.
 #
-#   scripts/ci-reliability.sh [--fuzz-seconds N] [--no-asan] [--no-fuzz] [--tsan]
+#   scripts/ci-reliability.sh [--fuzz-seconds N] [--fuzz-seed S] [--no-asan] [--no-fuzz] [--tsan]
 #
-#  --fuzz-seconds N  time per harness (default 60; 10 harnesses, so ~N*10 s plus the build)
+#  --fuzz-seconds N  time per harness (default 60; 11 harnesses, so ~N*11 s plus the build)
+#  --fuzz-seed S     libFuzzer's -seed (default 1: CI draws the same inputs every run)
 #  --no-asan         skip `cmake --workflow --preset asan`
 #  --no-fuzz         skip the fuzzers
 #  --tsan            also build and run the reliability tests under ThreadSanitizer
@@ -17,12 +18,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 fuzz_seconds=60
+fuzz_seed=1
 do_asan=1
 do_fuzz=1
 do_tsan=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --fuzz-seconds) fuzz_seconds="$2"; shift 2 ;;
+    --fuzz-seed) fuzz_seed="$2"; shift 2 ;;
     --no-asan) do_asan=0; shift ;;
     --no-fuzz) do_fuzz=0; shift ;;
     --tsan) do_tsan=1; shift ;;
@@ -41,6 +44,7 @@ fi
 
 if [[ $do_fuzz == 1 ]]; then
   t0=$(stamp)
+  scripts/install-deps.sh --reliability  # clang and libFuzzer, if missing
   cmake --preset fuzz
   cmake --build --preset fuzz
   summary+=("fuzz build: $(( $(stamp) - t0 )) s")
@@ -57,10 +61,12 @@ if [[ $do_fuzz == 1 ]]; then
     log="$work/$name.log"
     echo "== fuzz_$name: ${fuzz_seconds} s"
     set +e
+    # -seed: the same inputs in the same order on every run, so a CI run repeats a prefix
+    # of the longer runs by hand (docs/reliability.md) instead of drawing new ones;
     # -timeout: one input taking > 10 s is a hang; -rss_limit_mb / -malloc_limit_mb: an
     # input that makes a reader allocate > 2 GB (absurd header) is a bug.
     timeout $(( fuzz_seconds + 120 )) build/fuzz/tests/fuzz/fuzz_"$name" "$corpus" \
-      -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=4096 \
+      -seed="$fuzz_seed" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=4096 \
       -print_final_stats=1 -artifact_prefix="$work/artifacts/$name-" >"$log" 2>&1
     rc=$?
     set -e

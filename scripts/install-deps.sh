@@ -1,7 +1,17 @@
 #!/usr/bin/env bash
 # Installs kintraj's Debian 12 build dependencies, only those that are missing.
+#   scripts/install-deps.sh               what the library, tests, examples and benchmarks need
+#   scripts/install-deps.sh --reliability also clang and its compiler-rt (libFuzzer), for
+#                                         scripts/ci-reliability.sh (GCC's ASan/UBSan/TSan
+#                                         runtimes come with g++)
 set -euo pipefail
 pkgs=(cmake g++ make libeigen3-dev libopencv-dev libopencv-contrib-dev catch2 libbenchmark-dev libopenni2-dev)
+for a in "$@"; do
+  case "$a" in
+    --reliability) pkgs+=(clang libclang-rt-14-dev) ;;
+    *) echo "install-deps.sh: unknown argument '$a'" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
