@@ -9,7 +9,8 @@
 #  --no-asan         skip `cmake --workflow --preset asan`
 #  --no-fuzz         skip the fuzzers
 #  --tsan            also build and run the reliability tests under ThreadSanitizer
-#                    (OMP_NUM_THREADS=1: libgomp is not TSan-instrumented)
+#                    (OMP_NUM_THREADS=1 and OpenCV on one thread: libgomp and libtbb are
+#                    not TSan-instrumented, so their own synchronisation looks like races)
 # Each fuzzer starts from a copy of tests/fuzz/corpus/<harness>/ in build/fuzz-work/, so
 # the repository's seeds are never modified; crashes are saved as
 # build/fuzz-work/artifacts/<harness>-crash-* and fail the script.  Exit 0 = all passed.
@@ -86,7 +87,7 @@ if [[ $do_tsan == 1 ]]; then
   cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
     -DCMAKE_CXX_FLAGS="-fsanitize=thread -fno-omit-frame-pointer" -DKINTRAJ_BUILD_EXAMPLES=OFF
   cmake --build build/tsan -j2 --target kintraj_tests_reliability
-  OMP_NUM_THREADS=1 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+  OMP_NUM_THREADS=1 KINTRAJ_TEST_OPENCV_THREADS=1 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
     build/tsan/tests/kintraj_tests_reliability "[threads]"
   summary+=("tsan reliability threads test: $(( $(stamp) - t0 )) s")
 fi
