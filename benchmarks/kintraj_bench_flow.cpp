@@ -1,14 +1,21 @@
 // kintraj_bench_flow: scene-flow speed on real Kinect frames (TUM fr2/desk pair), kintraj's
-// presets against OpenCV optical-flow peers lifted to 3-D, plus the solver's parts.
+// presets against OpenCV optical-flow peers lifted to 3-D, the solver's parts, the presets on
+// 1 and 2 OpenMP threads, and the machine's memory bandwidth (for the roofline estimate of
+// docs/performance.md).
 //   cmake --preset bench && cmake --build build/bench -j2 --target kintraj_bench_flow
 //   build/bench/benchmarks/kintraj_bench_flow --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <cmath>
+#include <cstddef>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -71,8 +78,27 @@ kintraj::optical_flow_field from_mat(const cv::Mat& flow) {
     return;                                                                  \
   }
 
-void scene_flow(benchmark::State& state, kf::preset p, int w, int h) {
+/// Sets the OpenMP thread count for one benchmark (0 = leave the default) and restores it.
+struct omp_thread_scope {
+  int before = 0;
+  explicit omp_thread_scope(int n) {
+#if defined(_OPENMP)
+    before = omp_get_max_threads();
+    if (n > 0) omp_set_num_threads(n);
+#else
+    (void)n;
+#endif
+  }
+  ~omp_thread_scope() {
+#if defined(_OPENMP)
+    omp_set_num_threads(before);
+#endif
+  }
+};
+
+void scene_flow(benchmark::State& state, kf::preset p, int w, int h, int threads) {
   KINTRAJ_BENCH_FRAMES(state, w, h);
+  const omp_thread_scope scope(threads);
   kf::scene_flow_solver<kf::default_energy> solver(kf::make_default_energy(p), kf::parameters_for(p));
   for (auto _ : state) {
     auto v = solver.solve(data->t, data->t1);
@@ -138,6 +164,35 @@ void part_inner_iteration(benchmark::State& state, int level, int w, int h) {
   }
   solver.linearise_level(level);
   for (auto _ : state) solver.irls_iteration_level(level);
+  state.counters["pixels/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * solver.pyramid()[static_cast<std::size_t>(level)].width() *
+                                                      solver.pyramid()[static_cast<std::size_t>(level)].height(),
+                                                  benchmark::Counter::kIsRate);
+}
+
+void part_median(benchmark::State& state, int w, int h) {
+  KINTRAJ_BENCH_FRAMES(state, w, h);
+  kf::scene_flow_solver<kf::default_energy> solver(kf::make_default_energy(kf::preset::realtime),
+                                                   kf::parameters_for(kf::preset::balanced));
+  solver.prepare(data->t, data->t1);
+  solver.linearise_level(0);
+  for (auto _ : state) solver.median_filter_level(0);
+  state.counters["pixels/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * w * h, benchmark::Counter::kIsRate);
+}
+
+/// STREAM-style triad a = b + s c over float arrays of `bytes` in all (three arrays), on
+/// the default OpenMP threads: the memory (or cache) bandwidth a streaming pass can reach.
+void machine_triad(benchmark::State& state, std::size_t bytes) {
+  const std::size_t n = bytes / (3 * sizeof(float));
+  std::vector<float> a(n, 0.f), b(n, 1.f), c(n, 2.f);
+  const long nn = static_cast<long>(n);
+  for (auto _ : state) {
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < nn; ++i) a[static_cast<std::size_t>(i)] = b[static_cast<std::size_t>(i)] + 0.5f * c[static_cast<std::size_t>(i)];
+    benchmark::DoNotOptimize(a.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["bytes/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * 3.0 * sizeof(float) * static_cast<double>(n),
+                                                 benchmark::Counter::kIsRate, benchmark::Counter::kIs1024);
 }
 }  // namespace
 
@@ -145,10 +200,17 @@ int main(int argc, char** argv) {
   const std::pair<int, int> sizes[] = {{320, 240}, {640, 480}};
   for (const auto& [w, h] : sizes) {
     const std::string res = std::to_string(w) + "x" + std::to_string(h);
-    for (const auto p : {kf::preset::realtime, kf::preset::balanced, kf::preset::accurate})
-      benchmark::RegisterBenchmark(("scene_flow/" + std::string(kf::to_string(p)) + "/" + res).c_str(), scene_flow, p, w, h)
+    for (const auto p : {kf::preset::fast, kf::preset::realtime, kf::preset::balanced, kf::preset::accurate})
+      benchmark::RegisterBenchmark(("scene_flow/" + std::string(kf::to_string(p)) + "/" + res).c_str(), scene_flow, p, w, h, 0)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
+    // Thread scaling: the same solves on exactly 1 and 2 OpenMP threads.
+    for (const auto p : {kf::preset::realtime, kf::preset::balanced})
+      for (const int threads : {1, 2})
+        benchmark::RegisterBenchmark(("threads/" + std::string(kf::to_string(p)) + "/" + res + "/threads:" + std::to_string(threads)).c_str(),
+                                     scene_flow, p, w, h, threads)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
     benchmark::RegisterBenchmark(("peer/dis_medium+depth/" + res).c_str(), peer_flow, peer::dis_medium, w, h)
         ->Unit(benchmark::kMillisecond)->UseRealTime();
     benchmark::RegisterBenchmark(("peer/dis_fast+depth/" + res).c_str(), peer_flow, peer::dis_fast, w, h)
@@ -157,6 +219,7 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMillisecond)->UseRealTime();
     benchmark::RegisterBenchmark(("part/pyramid/" + res).c_str(), part_pyramid, w, h)->Unit(benchmark::kMillisecond)->UseRealTime();
     benchmark::RegisterBenchmark(("part/sift_matching/" + res).c_str(), part_sift, w, h)->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(("part/median_filter/level0/" + res).c_str(), part_median, w, h)->Unit(benchmark::kMicrosecond)->UseRealTime();
     for (int level = 0; level < 4; ++level) {
       const std::string l = "/level" + std::to_string(level) + "/" + res;
       benchmark::RegisterBenchmark(("part/linearise" + l).c_str(), part_linearise, level, w, h)
@@ -165,6 +228,11 @@ int main(int argc, char** argv) {
           ->Unit(benchmark::kMicrosecond)->UseRealTime();
     }
   }
+  // 3 MB fits the L2 caches (1 MB per core) only partly, 24 MB the shared L3, 768 MB neither.
+  for (const std::size_t mb : {3, 24, 768})
+    benchmark::RegisterBenchmark(("machine/triad/" + std::to_string(mb) + "MB").c_str(), machine_triad, mb << 20)
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -1,7 +1,7 @@
 // kintraj_flow: dense scene flow between two registered RGB-D frames.
 //   kintraj_flow --rgb1 A.png --depth1 A_d.png --rgb2 B.png --depth2 B_d.png
 //                [--camera camera.yaml | --intrinsics fx,fy,cx,cy [--depth-scale S]]
-//                --out flow.pfm [--optical-flow flow.flo] [--preset realtime|balanced|accurate]
+//                --out flow.pfm [--optical-flow flow.flo] [--preset fast|realtime|balanced|accurate]
 //                [--visualize flow.png] [--timing]
 // Writes the scene flow (metres per frame) as a 3-channel PFM; optionally the implied optical
 // flow as .flo and a picture (vx, vy, vz grey maps and the colour-coded image-plane flow).
@@ -23,7 +23,7 @@ namespace {
 const char* usage =
     "usage: kintraj_flow --rgb1 A.png --depth1 A_d.png --rgb2 B.png --depth2 B_d.png "
     "[--camera camera.yaml | --intrinsics fx,fy,cx,cy [--depth-scale S]] --out flow.pfm "
-    "[--optical-flow flow.flo] [--preset realtime|balanced|accurate] [--visualize flow.png] [--timing]";
+    "[--optical-flow flow.flo] [--preset fast|realtime|balanced|accurate] [--visualize flow.png] [--timing]";
 
 kintraj::pinhole_camera<double> parse_intrinsics(const std::string& s, const std::string& scale) {
   std::vector<double> v;

@@ -59,7 +59,7 @@ int main(int argc, char** argv) try {
     std::function<kintraj::scene_flow_field()> run;
   };
   std::vector<method> methods;
-  for (const auto p : {kf::preset::realtime, kf::preset::balanced, kf::preset::accurate})
+  for (const auto p : {kf::preset::fast, kf::preset::realtime, kf::preset::balanced, kf::preset::accurate})
     methods.push_back({std::string("kintraj ") + kf::to_string(p), [&, p] { return kf::estimate_scene_flow(t, t1, p); }});
   auto lifted = [&](std::function<cv::Mat()> of) {
     return [&, of] { return kf::lift_optical_flow(from_mat(of()), t, t1); };

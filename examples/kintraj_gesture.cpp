@@ -5,7 +5,7 @@
 // Sequence manifests and --sequence run scene flow + the dense tracker: --flow-preset P
 //   --static-camera on|off  --track-stride W  --track-length L  --min-spread M
 //   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
-//                           [--difficulty X] [--flow-preset realtime|balanced|accurate] [--roi on|off]
+//                           [--difficulty X] [--flow-preset fast|realtime|balanced|accurate] [--roi on|off]
 // Common options: --codebook K  --gestures a,b,c  --cache DIR  --preset paper|skeleton
 //   --kernel chi2|rbf|linear  --encoding hard|soft  --window L[:stride]  --channels all|0-3/4-7/...
 //   --step METRES  --sigma FRAMES  --fps F  --seed N  --C c1,c2,...
@@ -47,7 +47,7 @@ struct options {
 /// The tracker defaults of sequence inputs: Kinect-noise-aware static threshold (docs/learning.md).
 track::video_tracking_params default_tracking() {
   track::video_tracking_params t;
-  t.flow_preset = flow::preset::realtime;
+  t.flow_preset = flow::preset::fast;
   t.pruning.min_spread_m = 0.03;
   return t;
 }
@@ -368,7 +368,7 @@ int predict(options o) {
 struct demo_options {
   std::string report = "kintraj-demo";
   synth::dataset_options data{};
-  flow::preset flow_preset = flow::preset::realtime;
+  flow::preset flow_preset = flow::preset::fast;
   int stride = 5, length = 15;
   /// Static-track threshold, metres: above the Kinect's axial noise at the wall (about
   /// 1.6 cm at 3.2 m), so sensor jitter on the static background is not taken for motion.

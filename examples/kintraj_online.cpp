@@ -1,7 +1,7 @@
 // kintraj_online: online gesture recognition on a recorded RGB-D sequence, no camera needed.
 //   kintraj_online --model model.yml --sequence DIR [--out decisions.csv] [--every N]
 //                  [--window S] [--min-parts N] [--min-score X] [--spread METRES] [--stride PX]
-//                  [--smooth R] [--preset realtime|balanced|accurate]
+//                  [--smooth R] [--preset fast|realtime|balanced|accurate]
 // Plays the sequence frame by frame through the online recogniser (the same code as
 // kintraj_capture --model) and prints one line per decision, then the labelled segments
 // (mode-filtered over 2R + 1 decisions, --smooth R, default 2) and the time per frame.  docs/capture.md.

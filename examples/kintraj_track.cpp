@@ -1,7 +1,7 @@
 // kintraj_track: dense 3D+t trajectories of an RGB-D sequence, followed through its scene flow.
 //
 //   kintraj_track --sequence DIR [--camera camera.yaml] --out tracks.csv [--stride 5] [--length 15]
-//                 [--preset realtime|balanced|accurate] [--flows DIR] [--visualize tracks.png]
+//                 [--preset fast|realtime|balanced|accurate] [--flows DIR] [--visualize tracks.png]
 //                 [--video tracks.avi]
 //
 // DIR is a sequence folder (rgb/ + depth/ folders, or the TUM layout; docs/formats.md).
@@ -34,7 +34,7 @@ using namespace kintraj;
 
 constexpr const char* usage =
     "usage: kintraj_track --sequence DIR [--camera camera.yaml] --out tracks.csv [--stride 5] [--length 15] "
-    "[--preset realtime|balanced|accurate] [--flows DIR] [--visualize tracks.png] [--video tracks.avi]";
+    "[--preset fast|realtime|balanced|accurate] [--flows DIR] [--visualize tracks.png] [--video tracks.avi]";
 
 struct arguments {
   fs::path sequence, camera, out, flows, visualize, video;
@@ -68,8 +68,8 @@ arguments parse(int argc, char** argv) {
     else if (flag == "--stride") a.stride = parse_int(flag, value, 1);
     else if (flag == "--length") a.length = parse_int(flag, value, 0);
     else if (flag == "--preset") {
-      if (value != "realtime" && value != "balanced" && value != "accurate")
-        throw invalid_argument("--preset must be realtime, balanced or accurate, got '" + value + "'");
+      if (value != "fast" && value != "realtime" && value != "balanced" && value != "accurate")
+        throw invalid_argument("--preset must be fast, realtime, balanced or accurate, got '" + value + "'");
       a.preset = value;
     } else
       throw invalid_argument("unknown option " + flag + " (" + usage + ")");

@@ -10,7 +10,7 @@ using namespace kintraj;
 
 TEST_CASE("estimate_scene_flow recovers a translating textured plane with every preset", "[flow]") {
   const auto scene = kintraj::test_scenes::textured_plane(96, 72, 1.5f, {0.01f, -0.005f, 0.f}, 0.f, 7);
-  for (const auto p : {flow::preset::realtime, flow::preset::balanced, flow::preset::accurate}) {
+  for (const auto p : {flow::preset::fast, flow::preset::realtime, flow::preset::balanced, flow::preset::accurate}) {
     const scene_flow_field v = flow::estimate_scene_flow(scene.t, scene.t1, p);
     const double epe = kintraj::test_scenes::mean_epe(v, scene.truth, 8);
     INFO("preset " << flow::to_string(p) << ": mean EPE " << epe * 1e3 << " mm");

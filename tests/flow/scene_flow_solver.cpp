@@ -4,6 +4,7 @@
 #include <limits>
 
 #include <catch2/catch.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include "flow/scenes.hpp"
 #include "kintraj/flow/estimate_scene_flow.hpp"
@@ -11,6 +12,7 @@
 #include "kintraj/io/camera_io.hpp"
 #include "kintraj/io/flow_io.hpp"
 #include "kintraj/io/frame_io.hpp"
+#include "kintraj/flow/lift_optical_flow.hpp"
 #include "test_support.hpp"
 
 using namespace kintraj;
@@ -175,4 +177,39 @@ TEST_CASE("Teddy: the balanced preset meets RMS_OF <= 1 px, EPE3D <= 5 mm, densi
   CHECK(m.rms_of_px <= 1.0);
   CHECK(m.epe3d_mm <= 5.0);
   CHECK(m.density >= 0.99);
+}
+
+TEST_CASE("Teddy: the realtime preset beats OpenCV DIS medium lifted to 3-D", "[flow]") {
+  // The bar for `realtime`: more accurate than DIS (medium preset) + depth on the same pair,
+  // both EPE3D and RMS_OF, computed here in the same run.  `fast` (no SIFT, 4 levels) is
+  // printed for comparison: it cannot follow Teddy's large motions (docs/scene_flow.md).
+  const auto dir = testing_support::data_path("middlebury-teddy");
+  if (!dir) return;
+  const auto cam = io::read_camera(*dir / "camera.yaml");
+  const auto a = io::read_rgbd_frame(*dir / "rgb1.png", *dir / "depth1.png", cam);
+  const auto b = io::read_rgbd_frame(*dir / "rgb2.png", *dir / "depth2.png", cam);
+  const auto gt = io::read_pfm(*dir / "gt_scene_flow.pfm");
+  const auto gt_of = io::read_flo(*dir / "gt_optical_flow.flo");
+  const auto mask = to_image<std::uint8_t>(io::read_image_file(*dir / "gt_mask.png"));
+  auto grey8 = [](const rgbd_frame& f) {
+    cv::Mat m;
+    as_mat(f.intensity).convertTo(m, CV_8U, 255.0);
+    return m;
+  };
+  cv::Mat of;
+  cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM)->calc(grey8(a), grey8(b), of);
+  optical_flow_field dis_of{image<float>(of.cols, of.rows), image<float>(of.cols, of.rows)};
+  for (int y = 0; y < of.rows; ++y)
+    for (int x = 0; x < of.cols; ++x) {
+      dis_of.u(x, y) = of.at<cv::Vec2f>(y, x)[0];
+      dis_of.v(x, y) = of.at<cv::Vec2f>(y, x)[1];
+    }
+  const auto dis = flow::score_scene_flow(flow::lift_optical_flow(dis_of, a, b), gt, gt_of, mask, a.depth_m, cam);
+  const auto rt = flow::score_scene_flow(flow::estimate_scene_flow(a, b, flow::preset::realtime), gt, gt_of, mask, a.depth_m, cam);
+  const auto fast = flow::score_scene_flow(flow::estimate_scene_flow(a, b, flow::preset::fast), gt, gt_of, mask, a.depth_m, cam);
+  INFO("realtime EPE3D " << rt.epe3d_mm << " mm, RMS_OF " << rt.rms_of_px << " px; DIS medium + depth " << dis.epe3d_mm
+                         << " mm, " << dis.rms_of_px << " px; fast " << fast.epe3d_mm << " mm, " << fast.rms_of_px << " px");
+  CHECK(rt.epe3d_mm < dis.epe3d_mm);
+  CHECK(rt.rms_of_px < dis.rms_of_px);
+  CHECK(rt.density >= 0.99);
 }

@@ -23,7 +23,8 @@ using default_energy = scene_flow_energy<brightness_constancy<charbonnier<float>
                                          sparse_matching<charbonnier<float>>, edge_aware_smoothness<charbonnier<float>>>;
 
 /// The default energy with the weights of a preset (tuned on Middlebury Teddy; docs/scene_flow.md):
-/// `realtime` drops the SIFT term, `balanced` detects SIFT at half size, `accurate` at full size.
+/// `fast` drops the SIFT term, `realtime` and `balanced` detect SIFT at half size, `accurate` at
+/// full size.
 /// Units: brightness eps in intensity [0, 1], depth and matching eps in metres, regulariser
 /// eps in metres per frame per pixel, alpha per (metre per pixel).
 inline default_energy make_default_energy(preset p = preset::balanced) {
@@ -34,8 +35,8 @@ inline default_energy make_default_energy(preset p = preset::balanced) {
   m.weight = 0.2f;
   m.level_gain = 2.f;
   edge_aware_smoothness<charbonnier<float>> r{{1e-3f}, 5.f, 10.f};
-  if (p == preset::realtime) m.weight = 0.f;  // no SIFT: too slow for 30 pairs/s
-  if (p == preset::balanced) {
+  if (p == preset::fast) m.weight = 0.f;  // no SIFT: small motions only
+  if (p == preset::realtime || p == preset::balanced) {
     // SIFT on the half-size image (about 4x cheaper; Teddy RMS_OF 0.77 instead of 0.71 px) with
     // a neighbourhood of 3 level pixels to make up for the sparser matches.
     m.matching.image_scale = 0.5f;

@@ -117,6 +117,8 @@ class scene_flow_solver {
       sor_sweep(L, 1);
     }
   }
+  /// The median filtering of the flow between warps at level `k` (benchmarks).
+  void median_filter_level(int k) { median_filter(levels_[static_cast<std::size_t>(k)]); }
 
  private:
   static constexpr int C = Energy::residual_channels;

@@ -2,7 +2,7 @@
 #define KINTRAJ_FLOW_SOLVER_PARAMETERS_HPP
 
 /// \file
-/// The scene-flow solver's parameters (a plain aggregate) and its three presets.
+/// The scene-flow solver's parameters (a plain aggregate) and its four presets.
 
 #include <string>
 #include <string_view>
@@ -13,18 +13,25 @@
 namespace kintraj::flow {
 
 /// Speed / accuracy trade-offs; `balanced` is the default (docs/scene_flow.md, docs/performance.md).
-enum class preset { realtime, balanced, accurate };
+///   fast:     no SIFT term, 4 levels: small inter-frame motion only (a static camera at 30 fps,
+///             e.g. gestures); the cheapest;
+///   realtime: 5 levels and SIFT at half size: >= 30 pairs/s at 320x240 on two cores and
+///             large motions too (beats OpenCV DIS medium on Middlebury Teddy);
+///   balanced: the default; accurate: solved down to full resolution, full-size SIFT.
+enum class preset { fast, realtime, balanced, accurate };
 
-/// "realtime", "balanced" or "accurate"; throws `invalid_argument` on anything else.
+/// "fast", "realtime", "balanced" or "accurate"; throws `invalid_argument` on anything else.
 inline preset preset_from_string(std::string_view s) {
+  if (s == "fast") return preset::fast;
   if (s == "realtime") return preset::realtime;
   if (s == "balanced") return preset::balanced;
   if (s == "accurate") return preset::accurate;
-  throw invalid_argument("unknown preset '" + std::string(s) + "' (expected realtime, balanced or accurate)");
+  throw invalid_argument("unknown preset '" + std::string(s) + "' (expected fast, realtime, balanced or accurate)");
 }
 
 inline const char* to_string(preset p) noexcept {
   switch (p) {
+    case preset::fast: return "fast";
     case preset::realtime: return "realtime";
     case preset::accurate: return "accurate";
     default: return "balanced";
@@ -59,14 +66,16 @@ struct solver_parameters {
 };
 
 /// The solver parameters of a preset (docs/scene_flow.md, "Presets"):
-///   realtime: 4 levels, stop at half resolution, 2 warps x 1 IRLS x 15 SOR sweeps, 3x3 median;
+///   fast:     4 levels, stop at half resolution, 2 warps x 1 IRLS x 15 SOR sweeps, 3x3 median;
+///   realtime: as fast with 5 levels (the SIFT term, make_default_energy, does the large motions);
 ///   balanced: 5 levels, stop at half resolution, 4 warps x 1 IRLS x 8 SOR sweeps, 5x5 median;
 ///   accurate: as balanced but solved down to full resolution.
 inline solver_parameters parameters_for(preset p) {
   solver_parameters s;
   switch (p) {
+    case preset::fast:
     case preset::realtime:
-      s.pyramid = {4, 0.5f, 16, 0.f};
+      s.pyramid = {p == preset::fast ? 4 : 5, 0.5f, 16, 0.f};
       s.finest_level = 1;
       s.warps = 2;
       s.irls_iterations = 1;

@@ -104,12 +104,13 @@ struct online_params {
   int min_parts = 15;  ///< fewer counting parts in the window: "no gesture" (too little motion)
   /// Best SVM score below this: "no gesture" (rejected).  -inf: never reject.
   double min_score = -std::numeric_limits<double>::infinity();
-  /// Flow and tracker; the realtime preset by default (docs/capture.md has the costs).
+  /// Flow and tracker; the `fast` preset (no SIFT: a fixed camera sees small inter-frame
+  /// motions) by default (docs/capture.md has the costs).
   track::video_tracking_params tracking = realtime_tracking();
 
   static track::video_tracking_params realtime_tracking() {
     track::video_tracking_params p;
-    p.flow_preset = flow::preset::realtime;
+    p.flow_preset = flow::preset::fast;
     return p;
   }
   /// Throws `invalid_argument` on a non-positive window or N, or min_part_points < 4.

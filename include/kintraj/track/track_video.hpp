@@ -42,12 +42,18 @@ struct video_tracking_params {
   trajectory_pruning pruning{};
   dense_tracker_options tracker{};
 
-  /// A compact, stable text of the parameters (part of cache keys).
+  /// A compact, stable text of the parameters (part of cache keys).  The preset enters with
+  /// its solver schedule and SIFT weight and scale, so a cache made under an earlier
+  /// definition of a preset's name is not reused.
   std::string key() const {
-    char b[400];
+    char b[480];
     const auto& m = static_camera;
-    std::snprintf(b, sizeof b, "flow=%s|warm=%d|static=%d:%.6g:%.6g:%d:%d:%d|W=%d|eig=%.6g|L=%d|minL=%d|dz=%.6g/%.6g|fb=%.6g|spread=%.6g|step=%.6g/%.6g|crowd=%d:%.6g",
-                  flow::to_string(flow_preset), int(warm_start), int(m.has_value()),
+    const flow::solver_parameters sp = flow::parameters_for(flow_preset);
+    const auto& sift = flow::make_default_energy(flow_preset).term<2>();
+    std::snprintf(b, sizeof b, "flow=%s:%d/%d/%d/%d/%d/%d/%.3g/%.3g|warm=%d|static=%d:%.6g:%.6g:%d:%d:%d|W=%d|eig=%.6g|L=%d|minL=%d|dz=%.6g/%.6g|fb=%.6g|spread=%.6g|step=%.6g/%.6g|crowd=%d:%.6g",
+                  flow::to_string(flow_preset), sp.pyramid.max_levels, sp.finest_level, sp.warps, sp.irls_iterations,
+                  sp.sor_iterations, sp.median_radius, static_cast<double>(sift.weight),
+                  static_cast<double>(sift.matching.image_scale), int(warm_start), int(m.has_value()),
                   m ? m->intensity_change : 0.f, m ? m->depth_change_m : 0.f, m ? m->opening_radius_px : 0, m ? m->margin_px : 0,
                   m ? m->min_size_px : 0, sampling.stride_px, sampling.min_eigen_quality,
                   pruning.length, pruning.min_length, pruning.max_depth_jump_m, pruning.max_depth_jump_ratio,
