@@ -67,7 +67,7 @@ class descriptor_cache {
     std::size_t at = 0;
     auto take = [&](void* dst, std::size_t n) {
       if (at + n > payload.size()) return false;
-      std::memcpy(dst, payload.data() + at, n);
+      if (n > 0) std::memcpy(dst, payload.data() + at, n);  // an empty matrix has data() == nullptr
       at += n;
       return true;
     };
@@ -88,7 +88,9 @@ class descriptor_cache {
   /// Stores descriptors under `key` (atomically).
   void store(const std::string& key, const video_features& v) const {
     std::string payload;
-    auto put = [&](const void* p, std::size_t n) { payload.append(static_cast<const char*>(p), n); };
+    auto put = [&](const void* p, std::size_t n) {
+      if (n > 0) payload.append(static_cast<const char*>(p), n);
+    };
     const auto nc = static_cast<std::uint32_t>(v.channels.size());
     put(&nc, 4);
     for (const auto& M : v.channels) {
