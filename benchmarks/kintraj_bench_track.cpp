@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("track/step/" + size).c_str(), bind(track_step))->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("track/seed/" + size).c_str(), bind(track_seed))->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("peer/dis_optical_flow/" + size).c_str(), bind(peer_dis))->Unit(benchmark::kMillisecond);
-    for (const auto p : {flow::preset::realtime, flow::preset::balanced})
+    for (const auto p : {flow::preset::fast, flow::preset::balanced})
       benchmark::RegisterBenchmark(("peer/estimate_scene_flow/" + std::string(flow::to_string(p)) + "/" + size).c_str(),
                                    [w = w, h = h, p](benchmark::State& st) { peer_scene_flow(st, w, h, p); })
           ->Unit(benchmark::kMillisecond);
