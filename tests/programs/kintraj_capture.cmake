@@ -9,7 +9,9 @@ add_test(NAME programs.kintraj_capture.no_device
 add_test(NAME programs.kintraj_capture.missing_oni
   COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_capture> "-DARGS=--oni|${CMAKE_CURRENT_BINARY_DIR}/no_such.oni"
           "-DMESSAGE=no_such.oni" -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_capture_no_device.cmake")
-set_tests_properties(programs.kintraj_capture.no_device programs.kintraj_capture.missing_oni PROPERTIES TIMEOUT 90 LABELS programs)
+set_tests_properties(programs.kintraj_capture.no_device programs.kintraj_capture.missing_oni PROPERTIES TIMEOUT 90 LABELS programs
+  # Under ASan (asan preset): OpenNI2's own leaks are suppressed (openni2_lsan.supp says why).
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_LIST_DIR}/openni2_lsan.supp")
 add_test(NAME programs.kintraj_capture.rejects_bad_flag COMMAND $<TARGET_FILE:kintraj_capture> --colour red)
 set_tests_properties(programs.kintraj_capture.rejects_bad_flag PROPERTIES
   PASS_REGULAR_EXPRESSION "^kintraj_capture: unknown option '--colour'" TIMEOUT 30)

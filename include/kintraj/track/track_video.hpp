@@ -49,7 +49,8 @@ struct video_tracking_params {
     char b[480];
     const auto& m = static_camera;
     const flow::solver_parameters sp = flow::parameters_for(flow_preset);
-    const auto& sift = flow::make_default_energy(flow_preset).term<2>();
+    const auto energy = flow::make_default_energy(flow_preset);
+    const auto& sift = energy.term<2>();
     std::snprintf(b, sizeof b, "flow=%s:%d/%d/%d/%d/%d/%d/%.3g/%.3g|warm=%d|static=%d:%.6g:%.6g:%d:%d:%d|W=%d|eig=%.6g|L=%d|minL=%d|dz=%.6g/%.6g|fb=%.6g|spread=%.6g|step=%.6g/%.6g|crowd=%d:%.6g",
                   flow::to_string(flow_preset), sp.pyramid.max_levels, sp.finest_level, sp.warps, sp.irls_iterations,
                   sp.sor_iterations, sp.median_radius, static_cast<double>(sift.weight),
