@@ -92,7 +92,7 @@ endif()
 
 expect_failure("missing sequence" "nowhere.*not found" --sequence "${WORK_DIR}/nowhere" --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/flows")
 expect_failure("bad stride" "--stride needs an integer" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --stride zero)
-expect_failure("bad preset" "--preset must be" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --preset fast)
+expect_failure("bad preset" "--preset must be" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --preset fastest)
 expect_failure("unknown option" "unknown option --frobnicate" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --frobnicate 1)
 file(MAKE_DIRECTORY "${WORK_DIR}/noflows")
 expect_failure("too few flows" "noflows.*need 1 .pfm flows, found 0" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/noflows")
