@@ -37,3 +37,66 @@ TEST_CASE("cross-validation predicts every video once and well above chance", "[
   }
   CHECK(hits >= 0.8 * static_cast<double>(d.videos.size()));
 }
+
+TEST_CASE("per-fold outcomes: accuracy is the fraction of the fold's test videos predicted right", "[learn]") {
+  const auto d = synthetic_descriptors(4, 2, 5);
+  const auto folds = make_folds(protocol::parse("train:2"), d.subjects, d.labels);  // C(4, 2) = 6 overlapping folds
+  REQUIRE(folds.size() == 6);
+  const auto r = cross_validate(d.videos, d.labels, d.classes, folds, small_params());
+  REQUIRE(r.per_fold.size() == folds.size());
+  std::size_t pairs = 0;
+  for (std::size_t f = 0; f < folds.size(); ++f) {
+    const auto& o = r.per_fold[f];
+    CHECK(o.name == folds[f].name);
+    REQUIRE(o.predicted.size() == folds[f].test.size());
+    std::size_t right = 0;
+    for (std::size_t j = 0; j < o.predicted.size(); ++j) {
+      CHECK(o.predicted[j] >= 0);
+      CHECK(o.predicted[j] < static_cast<int>(d.classes.size()));
+      right += o.predicted[j] == d.labels[folds[f].test[j]];
+    }
+    CHECK(o.correct == right);
+    CHECK(o.accuracy == Approx(static_cast<double>(right) / static_cast<double>(folds[f].test.size())));
+    pairs += folds[f].test.size();
+  }
+  // fold 0 refitted by hand predicts what its outcome says (an overlapping fold is not overwritten there)
+  std::vector<const video_features*> train;
+  std::vector<int> y;
+  for (std::size_t i : folds[0].train) train.push_back(&d.videos[i]), y.push_back(d.labels[i]);
+  bow_classifier model(small_params());
+  model.fit(train, y, d.classes);
+  for (std::size_t j = 0; j < folds[0].test.size(); ++j) CHECK(model.predict(d.videos[folds[0].test[j]]).label == r.per_fold[0].predicted[j]);
+  // the per-video predictions keep the last fold that tested each video
+  std::vector<int> last(d.videos.size(), -1);
+  for (std::size_t f = 0; f < folds.size(); ++f)
+    for (std::size_t j = 0; j < folds[f].test.size(); ++j) last[folds[f].test[j]] = r.per_fold[f].predicted[j];
+  CHECK(last == r.predicted);
+  // pooling flattens every (fold, test video) pair in fold order
+  const auto p = pool(r, folds, d.labels, d.subjects);
+  REQUIRE(p.truth.size() == pairs);
+  CHECK(p.predicted.size() == pairs);
+  CHECK(p.subjects.size() == pairs);
+  CHECK(p.subjects.front() == d.subjects[folds.front().test.front()]);
+  CHECK(p.predicted.back() == r.per_fold.back().predicted.back());
+  auto wrong = folds;
+  wrong.pop_back();
+  CHECK_THROWS_AS(pool(r, wrong, d.labels, d.subjects), kintraj::invalid_argument);
+}
+
+TEST_CASE("leave one subject out: per-fold results agree with the per-video predictions", "[learn]") {
+  const auto d = synthetic_descriptors(3, 2, 11);
+  const auto folds = make_folds(protocol::parse("loso"), d.subjects, d.labels);
+  const auto r = cross_validate(d.videos, d.labels, d.classes, folds, small_params());
+  REQUIRE(r.per_fold.size() == 3);
+  for (std::size_t f = 0; f < folds.size(); ++f) {
+    REQUIRE(r.per_fold[f].predicted.size() == folds[f].test.size());
+    int right = 0;
+    for (std::size_t j = 0; j < folds[f].test.size(); ++j) {
+      CHECK(r.per_fold[f].predicted[j] == r.predicted[folds[f].test[j]]);
+      right += r.predicted[folds[f].test[j]] == d.labels[folds[f].test[j]];
+    }
+    CHECK(r.per_fold[f].accuracy == Approx(right / static_cast<double>(folds[f].test.size())));
+  }
+  const auto p = pool(r, folds, d.labels, d.subjects);
+  CHECK(p.truth.size() == d.videos.size());
+}

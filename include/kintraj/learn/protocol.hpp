@@ -3,11 +3,13 @@
 
 /// \file
 /// Evaluation protocols: leave-one-subject-out, stratified k-fold, explicit
-/// subject splits; each turns a labelled dataset into train/test folds.
+/// subject splits and every K-subject training combination (Castillo et al.,
+/// Table 4: every 3 of 4 subjects); each turns a labelled dataset into train/test folds.
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <map>
 #include <numeric>
 #include <random>
@@ -28,27 +30,45 @@ struct fold {
 /// A protocol as written on command lines:
 ///   "loso"               leave one subject out (one fold per subject);
 ///   "kfold:K"            stratified K-fold over videos (seeded shuffle within each class);
-///   "subjects:a+b+c"     one fold testing on the listed subjects, training on the others.
+///   "subjects:a+b+c"     one fold testing on the listed subjects, training on the others;
+///   "train:K"            one fold per K-subset of the subjects (all C(n, K), in
+///                        lexicographic order of the sorted subject names), training on
+///                        those K and testing on all the others; the fold is named after
+///                        its training subjects, "s01+s02+s03".  Folds overlap in their
+///                        test videos unless K = n - 1 (which is LOSO, fold by fold).
 struct protocol {
-  enum class kind { loso, kfold, subjects } type = kind::loso;
-  int k = 0;
+  enum class kind { loso, kfold, subjects, train } type = kind::loso;
+  int k = 0;  ///< K of kfold:K and train:K
   std::vector<std::string> test_subjects;
   std::string spec = "loso";
+
+  /// The largest number of folds `train:K` may make (C(n, K) grows fast).
+  static constexpr std::size_t max_combinations = 1000;
 
   static protocol parse(const std::string& s) {
     protocol p;
     p.spec = s;
     if (s == "loso") return p;
-    if (s.rfind("kfold:", 0) == 0) {
-      p.type = kind::kfold;
+    auto integer_after = [&](std::size_t prefix) {
       try {
         std::size_t used = 0;
-        p.k = std::stoi(s.substr(6), &used);
-        if (used != s.size() - 6) throw std::exception();
+        const int k = std::stoi(s.substr(prefix), &used);
+        if (used != s.size() - prefix) throw std::exception();
+        return k;
       } catch (...) {
         throw invalid_argument("protocol '" + s + "': K must be an integer");
       }
+    };
+    if (s.rfind("kfold:", 0) == 0) {
+      p.type = kind::kfold;
+      p.k = integer_after(6);
       if (p.k < 2) throw invalid_argument("protocol '" + s + "': K must be at least 2");
+      return p;
+    }
+    if (s.rfind("train:", 0) == 0) {
+      p.type = kind::train;
+      p.k = integer_after(6);
+      if (p.k < 1) throw invalid_argument("protocol '" + s + "': K must be at least 1");
       return p;
     }
     if (s.rfind("subjects:", 0) == 0) {
@@ -63,13 +83,27 @@ struct protocol {
       if (p.test_subjects.empty()) throw invalid_argument("protocol '" + s + "': no test subjects listed");
       return p;
     }
-    throw invalid_argument("unknown protocol '" + s + "' (expected loso, kfold:K or subjects:a+b)");
+    throw invalid_argument("unknown protocol '" + s + "' (expected loso, kfold:K, subjects:a+b or train:K)");
   }
 };
 
+/// C(n, k), or `cap` + 1 as soon as it exceeds `cap` (no overflow).
+inline std::size_t binomial_capped(std::size_t n, std::size_t k, std::size_t cap) {
+  if (k > n) return 0;
+  k = std::min(k, n - k);
+  std::size_t c = 1;
+  for (std::size_t i = 1; i <= k; ++i) {
+    c = c * (n - k + i) / i;  // exact: C(n - k + i, i) after step i
+    if (c > cap) return cap + 1;
+  }
+  return c;
+}
+
 /// The folds of `p` over videos with the given subjects and labels.  Throws
 /// `invalid_argument` for a subject named by the protocol but absent from the
-/// data, K larger than the number of videos, or fewer than two subjects for LOSO.
+/// data, K larger than the number of videos, fewer than two subjects for LOSO,
+/// and for train:K a K not below the number of subjects or more than
+/// `protocol::max_combinations` folds.
 inline std::vector<fold> make_folds(const protocol& p, const std::vector<std::string>& subjects, const std::vector<int>& labels,
                                     std::uint64_t seed = 1) {
   const std::size_t n = subjects.size();
@@ -95,6 +129,33 @@ inline std::vector<fold> make_folds(const protocol& p, const std::vector<std::st
       out.push_back(split_by(test, p.spec.substr(9)));
       break;
     }
+    case protocol::kind::train: {
+      const std::vector<std::string> names(all.begin(), all.end());  // sorted
+      const std::size_t m = names.size(), k = static_cast<std::size_t>(p.k);
+      if (p.k < 1 || k >= m)
+        throw invalid_argument("protocol '" + p.spec + "': K must lie in [1, " + std::to_string(m) + " - 1] for the " + std::to_string(m) +
+                               " subjects of the data (something must be left to test)");
+      const std::size_t count = binomial_capped(m, k, protocol::max_combinations);
+      if (count > protocol::max_combinations)
+        throw invalid_argument("protocol '" + p.spec + "': C(" + std::to_string(m) + ", " + std::to_string(k) + ") combinations exceed the limit of " +
+                               std::to_string(protocol::max_combinations) + " folds");
+      std::vector<std::size_t> pick(k);  // the current K-subset, lexicographic order
+      std::iota(pick.begin(), pick.end(), std::size_t{0});
+      while (true) {
+        std::set<std::string> train_set, test;
+        std::string name;
+        for (std::size_t j : pick) train_set.insert(names[j]), name += (name.empty() ? "" : "+") + names[j];
+        for (const auto& s : all)
+          if (!train_set.count(s)) test.insert(s);
+        out.push_back(split_by(test, name));
+        std::size_t j = k;  // advance: the rightmost index that can still move
+        while (j > 0 && pick[j - 1] == m - k + (j - 1)) --j;
+        if (j == 0) break;
+        ++pick[j - 1];
+        for (std::size_t t = j; t < k; ++t) pick[t] = pick[t - 1] + 1;
+      }
+      break;
+    }
     case protocol::kind::kfold: {
       if (static_cast<std::size_t>(p.k) > n)
         throw invalid_argument("protocol '" + p.spec + "': K = " + std::to_string(p.k) + " exceeds the " + std::to_string(n) + " videos");
@@ -117,6 +178,17 @@ inline std::vector<fold> make_folds(const protocol& p, const std::vector<std::st
     }
   }
   return out;
+}
+
+/// True if some video is in the test set of more than one fold (train:K with
+/// K < n - 1): then per-video results pool several models and folds should be
+/// reported one by one.
+inline bool tests_overlap(const std::vector<fold>& folds) {
+  std::set<std::size_t> seen;
+  for (const auto& f : folds)
+    for (std::size_t i : f.test)
+      if (!seen.insert(i).second) return true;
+  return false;
 }
 
 }  // namespace kintraj::learn
