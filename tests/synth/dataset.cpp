@@ -1,5 +1,6 @@
 #include <kintraj/synth/dataset.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -12,6 +13,7 @@
 #include <catch2/catch.hpp>
 
 #include <set>
+#include <vector>
 
 using namespace kintraj;
 using namespace kintraj::synth;
@@ -59,6 +61,79 @@ TEST_CASE("a smaller dataset keeps the same videos", "[synth]") {
   CHECK(make_dataset(other).front().motion.speed != big.front().motion.speed);
 }
 
+namespace {
+/// The first `n` videos of `o` as rendered bytes (depth and colour of frames 0 and mid).
+std::vector<std::vector<unsigned char>> rendered(const std::vector<sequence_spec>& specs, std::size_t n) {
+  std::vector<std::vector<unsigned char>> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    const video v(specs[i]);
+    for (const int f : {0, v.size() / 2}) {
+      const auto fr = v.frame(f);
+      const auto* d = reinterpret_cast<const unsigned char*>(fr.depth_m.data());
+      const auto* c = reinterpret_cast<const unsigned char*>(fr.colour.data());
+      out.emplace_back(d, d + fr.depth_m.size() * sizeof(*fr.depth_m.data()));
+      out.emplace_back(c, c + fr.colour.size() * sizeof(*fr.colour.data()));
+    }
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("noise and variation scales default to the difficulty and act separately", "[synth]") {
+  for (const double difficulty : {0.0, 1.0, 2.0}) {
+    dataset_options base;
+    base.width = 80;
+    base.height = 60;
+    base.subjects = 2;
+    base.repetitions = 1;
+    base.gestures = {gesture::ring, gesture::push};
+    base.difficulty = difficulty;
+    CHECK(base.noise() == difficulty);
+    CHECK(base.variation() == difficulty);
+    dataset_options both = base;  // both scales set to the difficulty: the same videos, bit for bit
+    both.noise_scale = difficulty;
+    both.variation_scale = difficulty;
+    const auto a = make_dataset(base), b = make_dataset(both);
+    REQUIRE(a.size() == 4);
+    CHECK(rendered(a, 2) == rendered(b, 2));
+    // and the same as drawing with the difficulty directly (how make_dataset drew before the split)
+    const auto person = sample_subject(base.ranges, difficulty, base.seed, 0);
+    const auto q = sample_repetition(base.ranges, difficulty, person, gesture::ring, 0, base.seed);
+    CHECK(a[0].motion.speed == q.motion.speed);
+    CHECK(a[0].stage.distance_m == q.stage.distance_m);
+    CHECK(a[0].sensor.depth_noise_scale == sensor_at(base.sensor, difficulty).depth_noise_scale);
+    CHECK(a[0].noisy == (difficulty > 0));
+  }
+  dataset_options d1;
+  d1.subjects = 2;
+  d1.repetitions = 2;
+  dataset_options noise_only = d1, variation_only = d1, d2 = d1;
+  noise_only.noise_scale = 2;
+  variation_only.variation_scale = 2;
+  d2.difficulty = 2;
+  const auto s1 = make_dataset(d1), sn = make_dataset(noise_only), sv = make_dataset(variation_only), s2 = make_dataset(d2);
+  REQUIRE(s1.size() == sn.size());
+  for (std::size_t i = 0; i < s1.size(); ++i) {
+    // --noise 2: the people and repetitions of difficulty 1, the sensor of difficulty 2
+    CHECK(sn[i].motion.speed == s1[i].motion.speed);
+    CHECK(sn[i].stage.distance_m == s1[i].stage.distance_m);
+    CHECK(sn[i].body.stature_m == s1[i].body.stature_m);
+    CHECK(sn[i].sensor.depth_noise_scale == s2[i].sensor.depth_noise_scale);
+    CHECK(sn[i].sensor.colour_sigma == s2[i].sensor.colour_sigma);
+    // --variation 2: the people and repetitions of difficulty 2, the sensor of difficulty 1
+    CHECK(sv[i].motion.speed == s2[i].motion.speed);
+    CHECK(sv[i].stage.distance_m == s2[i].stage.distance_m);
+    CHECK(sv[i].body.stature_m == s2[i].body.stature_m);
+    CHECK(sv[i].sensor.depth_noise_scale == s1[i].sensor.depth_noise_scale);
+    CHECK(sv[i].sensor.colour_sigma == s1[i].sensor.colour_sigma);
+  }
+  CHECK(sn.front().sensor.depth_noise_scale == 2 * s1.front().sensor.depth_noise_scale);
+  CHECK(sv.front().motion.speed != s1.front().motion.speed);  // the split is not vacuous
+  dataset_options quiet = d1;  // noise 0 renders noise-free whatever the variation
+  quiet.noise_scale = 0;
+  CHECK_FALSE(make_dataset(quiet).front().noisy);
+}
+
 TEST_CASE("bad dataset options are rejected", "[synth]") {
   dataset_options o;
   o.subjects = 0;
@@ -71,6 +146,15 @@ TEST_CASE("bad dataset options are rejected", "[synth]") {
   CHECK_THROWS_AS(make_dataset(o), invalid_argument);
   o = {};
   o.difficulty = 9;
+  CHECK_THROWS_AS(make_dataset(o), invalid_argument);
+  o = {};
+  o.noise_scale = -0.5;
+  CHECK_THROWS_WITH(make_dataset(o), Catch::Contains("noise scale"));
+  o = {};
+  o.variation_scale = 4.5;
+  CHECK_THROWS_WITH(make_dataset(o), Catch::Contains("variation scale"));
+  o = {};
+  o.variation_scale = std::nan("");
   CHECK_THROWS_AS(make_dataset(o), invalid_argument);
 }
 

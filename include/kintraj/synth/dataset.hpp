@@ -6,6 +6,7 @@
 /// performs every gesture a number of times (5 x 5 x 5 = 125 videos by default).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,12 +27,22 @@ struct dataset_options {
   int height = 240;
   double fps = 30.0;
   std::uint64_t seed = 1;
-  double difficulty = 1.0;  ///< see kintraj/synth/variation.hpp
+  double difficulty = 1.0;  ///< see kintraj/synth/variation.hpp; both scales below default to it
+  /// The sensor-noise scale alone (`sensor_at`); `difficulty` when unset.
+  std::optional<double> noise_scale;
+  /// The person-to-person and repetition variation scale alone (`sample_subject`,
+  /// `sample_repetition`); `difficulty` when unset.
+  std::optional<double> variation_scale;
   variation_ranges ranges;
-  kinect_v1_noise sensor;  ///< at difficulty 1; scaled by sensor_at
+  kinect_v1_noise sensor;  ///< at noise scale 1; scaled by sensor_at
+
+  /// The sensor-noise scale in effect.
+  double noise() const { return noise_scale.value_or(difficulty); }
+  /// The variation scale in effect.
+  double variation() const { return variation_scale.value_or(difficulty); }
 
   /// Throws `invalid_argument` on counts outside [1, 99] or [1, 999], no or repeated
-  /// gestures, a bad size or fps, or a difficulty outside [0, 4].
+  /// gestures, a bad size or fps, or a difficulty, noise or variation scale outside [0, 4].
   void validate() const {
     if (subjects < 1 || subjects > 99) throw invalid_argument("dataset: subjects must lie in [1, 99]");
     if (repetitions < 1 || repetitions > 999) throw invalid_argument("dataset: repetitions must lie in [1, 999]");
@@ -41,6 +52,9 @@ struct dataset_options {
         if (gestures[i] == gestures[j])
           throw invalid_argument("dataset: gesture '" + std::string(to_string(gestures[i])) + "' listed twice");
     detail::check_difficulty(difficulty);
+    if (!(noise() >= 0 && noise() <= 4)) throw invalid_argument("dataset: the noise scale must lie in [0, 4], got " + std::to_string(noise()));
+    if (!(variation() >= 0 && variation() <= 4))
+      throw invalid_argument("dataset: the variation scale must lie in [0, 4], got " + std::to_string(variation()));
     sequence_spec probe;
     probe.width = width;
     probe.height = height;
@@ -49,14 +63,14 @@ struct dataset_options {
   }
 };
 
-/// Gives `q` the dataset's image size, frame rate and sensor (`sensor_at(o.sensor, o.difficulty)`);
-/// difficulty 0 renders noise-free.
+/// Gives `q` the dataset's image size, frame rate and sensor (`sensor_at(o.sensor, o.noise())`);
+/// noise scale 0 renders noise-free.
 inline void apply_rendering(const dataset_options& o, const kinect_v1_noise& sensor, sequence_spec& q) {
   q.width = o.width;
   q.height = o.height;
   q.fps = o.fps;
   q.sensor = sensor;
-  q.noisy = o.difficulty > 0;
+  q.noisy = o.noise() > 0;
 }
 
 /// The videos of the dataset, ordered by subject, then gesture (in the order
@@ -64,12 +78,12 @@ inline void apply_rendering(const dataset_options& o, const kinect_v1_noise& sen
 inline std::vector<sequence_spec> make_dataset(const dataset_options& o) {
   o.validate();
   std::vector<sequence_spec> out;
-  const kinect_v1_noise sensor = sensor_at(o.sensor, o.difficulty);
+  const kinect_v1_noise sensor = sensor_at(o.sensor, o.noise());
   for (int s = 0; s < o.subjects; ++s) {
-    const subject_params person = sample_subject(o.ranges, o.difficulty, o.seed, s);
+    const subject_params person = sample_subject(o.ranges, o.variation(), o.seed, s);
     for (const gesture g : o.gestures)
       for (int r = 0; r < o.repetitions; ++r) {
-        sequence_spec q = sample_repetition(o.ranges, o.difficulty, person, g, r, o.seed);
+        sequence_spec q = sample_repetition(o.ranges, o.variation(), person, g, r, o.seed);
         apply_rendering(o, sensor, q);
         out.push_back(std::move(q));
       }

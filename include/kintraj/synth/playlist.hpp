@@ -95,11 +95,11 @@ inline std::vector<sequence_spec> gesture_sequence(const dataset_options& o, int
   if (gestures.empty()) throw invalid_argument("gesture_sequence: no gestures");
   if (subject < 0 || rep < 0) throw invalid_argument("gesture_sequence: subject and rep must be >= 0");
   if (!(idle_s >= 0 && std::isfinite(idle_s))) throw invalid_argument("gesture_sequence: idle_s must be >= 0");
-  const subject_params person = sample_subject(o.ranges, o.difficulty, o.seed, subject);
-  const kinect_v1_noise sensor = sensor_at(o.sensor, o.difficulty);
+  const subject_params person = sample_subject(o.ranges, o.variation(), o.seed, subject);
+  const kinect_v1_noise sensor = sensor_at(o.sensor, o.noise());
   std::vector<sequence_spec> out;
   for (const gesture g : gestures) {
-    sequence_spec q = sample_repetition(o.ranges, o.difficulty, person, g, rep, o.seed);
+    sequence_spec q = sample_repetition(o.ranges, o.variation(), person, g, rep, o.seed);
     if (!out.empty()) {
       q.stage = out.front().stage;
       q.wall_distance_m = out.front().wall_distance_m;
