@@ -1,11 +1,18 @@
 // kintraj_gesture: bag-of-kinematic-words gesture recognition on a dataset manifest.
-//   kintraj_gesture eval    --dataset manifest.csv [--protocol loso|kfold:K|subjects:a+b] [--report DIR]
+//   kintraj_gesture eval    --dataset manifest.csv [--protocol loso|kfold:K|subjects:a+b|train:K] [--report DIR]
 //   kintraj_gesture train   --dataset manifest.csv --model model.yml
 //   kintraj_gesture predict --model model.yml --tracks tracks.csv | --sequence DIR
 // Sequence manifests and --sequence run scene flow + the dense tracker: --flow-preset P
 //   --static-camera on|off  --track-stride W  --track-length L  --min-spread M
 //   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
-//                           [--difficulty X] [--flow-preset realtime|balanced|accurate] [--roi on|off]
+//                           [--difficulty X] [--noise X] [--variation X] [--protocol loso|train:K|...]
+//                           [--flow-preset realtime|balanced|accurate] [--roi on|off]
+// Protocols: loso (leave one subject out), kfold:K, subjects:a+b (test on those), train:K (every
+//   K-subject training set, testing on the other subjects: the paper's Table 4 is train:3 of 4);
+//   when folds test a video more than once, a per-fold table (training subjects -> accuracy)
+//   follows the report, which then counts every (fold, test video) pair.
+// --difficulty X scales the person-to-person variation and the sensor noise together (0..4);
+//   --noise X and --variation X set either scale alone (docs/synth.md).
 // Common options: --codebook K  --gestures a,b,c  --cache DIR  --preset paper|skeleton
 //   --kernel chi2|rbf|linear  --encoding hard|soft  --window L[:stride]  --channels all|0-3/4-7/...
 //   --step METRES  --sigma FRAMES  --fps F  --seed N  --C c1,c2,...
@@ -291,6 +298,79 @@ std::vector<std::pair<std::string, std::string>> params_json(const options& o) {
           {"fps", std::to_string(o.kin.fps)}, {"seed", std::to_string(o.seed)}};
 }
 
+/// True when the folds are reported one by one: train:K, or any protocol whose folds
+/// test a video more than once.
+bool by_fold(const learn::protocol& p, const std::vector<learn::fold>& folds) {
+  return p.type == learn::protocol::kind::train || learn::tests_overlap(folds);
+}
+
+/// The report of a cross-validation: per video when each is tested once, else over
+/// every (fold, test video) pair.
+learn::classification_report fold_report(const learn::cv_outcome& r, const std::vector<learn::fold>& folds, bool per_fold,
+                                         const std::vector<int>& labels, const std::vector<std::string>& subjects,
+                                         const std::vector<std::string>& classes, const std::string& spec,
+                                         std::vector<std::pair<std::string, std::string>> params) {
+  if (!per_fold) return learn::make_report(labels, r.predicted, subjects, classes, spec, std::move(params));
+  const auto pooled = learn::pool(r, folds, labels, subjects);
+  return learn::make_report(pooled.truth, pooled.predicted, pooled.subjects, classes, spec, std::move(params));
+}
+
+/// Mean, min and max of the folds' accuracies.
+struct fold_summary {
+  double mean = 0, min = 1, max = 0;
+};
+
+fold_summary summarise(const learn::cv_outcome& r) {
+  fold_summary s;
+  for (const auto& f : r.per_fold) {
+    s.mean += f.accuracy / static_cast<double>(r.per_fold.size());
+    s.min = std::min(s.min, f.accuracy);
+    s.max = std::max(s.max, f.accuracy);
+  }
+  return s;
+}
+
+/// The subjects a fold tests on, "s04+s05".
+std::string tested_subjects(const learn::fold& f, const std::vector<std::string>& subjects) {
+  std::set<std::string> t;
+  for (std::size_t i : f.test) t.insert(subjects[i]);
+  std::string out;
+  for (const auto& x : t) out += (out.empty() ? "" : "+") + x;
+  return out;
+}
+
+/// Prints the per-fold table and, with a report folder, writes per_fold.csv
+/// (fold,tested_on,videos,correct,accuracy).
+void report_folds(const learn::cv_outcome& r, const std::vector<learn::fold>& folds, const std::vector<std::string>& subjects,
+                  std::size_t n_videos, const std::string& report_dir) {
+  std::size_t pairs = 0;
+  for (const auto& f : folds) pairs += f.test.size();
+  std::printf("\nper fold: trained on -> accuracy on the held-out videos (the report above counts all %zu (fold, video) pairs of %zu videos)\n",
+              pairs, n_videos);
+  std::printf("%-28s %-20s %7s %8s\n", "trained on", "tested on", "videos", "accuracy");
+  std::ostringstream csv;
+  csv << "fold,tested_on,videos,correct,accuracy\n";
+  for (std::size_t f = 0; f < folds.size(); ++f) {
+    const auto& o = r.per_fold[f];
+    const std::string t = tested_subjects(folds[f], subjects);
+    std::printf("%-28s %-20s %7zu %7.1f%%\n", o.name.c_str(), t.c_str(), folds[f].test.size(), 100 * o.accuracy);
+    char acc[32];
+    std::snprintf(acc, sizeof acc, "%.6g", o.accuracy);
+    csv << o.name << ',' << t << ',' << folds[f].test.size() << ',' << o.correct << ',' << acc << '\n';
+  }
+  const auto s = summarise(r);
+  std::printf("%-28s %-20s %7s %7.1f%%  (min %.1f%%, max %.1f%%)\n", "mean of folds", "", "", 100 * s.mean, 100 * s.min, 100 * s.max);
+  if (report_dir.empty()) return;
+  const fs::path p = fs::path(report_dir) / "per_fold.csv";
+  const std::string text = csv.str();
+  io::write_atomically(p, [&](const fs::path& tmp) {
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) throw file_error(p, "cannot write");
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    if (std::fclose(f) != 0 || !ok) throw file_error(p, "write failed");
+  });
+}
+
 int eval(const options& o) {
   if (!o.report.empty() && fs::exists(o.report) && !fs::is_directory(o.report))
     throw file_error(o.report, "report folder: exists and is not a folder");
@@ -299,12 +379,12 @@ int eval(const options& o) {
   const auto folds = learn::make_folds(proto, d.subjects, d.labels, o.seed);
   progress_bar bar("folds", folds.size());
   const auto r = learn::cross_validate(d.videos, d.labels, d.classes, folds, classifier(o), [&](std::size_t a, std::size_t) { bar.update(a); });
-  const auto rep = learn::make_report(d.labels, r.predicted, d.subjects, d.classes, o.protocol, params_json(o));
+  const bool per_fold = by_fold(proto, folds);
+  const auto rep = fold_report(r, folds, per_fold, d.labels, d.subjects, d.classes, o.protocol, params_json(o));
   learn::print_report(stdout, rep);
-  if (!o.report.empty()) {
-    learn::write_report(o.report, rep);
-    std::printf("\nreport written to %s\n", o.report.c_str());
-  }
+  if (!o.report.empty()) learn::write_report(o.report, rep);
+  if (per_fold) report_folds(r, folds, d.subjects, d.videos.size(), o.report);
+  if (!o.report.empty()) std::printf("\nreport written to %s\n", o.report.c_str());
   return 0;
 }
 
@@ -363,7 +443,8 @@ int predict(options o) {
 // ---------------------------------------------------------------------------------------------
 // demo: render the built-in synthetic RGB-D gesture dataset (kintraj/synth), run the whole
 // pipeline (scene flow, dense 3D+t trajectories, kinematic words, SVM) on every video, and
-// evaluate leave-one-subject-out, as the paper's Tables 1-3 and Fig. 7.
+// evaluate leave-one-subject-out, as the paper's Tables 1-3 and Fig. 7, or by another
+// protocol (--protocol train:3 on 4 subjects: Table 4).
 
 struct demo_options {
   std::string report = "kintraj-demo";
@@ -374,6 +455,7 @@ struct demo_options {
   /// 1.6 cm at 3.2 m), so sensor jitter on the static background is not taken for motion.
   double min_spread_m = 0.03;
   bool roi = true;
+  std::string protocol = "loso";
   options learning{};
 };
 
@@ -394,6 +476,9 @@ demo_options parse_demo(int argc, char** argv) {
     else if (k == "--reps") d.data.repetitions = static_cast<int>(integer(k, v, 1, 999));
     else if (k == "--seed") d.data.seed = static_cast<std::uint64_t>(integer(k, v, 0, 1LL << 53));
     else if (k == "--difficulty") d.data.difficulty = number(k, v);
+    else if (k == "--noise") d.data.noise_scale = number(k, v);
+    else if (k == "--variation") d.data.variation_scale = number(k, v);
+    else if (k == "--protocol") d.protocol = v;
     else if (k == "--fps") d.data.fps = number(k, v);
     else if (k == "--flow-preset") d.flow_preset = flow::preset_from_string(v);
     else if (k == "--stride") d.stride = static_cast<int>(integer(k, v, 1, 1000000));
@@ -416,6 +501,7 @@ demo_options parse_demo(int argc, char** argv) {
     } else throw invalid_argument("demo: unknown option '" + k + "'");
   }
   d.data.validate();
+  learn::protocol::parse(d.protocol);
   d.learning.kin.fps = d.data.fps;
   return d;
 }
@@ -435,6 +521,21 @@ int demo(int argc, char** argv) {
   const auto t0 = clock::now();
   const demo_options d = parse_demo(argc, argv);
   const auto specs = synth::make_dataset(d.data);
+  std::vector<std::string> classes;
+  for (const auto g : d.data.gestures) classes.emplace_back(synth::to_string(g));
+  std::vector<std::string> sorted = classes;
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<int> labels;
+  std::vector<std::string> subjects;
+  for (const auto& s : specs) {
+    const std::string g(synth::to_string(s.motion.kind));
+    labels.push_back(static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), g) - sorted.begin()));
+    subjects.push_back(s.subject);
+  }
+  // The folds before any rendering, so that a protocol the data cannot serve fails at once.
+  const auto proto = learn::protocol::parse(d.protocol);
+  const auto folds = learn::make_folds(proto, subjects, labels, d.learning.seed);
+  const bool per_fold = by_fold(proto, folds);
   std::size_t total_frames = 0;
   for (const auto& s : specs) total_frames += static_cast<std::size_t>(s.frame_count());
   std::printf("kintraj demo: %zu synthetic RGB-D videos (%d subjects x %zu gestures x %d repetitions), %dx%d at %g fps, %zu frames\n",
@@ -485,27 +586,16 @@ int demo(int argc, char** argv) {
   std::printf("trajectories: %zu accepted (%.0f per video) in %.1f s (%.0f frames/s)\n", all_tracks,
               double(all_tracks) / double(specs.size()), t_tracks, double(total_frames) / t_tracks);
 
-  std::vector<std::string> classes;
-  for (const auto g : d.data.gestures) classes.emplace_back(synth::to_string(g));
-  std::vector<std::string> sorted = classes;
-  std::sort(sorted.begin(), sorted.end());
-  std::vector<int> labels;
-  std::vector<std::string> subjects;
-  for (const auto& s : specs) {
-    const std::string g(synth::to_string(s.motion.kind));
-    labels.push_back(static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), g) - sorted.begin()));
-    subjects.push_back(s.subject);
-  }
-  const auto proto = learn::protocol::parse("loso");
-  const auto folds = learn::make_folds(proto, subjects, labels, d.learning.seed);
   const auto r = learn::cross_validate(videos, labels, sorted, folds, classifier(d.learning));
   auto params = params_json(d.learning);
   params.emplace_back("flow_preset", std::string("\"") + flow::to_string(d.flow_preset) + "\"");
   params.emplace_back("difficulty", std::to_string(d.data.difficulty));
+  params.emplace_back("noise", std::to_string(d.data.noise()));
+  params.emplace_back("variation", std::to_string(d.data.variation()));
   params.emplace_back("size", "\"" + std::to_string(d.data.width) + "x" + std::to_string(d.data.height) + "\"");
   params.emplace_back("tracker_stride", std::to_string(d.stride));
   params.emplace_back("tracker_length", std::to_string(d.length));
-  const auto rep = learn::make_report(labels, r.predicted, subjects, sorted, "loso", params);
+  const auto rep = fold_report(r, folds, per_fold, labels, subjects, sorted, d.protocol, params);
   std::printf("\n");
   learn::print_report(stdout, rep);
 
@@ -513,6 +603,7 @@ int demo(int argc, char** argv) {
   // trajectories (Fig. 5), both from the first video.
   fs::create_directories(d.report);
   learn::write_report(d.report, rep);
+  if (per_fold) report_folds(r, folds, subjects, specs.size(), d.report);
   const synth::video v0(specs.front());
   const int mid = v0.size() / 2;
   const rgbd_frame fa = v0.frame(mid), fb = v0.frame(mid + 1);
@@ -524,7 +615,16 @@ int demo(int argc, char** argv) {
   io::write_atomically(fs::path(d.report) / "trajectories.png", [&](const fs::path& tmp) { io::write_image_file(tmp, fig); });
   const double total = std::chrono::duration<double>(clock::now() - t0).count();
   std::printf("\nreport, confusion.png, scene_flow.png and trajectories.png written to %s\n", d.report.c_str());
-  std::printf("mean leave-one-subject-out accuracy %.1f%%; total %.1f s wall\n", 100.0 * rep.mean_subject_accuracy, total);
+  if (per_fold) {
+    const auto s = summarise(r);
+    std::printf("mean accuracy over the %zu folds of %s %.1f%% (min %.1f%%, max %.1f%%); total %.1f s wall\n", folds.size(),
+                d.protocol.c_str(), 100.0 * s.mean, 100.0 * s.min, 100.0 * s.max, total);
+  } else if (proto.type == learn::protocol::kind::loso) {
+    std::printf("mean leave-one-subject-out accuracy %.1f%%; total %.1f s wall\n", 100.0 * rep.mean_subject_accuracy, total);
+  } else {
+    std::printf("accuracy (%s) %.1f%%, mean of subjects %.1f%%; total %.1f s wall\n", d.protocol.c_str(), 100.0 * rep.accuracy,
+                100.0 * rep.mean_subject_accuracy, total);
+  }
   return 0;
 }
 

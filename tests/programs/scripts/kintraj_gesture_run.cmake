@@ -60,6 +60,25 @@ if(NOT ERR MATCHES "cache: 47 of 48 videos reused")
   message(FATAL_ERROR "corrupt entry not recomputed:\n${ERR}")
 endif()
 
+# every 2-of-4-subject training set: C(4, 2) = 6 folds, each video tested by 3 of them;
+# the per-fold table and per_fold.csv, and a report over all (fold, video) pairs
+run_ok(eval --dataset "${WORK}/data/manifest.csv" --protocol train:2 --codebook 8 --C 10 --cache "${WORK}/cache"
+       --report "${WORK}/report_train2")
+if(NOT OUT MATCHES "per fold: trained on" OR NOT OUT MATCHES "p0\\+p1 +p2\\+p3" OR NOT OUT MATCHES "mean of folds")
+  message(FATAL_ERROR "eval --protocol train:2 printed no per-fold table:\n${OUT}")
+endif()
+file(STRINGS "${WORK}/report_train2/per_fold.csv" fold_rows)
+list(LENGTH fold_rows n_rows)
+if(NOT n_rows EQUAL 7)
+  message(FATAL_ERROR "per_fold.csv should have a header and 6 folds, has ${n_rows} lines")
+endif()
+file(READ "${WORK}/report_train2/report.json" json)
+string(JSON n GET "${json}" n_videos)
+if(NOT n EQUAL 144)
+  message(FATAL_ERROR "train:2 report should count 6 x 24 = 144 (fold, video) pairs, got ${n}")
+endif()
+run_fails("K must lie in" eval --dataset "${WORK}/data/manifest.csv" --protocol train:4)
+
 # train / predict
 run_ok(train --dataset "${WORK}/data/manifest.csv" --model "${WORK}/model.yml" --codebook 16 --C 10)
 run_ok(predict --model "${WORK}/model.yml" --tracks "${WORK}/data/tracks/p0_helix1.csv")
