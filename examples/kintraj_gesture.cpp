@@ -37,7 +37,10 @@ namespace {
 struct options {
   std::string command, dataset, protocol = "loso", report, cache, model, tracks, sequence, preset = "paper";
   std::string gestures, channels = "all", kernel = "chi2", encoding = "hard", c_grid;
-  int codebook = 250, window = 0, stride = 5;
+  /// Per-window features, comma-separated: kin (the paper's 8 scalars, metres), and in the
+  /// body frame (kinematics/body_frame.hpp): bkin (the 8 scalars), pos, disp, shape.
+  std::string features = "kin";
+  int codebook = 250, window = 0, stride = 5, pyramid = 1;
   unsigned seed = 1;
   kinematics::kinematic_params kin{};
   /// RGB-D sequences (sequence manifests, predict --sequence): scene flow + dense tracker.
@@ -123,6 +126,8 @@ options parse(int argc, char** argv) {
     else if (k == "--track-length") o.tracking.pruning.length = static_cast<int>(integer(k, v, 0, 1000000));
     else if (k == "--min-spread") o.tracking.pruning.min_spread_m = number(k, v);
     else if (k == "--channels") o.channels = v;
+    else if (k == "--features") o.features = v;
+    else if (k == "--pyramid") o.pyramid = static_cast<int>(integer(k, v, 1, 4));
     else if (k == "--kernel") o.kernel = v;
     else if (k == "--encoding") o.encoding = v;
     else if (k == "--C") o.c_grid = v;
@@ -176,17 +181,57 @@ std::string descriptor_key(const options& o) {
   std::snprintf(b, sizeof b, "paper8|fps=%.9g|sigma=%.9g|step=%.9g|vmin=%.9g|hmin=%.9g|log=%d|win=%d:%d|ch=%s", o.kin.fps,
                 o.kin.smoothing_sigma_frames, o.kin.step_m, o.kin.min_speed_mps, o.kin.min_height_m, int(o.kin.compress_tails),
                 o.window, o.stride, o.channels.c_str());
-  return b;
+  std::string key = b;
+  if (o.features != "kin" || o.pyramid != 1) key += "|feat=" + o.features + "|pyr=" + std::to_string(o.pyramid);
+  return key;
 }
 
+/// The per-window feature matrices of one group of tracks (one per pyramid cell),
+/// the parts of `o.features` side by side.
+std::vector<Eigen::MatrixXd> group_matrices(const std::vector<trajectory>& raw, const std::vector<trajectory>& body, const options& o) {
+  const int cells = (1 << o.pyramid) - 1;
+  std::vector<std::vector<Eigen::MatrixXd>> parts;
+  auto add = [&](const auto& f, const std::vector<trajectory>& ts) {
+    parts.push_back(kinematics::pyramid_descriptor_matrices(f, ts, o.window, o.stride, o.pyramid));
+  };
+  for (const auto& name : split(o.features, ',')) {
+    if (name == "kin") add(kinematics::make_paper_descriptor(o.kin), raw);
+    else if (name == "bkin") add(kinematics::make_paper_descriptor(o.kin), body);
+    else if (name == "pos") add(kinematics::centroid{}, body);
+    else if (name == "disp") add(kinematics::displacement{}, body);
+    else if (name == "shape") add(kinematics::displacement_shape<5>{}, body);
+    else throw invalid_argument("--features: unknown feature '" + name + "' (expected kin, bkin, pos, disp, shape)");
+  }
+  if (parts.empty()) throw invalid_argument("--features: no features in '" + o.features + "'");
+  std::vector<Eigen::MatrixXd> out;
+  for (int c = 0; c < cells; ++c) {
+    Eigen::Index cols = 0;
+    for (const auto& p : parts) cols += p[static_cast<std::size_t>(c)].cols();
+    Eigen::MatrixXd X(parts.front()[static_cast<std::size_t>(c)].rows(), cols);
+    Eigen::Index at = 0;
+    for (const auto& p : parts) {
+      X.middleCols(at, p[static_cast<std::size_t>(c)].cols()) = p[static_cast<std::size_t>(c)];
+      at += p[static_cast<std::size_t>(c)].cols();
+    }
+    out.push_back(std::move(X));
+  }
+  return out;
+}
+
+/// Channels: per joint group (`--channels`), per temporal-pyramid cell (`--pyramid`).
 learn::video_features describe(const std::vector<trajectory>& tracks, const options& o) {
   const channel_map cm(o.channels);
-  std::vector<std::vector<trajectory>> by(cm.count());
+  const bool needs_body = o.features != "kin";
+  const auto frame = needs_body ? kinematics::estimate_body_frame(tracks) : kinematics::body_frame{};
+  std::vector<std::vector<trajectory>> by(cm.count()), by_body(cm.count());
   for (const auto& t : tracks)
-    if (const int c = cm.of(t.id); c >= 0) by[static_cast<std::size_t>(c)].push_back(t);
-  const auto f = kinematics::make_paper_descriptor(o.kin);
+    if (const int c = cm.of(t.id); c >= 0) {
+      by[static_cast<std::size_t>(c)].push_back(t);
+      if (needs_body) by_body[static_cast<std::size_t>(c)].push_back(frame.apply(t));
+    }
   learn::video_features v;
-  for (const auto& ts : by) v.channels.push_back(kinematics::descriptor_matrix(f, ts, o.window, o.stride));
+  for (std::size_t g = 0; g < by.size(); ++g)
+    for (auto& m : group_matrices(by[g], by_body[g], o)) v.channels.push_back(std::move(m));
   return v;
 }
 
@@ -287,7 +332,7 @@ std::vector<std::pair<std::string, std::string>> params_json(const options& o) {
   auto q = [](const std::string& s) { return "\"" + s + "\""; };
   return {{"preset", q(o.preset)},          {"codebook", std::to_string(o.codebook)}, {"kernel", q(o.kernel)},
           {"encoding", q(o.encoding)},      {"window", std::to_string(o.window)},     {"stride", std::to_string(o.stride)},
-          {"channels", q(o.channels)},      {"step_m", std::to_string(o.kin.step_m)}, {"sigma_frames", std::to_string(o.kin.smoothing_sigma_frames)},
+          {"channels", q(o.channels)},      {"features", q(o.features)}, {"pyramid", std::to_string(o.pyramid)}, {"step_m", std::to_string(o.kin.step_m)}, {"sigma_frames", std::to_string(o.kin.smoothing_sigma_frames)},
           {"fps", std::to_string(o.kin.fps)}, {"seed", std::to_string(o.seed)}};
 }
 
@@ -319,7 +364,8 @@ int train(const options& o) {
   m.save(o.model, [&](cv::FileStorage& fs) {
     fs << "descriptor" << "{" << "fps" << o.kin.fps << "sigma_frames" << o.kin.smoothing_sigma_frames << "step_m" << o.kin.step_m
        << "min_speed_mps" << o.kin.min_speed_mps << "min_height_m" << o.kin.min_height_m << "compress_tails" << int(o.kin.compress_tails)
-       << "window" << o.window << "stride" << o.stride << "channels" << o.channels << "}";
+       << "window" << o.window << "stride" << o.stride << "channels" << o.channels << "features" << o.features
+       << "pyramid" << o.pyramid << "}";
     fs << "tracking" << "{" << "flow_preset" << flow::to_string(o.tracking.flow_preset)
        << "static_camera" << int(o.tracking.static_camera.has_value()) << "stride_px" << o.tracking.sampling.stride_px
        << "length" << o.tracking.pruning.length << "min_spread_m" << o.tracking.pruning.min_spread_m << "}";
@@ -343,6 +389,8 @@ int predict(options o) {
     o.window = static_cast<int>(n["window"]);
     o.stride = static_cast<int>(n["stride"]);
     o.channels = static_cast<std::string>(n["channels"]);
+    if (!n["features"].empty()) o.features = static_cast<std::string>(n["features"]);  // older models: the paper's scalars
+    if (!n["pyramid"].empty()) o.pyramid = static_cast<int>(n["pyramid"]);
     if (const auto t = fs["tracking"]; !t.empty()) {  // the tracker the model was trained with
       o.tracking.flow_preset = flow::preset_from_string(static_cast<std::string>(t["flow_preset"]));
       o.tracking.static_camera = static_cast<int>(t["static_camera"]) ? std::optional<flow::motion_region_params>(flow::motion_region_params{}) : std::nullopt;

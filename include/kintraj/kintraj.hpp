@@ -46,6 +46,7 @@
 #include "kintraj/io/sequence.hpp"
 #include "kintraj/io/trajectory_io.hpp"
 #include "kintraj/io/vector_frame_source.hpp"
+#include "kintraj/kinematics/body_frame.hpp"
 #include "kintraj/kinematics/concepts.hpp"
 #include "kintraj/kinematics/curvature.hpp"
 #include "kintraj/kinematics/descriptor.hpp"

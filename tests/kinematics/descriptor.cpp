@@ -44,3 +44,25 @@ TEST_CASE("windows cut a trajectory into overlapping pieces and descriptor rows 
   CHECK(X.rows() == 8 + 4);
   CHECK(X.cols() == 8);
 }
+
+TEST_CASE("a temporal pyramid puts each window in the cell of its centre frame", "[kinematics]") {
+  const auto f = make_paper_descriptor();
+  std::vector<kintraj::trajectory> ts{wiggle(1, 61), wiggle(2, 61)};
+  ts[0].start_frame = ts[1].start_frame = 100;
+  const auto cells = pyramid_descriptor_matrices(f, ts, 15, 5, 2);
+  REQUIRE(cells.size() == 3);
+  const Eigen::MatrixXd whole = descriptor_matrix(f, ts, 15, 5);
+  CHECK(cells[0].rows() == whole.rows());
+  CHECK((cells[0] - whole).cwiseAbs().maxCoeff() == 0);
+  // Window starts 0, 5, ..., 45 (10 per track); centres start + 7 fall before frame 30.5
+  // of the 61-frame span for starts 0-20 (5 windows), after it for 25-45 (5 windows).
+  CHECK(cells[1].rows() == 10);
+  CHECK(cells[2].rows() == 10);
+  CHECK((cells[1].row(0) - whole.row(0)).cwiseAbs().maxCoeff() == 0);
+  CHECK((cells[2].row(0) - whole.row(5)).cwiseAbs().maxCoeff() == 0);
+  const auto one = pyramid_descriptor_matrices(f, ts, 15, 5, 1);
+  REQUIRE(one.size() == 1);
+  CHECK(one[0].rows() == whole.rows());
+  CHECK(pyramid_descriptor_matrices(f, ts, 15, 5, 3).size() == 7);
+  CHECK_THROWS_AS(pyramid_descriptor_matrices(f, ts, 15, 5, 0), kintraj::invalid_argument);
+}

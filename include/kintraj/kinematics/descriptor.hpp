@@ -6,6 +6,7 @@
 /// kinematic descriptor; windowing of long trajectories; descriptor matrices.
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <tuple>
 #include <type_traits>
@@ -96,6 +97,46 @@ Eigen::MatrixXd descriptor_matrix(const F& f, const std::vector<trajectory>& tra
   Eigen::MatrixXd X(static_cast<Eigen::Index>(parts.size()), F::dimension);
   for (std::size_t i = 0; i < parts.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = Eigen::VectorXd(f(parts[i])).transpose();
   return X;
+}
+
+/// A temporal pyramid of descriptor matrices (Laptev et al. 2008's spatio-temporal
+/// grids, in time only): level l = 1..levels cuts the tracks' common span of frames
+/// [first, end) into 2^(l-1) equal cells; a window (of `window_length` frames every
+/// `window_stride`, as `descriptor_matrix`) belongs to the cell holding its centre
+/// frame start + (n - 1) / 2.  Returns 2^levels - 1 matrices, level by level, cells in
+/// time order: [0] holds every window, [1] and [2] the first and second halves, ...
+template <KinematicFeature F>
+std::vector<Eigen::MatrixXd> pyramid_descriptor_matrices(const F& f, const std::vector<trajectory>& tracks, int window_length,
+                                                         int window_stride, int levels, int min_points = 4) {
+  if (levels < 1 || levels > 8) throw invalid_argument("pyramid_descriptor_matrices: levels must be 1-8");
+  int first = 0, end = 0;
+  bool any = false;
+  for (const auto& t : tracks)
+    if (!t.empty()) {
+      first = any ? std::min(first, t.start_frame) : t.start_frame;
+      end = any ? std::max(end, t.end_frame()) : t.end_frame();
+      any = true;
+    }
+  const int cells = (1 << levels) - 1;
+  std::vector<std::vector<Eigen::VectorXd>> rows(static_cast<std::size_t>(cells));
+  for (const auto& t : tracks)
+    for (const auto& w : split_windows(t, window_length, window_stride)) {
+      if (static_cast<int>(w.size()) < std::max(min_points, static_cast<int>(F::min_points))) continue;
+      const Eigen::VectorXd d = f(w);
+      const double u = (w.start_frame + 0.5 * static_cast<double>(w.size() - 1) - first) / std::max(1, end - first);
+      for (int l = 0; l < levels; ++l) {
+        const int n = 1 << l;
+        const int c = std::clamp(static_cast<int>(std::floor(u * n)), 0, n - 1);
+        rows[static_cast<std::size_t>(n - 1 + c)].push_back(d);
+      }
+    }
+  std::vector<Eigen::MatrixXd> out;
+  for (const auto& r : rows) {
+    Eigen::MatrixXd X(static_cast<Eigen::Index>(r.size()), F::dimension);
+    for (std::size_t i = 0; i < r.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = r[i].transpose();
+    out.push_back(std::move(X));
+  }
+  return out;
 }
 
 }  // namespace kintraj::kinematics

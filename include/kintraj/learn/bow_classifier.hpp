@@ -263,18 +263,18 @@ class bow_classifier {
     p.k = params_.inner_folds;
     p.spec = "kfold:" + std::to_string(p.k);
     const auto folds = make_folds(p, std::vector<std::string>(y.size(), "s"), y, params_.codebook.seed + 1000);
+    // One kernel matrix for every inner fold, class and C (the kernel does not depend on C).
+    const Eigen::MatrixXf K = kernel_matrix(H, H, params_.kernel, gamma_);
     double best_c = params_.c_grid.front();
     int best_hits = -1;
     for (double C : params_.c_grid) {
       int hits = 0;
       for (const auto& f : folds) {
-        Eigen::MatrixXd Ht(static_cast<Eigen::Index>(f.train.size()), H.cols()), Hv(static_cast<Eigen::Index>(f.test.size()), H.cols());
         std::vector<int> yt;
-        for (std::size_t i = 0; i < f.train.size(); ++i) Ht.row(static_cast<Eigen::Index>(i)) = H.row(static_cast<Eigen::Index>(f.train[i])), yt.push_back(y[f.train[i]]);
-        for (std::size_t i = 0; i < f.test.size(); ++i) Hv.row(static_cast<Eigen::Index>(i)) = H.row(static_cast<Eigen::Index>(f.test[i]));
+        for (std::size_t i : f.train) yt.push_back(y[i]);
         one_vs_rest_svm s;
-        s.train(Ht, yt, static_cast<int>(classes_.size()), {params_.kernel, C, gamma_, params_.balanced});
-        const auto pr = s.predict(Hv);
+        s.train_gram(K, f.train, yt, static_cast<int>(classes_.size()), {params_.kernel, C, gamma_, params_.balanced});
+        const auto pr = s.predict_gram(f.test);
         for (std::size_t i = 0; i < pr.size(); ++i) hits += pr[i] == y[f.test[i]];
       }
       if (hits > best_hits) best_hits = hits, best_c = C;

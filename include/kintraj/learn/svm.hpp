@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -81,6 +82,49 @@ inline double mean_squared_distance(const Eigen::MatrixXd& H) {
   return a > 0 ? a : 1;
 }
 
+/// The kernel matrix K(A_i, B_j) of OpenCV's kernels (`kernel_type`), in float as
+/// cv::ml::SVM computes it: chi2 exp(-gamma chi2_distance), rbf exp(-gamma |a - b|^2),
+/// linear a.b.  OpenMP-parallel over the rows of A.
+inline Eigen::MatrixXf kernel_matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, kernel_type k, double gamma) {
+  if (A.cols() != B.cols()) throw invalid_argument("kernel_matrix: feature dimensions differ");
+  const Eigen::MatrixXf a = A.cast<float>(), b = B.cast<float>();
+  Eigen::MatrixXf K(A.rows(), B.rows());
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 8)
+#endif
+  for (Eigen::Index i = 0; i < a.rows(); ++i)
+    for (Eigen::Index j = 0; j < b.rows(); ++j) {
+      double v = 0;
+      if (k == kernel_type::linear) {
+        v = a.row(i).cast<double>().dot(b.row(j).cast<double>());
+      } else {
+        for (Eigen::Index c = 0; c < a.cols(); ++c) {
+          const double d = double(a(i, c)) - double(b(j, c)), t = double(a(i, c)) + double(b(j, c));
+          if (k == kernel_type::rbf) v += d * d;
+          else if (t != 0) v += d * d / t;
+        }
+        v = std::exp(-gamma * v);
+      }
+      K(i, j) = static_cast<float>(v);
+    }
+  return K;
+}
+
+/// A cv::ml::SVM kernel that reads a precomputed kernel matrix: each sample is one
+/// number, its row (= column) index into K.  K must outlive the SVMs that use it.
+class gram_kernel : public cv::ml::SVM::Kernel {
+ public:
+  explicit gram_kernel(const Eigen::MatrixXf& K) : K_(&K) {}
+  int getType() const override { return cv::ml::SVM::CUSTOM; }
+  void calc(int vcount, int n, const float* vecs, const float* another, float* results) override {
+    const auto b = static_cast<Eigen::Index>(another[0]);
+    for (int j = 0; j < vcount; ++j) results[j] = (*K_)(static_cast<Eigen::Index>(vecs[static_cast<std::ptrdiff_t>(j) * n]), b);
+  }
+
+ private:
+  const Eigen::MatrixXf* K_;
+};
+
 /// Parameters of one training run.
 struct svm_train_params {
   kernel_type kernel = kernel_type::chi2;
@@ -97,10 +141,41 @@ class one_vs_rest_svm {
   /// training sample gets no SVM (score -infinity).
   void train(const Eigen::MatrixXd& H, const std::vector<int>& y, int n_classes, const svm_train_params& p) {
     if (H.rows() != static_cast<Eigen::Index>(y.size()) || H.rows() == 0) throw invalid_argument("one_vs_rest_svm: no samples or label count mismatch");
+    kernel_.release();
+    gram_size_ = 0;
+    train_on(to_cv(H), y, n_classes, p, nullptr);
+  }
+  /// Trains on the samples with indices `rows` into a precomputed kernel matrix K
+  /// (`kernel_matrix` of all samples with themselves); the same machines as `train` on
+  /// those rows, without recomputing the kernel per class and per C.  Such a machine
+  /// predicts with `scores_gram` only (and is not written to model files).
+  void train_gram(const Eigen::MatrixXf& K, const std::vector<std::size_t>& rows, const std::vector<int>& y, int n_classes,
+                  const svm_train_params& p) {
+    if (rows.size() != y.size() || rows.empty()) throw invalid_argument("one_vs_rest_svm: no samples or label count mismatch");
+    kernel_ = cv::makePtr<gram_kernel>(K);
+    gram_size_ = K.rows();
+    train_on(index_samples(rows, K.rows()), y, n_classes, p, kernel_);
+  }
+  /// Decision values of the samples with indices `rows` into the kernel matrix given to `train_gram`.
+  Eigen::MatrixXd scores_gram(const std::vector<std::size_t>& rows) const {
+    if (!kernel_) throw invalid_argument("one_vs_rest_svm: scores_gram needs a machine trained by train_gram");
+    return scores_of(index_samples(rows, gram_size_), static_cast<Eigen::Index>(rows.size()));
+  }
+
+ private:
+  static cv::Mat index_samples(const std::vector<std::size_t>& rows, Eigen::Index n) {
+    cv::Mat m(static_cast<int>(rows.size()), 1, CV_32F);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (static_cast<Eigen::Index>(rows[i]) >= n) throw invalid_argument("one_vs_rest_svm: sample index beyond the kernel matrix");
+      m.at<float>(static_cast<int>(i)) = static_cast<float>(rows[i]);
+    }
+    return m;
+  }
+  void train_on(const cv::Mat& samples, const std::vector<int>& y, int n_classes, const svm_train_params& p,
+                const cv::Ptr<cv::ml::SVM::Kernel>& custom) {
     params_ = p;
     svms_.assign(static_cast<std::size_t>(n_classes), {});
     signs_.assign(static_cast<std::size_t>(n_classes), 1.0);
-    const cv::Mat samples = to_cv(H);
     for (int k = 0; k < n_classes; ++k) {
       cv::Mat resp(static_cast<int>(y.size()), 1, CV_32S);
       int pos = 0;
@@ -112,7 +187,8 @@ class one_vs_rest_svm {
       if (pos == 0) continue;
       auto svm = cv::ml::SVM::create();
       svm->setType(cv::ml::SVM::C_SVC);
-      svm->setKernel(p.kernel == kernel_type::chi2 ? cv::ml::SVM::CHI2 : p.kernel == kernel_type::rbf ? cv::ml::SVM::RBF : cv::ml::SVM::LINEAR);
+      if (custom) svm->setCustomKernel(custom);
+      else svm->setKernel(p.kernel == kernel_type::chi2 ? cv::ml::SVM::CHI2 : p.kernel == kernel_type::rbf ? cv::ml::SVM::RBF : cv::ml::SVM::LINEAR);
       svm->setC(p.C);
       svm->setGamma(p.gamma);
       svm->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, 100000, 1e-6));
@@ -137,13 +213,28 @@ class one_vs_rest_svm {
     }
   }
 
+ public:
   int classes() const noexcept { return static_cast<int>(svms_.size()); }
   const svm_train_params& params() const noexcept { return params_; }
 
   /// Decision values (rows of H x classes); positive = the class.
   Eigen::MatrixXd scores(const Eigen::MatrixXd& H) const {
-    Eigen::MatrixXd S(H.rows(), classes());
-    const cv::Mat samples = to_cv(H);
+    if (kernel_) throw invalid_argument("one_vs_rest_svm: a machine trained by train_gram predicts with scores_gram");
+    return scores_of(to_cv(H), H.rows());
+  }
+  /// argmax of the scores per row.
+  std::vector<int> predict(const Eigen::MatrixXd& H) const { return argmax(scores(H)); }
+  /// argmax of `scores_gram` per row.
+  std::vector<int> predict_gram(const std::vector<std::size_t>& rows) const { return argmax(scores_gram(rows)); }
+
+ private:
+  static std::vector<int> argmax(const Eigen::MatrixXd& S) {
+    std::vector<int> out(static_cast<std::size_t>(S.rows()));
+    for (Eigen::Index i = 0; i < S.rows(); ++i) S.row(i).maxCoeff(&out[static_cast<std::size_t>(i)]);
+    return out;
+  }
+  Eigen::MatrixXd scores_of(const cv::Mat& samples, Eigen::Index rows) const {
+    Eigen::MatrixXd S(rows, classes());
     for (int k = 0; k < classes(); ++k) {
       const auto& svm = svms_[static_cast<std::size_t>(k)];
       const double sign = signs_[static_cast<std::size_t>(k)];
@@ -153,20 +244,16 @@ class one_vs_rest_svm {
       }
       cv::Mat raw;
       svm->predict(samples, raw, cv::ml::StatModel::RAW_OUTPUT);
-      for (Eigen::Index i = 0; i < H.rows(); ++i) S(i, k) = sign * raw.at<float>(static_cast<int>(i));
+      for (Eigen::Index i = 0; i < rows; ++i) S(i, k) = sign * raw.at<float>(static_cast<int>(i));
     }
     return S;
   }
-  /// argmax of the scores per row.
-  std::vector<int> predict(const Eigen::MatrixXd& H) const {
-    const Eigen::MatrixXd S = scores(H);
-    std::vector<int> out(static_cast<std::size_t>(H.rows()));
-    for (Eigen::Index i = 0; i < S.rows(); ++i) S.row(i).maxCoeff(&out[static_cast<std::size_t>(i)]);
-    return out;
-  }
+
+ public:
 
   /// Writes into the currently open map of `fs`.
   void write(cv::FileStorage& fs) const {
+    if (kernel_) throw invalid_argument("one_vs_rest_svm: a machine trained by train_gram cannot be written");
     fs << "kernel" << to_string(params_.kernel) << "C" << params_.C << "gamma" << params_.gamma << "balanced" << int(params_.balanced);
     fs << "machines" << "[";
     for (int k = 0; k < classes(); ++k) {
@@ -187,6 +274,8 @@ class one_vs_rest_svm {
     params_.balanced = static_cast<int>(n["balanced"]) != 0;
     svms_.clear();
     signs_.clear();
+    kernel_.release();
+    gram_size_ = 0;
     for (const auto& m : n["machines"]) {
       signs_.push_back(static_cast<double>(m["sign"]));
       if (static_cast<int>(m["trained"])) {
@@ -218,6 +307,8 @@ class one_vs_rest_svm {
   svm_train_params params_{};
   std::vector<cv::Ptr<cv::ml::SVM>> svms_;
   std::vector<double> signs_;
+  cv::Ptr<cv::ml::SVM::Kernel> kernel_;  ///< set by train_gram
+  Eigen::Index gram_size_ = 0;
 };
 
 }  // namespace kintraj::learn
