@@ -8,6 +8,7 @@
 //                           [--difficulty X] [--flow-preset realtime|balanced|accurate] [--roi on|off]
 // Common options: --codebook K  --gestures a,b,c  --cache DIR  --preset paper|skeleton
 //   --kernel chi2|rbf|linear  --encoding hard|soft  --window L[:stride]  --channels all|0-3/4-7/...
+//   --features kin|bkin,pos,disp,shape  --pyramid LEVELS
 //   --step METRES  --sigma FRAMES  --fps F  --seed N  --C c1,c2,...
 // docs/learning.md describes the pipeline, the cache and the report.
 #include <unistd.h>
@@ -84,11 +85,12 @@ long long integer(const std::string& flag, const std::string& v, long long lo, l
 /// Presets first, so that explicit flags override them.
 void apply_preset(options& o) {
   if (o.preset == "paper") return;  // whole trajectories, one channel, k = 250 (Castillo et al.)
-  if (o.preset == "skeleton") {     // skeleton joints: 15-frame windows, joint-group channels (docs/learning.md)
+  if (o.preset == "skeleton") {     // skeleton joints: 15-frame windows, joint-group channels, body frame (docs/learning.md)
     o.window = 15;
     o.stride = 5;
     o.channels = "0-3/4-7/8-11/12-19";
     o.codebook = 50;
+    o.features = "bkin,pos,disp,shape";
     return;
   }
   throw invalid_argument("--preset: unknown preset '" + o.preset + "' (expected paper or skeleton)");
