@@ -115,3 +115,42 @@ TEST_CASE("one-vs-rest SVMs round trip through a FileStorage", "[learn]") {
   CHECK(kernel_from_string("rbf") == kernel_type::rbf);
   CHECK_THROWS_AS(kernel_from_string("poly"), kintraj::invalid_argument);
 }
+
+TEST_CASE("the kernel matrix equals each kernel's formula", "[learn]") {
+  std::vector<int> y;
+  const Eigen::MatrixXd H = histograms(4, 2, 5, y, 7);
+  const double g = 0.7;
+  const Eigen::MatrixXf Kc = kernel_matrix(H, H, kernel_type::chi2, g), Kr = kernel_matrix(H, H, kernel_type::rbf, g),
+                        Kl = kernel_matrix(H, H, kernel_type::linear, g);
+  for (Eigen::Index i = 0; i < H.rows(); ++i)
+    for (Eigen::Index j = 0; j < H.rows(); ++j) {
+      CHECK(Kc(i, j) == Approx(std::exp(-g * chi2_distance(H.row(i), H.row(j)))).epsilon(1e-5));
+      CHECK(Kr(i, j) == Approx(std::exp(-g * (H.row(i) - H.row(j)).squaredNorm())).epsilon(1e-5));
+      CHECK(Kl(i, j) == Approx(H.row(i).dot(H.row(j))).epsilon(1e-5));
+    }
+  CHECK_THROWS_AS(kernel_matrix(H, H.leftCols(3), kernel_type::chi2, g), kintraj::invalid_argument);
+}
+
+TEST_CASE("machines trained on a precomputed kernel matrix score as machines trained on the histograms", "[learn]") {
+  std::vector<int> y;
+  const Eigen::MatrixXd H = histograms(12, 3, 9, y, 8);
+  const double gamma = 1 / chi2_normaliser(H);
+  std::vector<std::size_t> train, test;
+  std::vector<int> yt;
+  for (std::size_t i = 0; i < y.size(); ++i) (i % 3 == 0 ? test : train).push_back(i);
+  for (std::size_t i : train) yt.push_back(y[i]);
+  Eigen::MatrixXd Ht(static_cast<Eigen::Index>(train.size()), H.cols()), Hv(static_cast<Eigen::Index>(test.size()), H.cols());
+  for (std::size_t i = 0; i < train.size(); ++i) Ht.row(static_cast<Eigen::Index>(i)) = H.row(static_cast<Eigen::Index>(train[i]));
+  for (std::size_t i = 0; i < test.size(); ++i) Hv.row(static_cast<Eigen::Index>(i)) = H.row(static_cast<Eigen::Index>(test[i]));
+  for (kernel_type k : {kernel_type::chi2, kernel_type::rbf}) {
+    const Eigen::MatrixXf K = kernel_matrix(H, H, k, gamma);
+    one_vs_rest_svm direct, gram;
+    direct.train(Ht, yt, 3, {k, 10, gamma, true});
+    gram.train_gram(K, train, yt, 3, {k, 10, gamma, true});
+    const Eigen::MatrixXd a = direct.scores(Hv), b = gram.scores_gram(test);
+    CHECK((a - b).cwiseAbs().maxCoeff() < 1e-3);
+    CHECK(direct.predict(Hv) == gram.predict_gram(test));
+    CHECK_THROWS_AS(gram.scores(Hv), kintraj::invalid_argument);
+    CHECK_THROWS_AS(gram.scores_gram({static_cast<std::size_t>(H.rows())}), kintraj::invalid_argument);
+  }
+}

@@ -10,6 +10,7 @@
 /// over S segments of the window).  docs/kinematics.md, "Skeletons".
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
