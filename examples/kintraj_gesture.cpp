@@ -136,7 +136,12 @@ options parse(int argc, char** argv) {
     else if (k == "--min-spread") o.tracking.pruning.min_spread_m = number(k, v);
     else if (k == "--channels") o.channels = v;
     else if (k == "--features") o.features = v;
-    else if (k == "--pyramid") o.pyramid = static_cast<int>(integer(k, v, 1, 4));
+    else if (k == "--pyramid") {
+      o.pyramid = static_cast<int>(integer(k, v, 1, 4));
+      // Measured 22.3% on MSRC-12 where its own whole-sample channels alone give 88.4%: a bug
+      // not found yet (docs/results.md), so the option refuses rather than give such results.
+      if (o.pyramid > 1) throw invalid_argument("--pyramid: levels above 1 are disabled until a known bug is fixed (docs/results.md, MSRC-12)");
+    }
     else if (k == "--kernel") o.kernel = v;
     else if (k == "--encoding") o.encoding = v;
     else if (k == "--C") o.c_grid = v;
