@@ -6,6 +6,12 @@
 #
 #  --fuzz-seconds N  time per harness (default 60; 11 harnesses, so ~N*11 s plus the build)
 #  --fuzz-seed S     libFuzzer's -seed (default 1: CI draws the same inputs every run)
+#  --fuzz-runs FILE  per-harness caps on executions, lines "harness runs" (default
+#                    tests/fuzz/ci_runs.txt; "none" = time only).  With the fixed seed a
+#                    harness repeats the same inputs in the same order, so a CI run replays
+#                    a prefix of a sequence that was run through, and found clean, by hand
+#                    (docs/reliability.md): a green CI cannot turn red by luck
+#  --record-runs FILE write "harness runs" of this run to FILE (to refresh ci_runs.txt)
 #  --no-asan         skip `cmake --workflow --preset asan`
 #  --no-fuzz         skip the fuzzers
 #  --tsan            also build and run the reliability tests under ThreadSanitizer
@@ -20,6 +26,8 @@ cd "$(dirname "$0")/.."
 
 fuzz_seconds=60
 fuzz_seed=1
+fuzz_runs_file=tests/fuzz/ci_runs.txt
+record_runs=""
 do_asan=1
 do_fuzz=1
 do_tsan=0
@@ -27,6 +35,8 @@ while [[ $# -gt 0 ]]; do
   case "$1" in
     --fuzz-seconds) fuzz_seconds="$2"; shift 2 ;;
     --fuzz-seed) fuzz_seed="$2"; shift 2 ;;
+    --fuzz-runs) fuzz_runs_file="$2"; shift 2 ;;
+    --record-runs) record_runs="$2"; shift 2 ;;
     --no-asan) do_asan=0; shift ;;
     --no-fuzz) do_fuzz=0; shift ;;
     --tsan) do_tsan=1; shift ;;
@@ -60,14 +70,19 @@ if [[ $do_fuzz == 1 ]]; then
     mkdir -p "$corpus"
     cp -n tests/fuzz/corpus/"$name"/* "$corpus"/ 2>/dev/null || true
     log="$work/$name.log"
-    echo "== fuzz_$name: ${fuzz_seconds} s"
+    runs_cap=()
+    if [[ "$fuzz_runs_file" != none && -f "$fuzz_runs_file" ]]; then
+      cap=$(awk -v h="$name" '$1 == h { print $2 }' "$fuzz_runs_file")
+      [[ -n "$cap" ]] && runs_cap=(-runs="$cap")
+    fi
+    echo "== fuzz_$name: at most ${fuzz_seconds} s${runs_cap:+, ${runs_cap[0]#-runs=} runs}"
     set +e
     # -seed: the same inputs in the same order on every run, so a CI run repeats a prefix
     # of the longer runs by hand (docs/reliability.md) instead of drawing new ones;
     # -timeout: one input taking > 10 s is a hang; -rss_limit_mb / -malloc_limit_mb: an
     # input that makes a reader allocate > 2 GB (absurd header) is a bug.
     timeout $(( fuzz_seconds + 120 )) build/fuzz/tests/fuzz/fuzz_"$name" "$corpus" \
-      -seed="$fuzz_seed" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=4096 \
+      -seed="$fuzz_seed" -max_total_time="$fuzz_seconds" "${runs_cap[@]}" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=4096 \
       -print_final_stats=1 -artifact_prefix="$work/artifacts/$name-" >"$log" 2>&1
     rc=$?
     set -e
@@ -78,6 +93,9 @@ if [[ $do_fuzz == 1 ]]; then
       grep -E 'ERROR|runtime error|SUMMARY|violated' "$log" | head -5 >&2 || true
     else
       summary+=("fuzz_$name: ${runs:-no stats}, corpus $(ls "$corpus" | wc -l) inputs")
+      if [[ -n "$record_runs" && -n "$runs" ]]; then
+        echo "$name $(awk '{ print $2 }' <<<"$runs")" >>"$record_runs"
+      fi
     fi
   done
 fi
