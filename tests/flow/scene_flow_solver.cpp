@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <catch2/catch.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -161,17 +162,34 @@ TEST_CASE("solve_report times the stages", "[flow]") {
   CHECK(r.total_ms >= r.pyramid_ms + r.matching_ms + r.solve_ms - 1e-3);
 }
 
-TEST_CASE("Teddy: the balanced preset meets RMS_OF <= 1 px, EPE3D <= 5 mm, density >= 99 percent", "[flow]") {
+namespace {
+/// The Middlebury Teddy pair and its ground truth (shared data), or nullopt without the data.
+struct teddy_pair {
+  pinhole_camera<double> cam;
+  rgbd_frame a, b;
+  scene_flow_field gt;
+  optical_flow_field gt_of;
+  image<std::uint8_t> mask;
+  flow::scene_flow_metrics score(const scene_flow_field& v) const { return flow::score_scene_flow(v, gt, gt_of, mask, a.depth_m, cam); }
+};
+std::optional<teddy_pair> teddy() {
   const auto dir = testing_support::data_path("middlebury-teddy");
-  if (!dir) return;
-  const auto cam = io::read_camera(*dir / "camera.yaml");
-  const auto a = io::read_rgbd_frame(*dir / "rgb1.png", *dir / "depth1.png", cam);
-  const auto b = io::read_rgbd_frame(*dir / "rgb2.png", *dir / "depth2.png", cam);
-  const auto gt = io::read_pfm(*dir / "gt_scene_flow.pfm");
-  const auto gt_of = io::read_flo(*dir / "gt_optical_flow.flo");
-  const auto mask = to_image<std::uint8_t>(io::read_image_file(*dir / "gt_mask.png"));
-  const auto v = flow::estimate_scene_flow(a, b, flow::preset::balanced);
-  const auto m = flow::score_scene_flow(v, gt, gt_of, mask, a.depth_m, cam);
+  if (!dir) return std::nullopt;
+  teddy_pair t;
+  t.cam = io::read_camera(*dir / "camera.yaml");
+  t.a = io::read_rgbd_frame(*dir / "rgb1.png", *dir / "depth1.png", t.cam);
+  t.b = io::read_rgbd_frame(*dir / "rgb2.png", *dir / "depth2.png", t.cam);
+  t.gt = io::read_pfm(*dir / "gt_scene_flow.pfm");
+  t.gt_of = io::read_flo(*dir / "gt_optical_flow.flo");
+  t.mask = to_image<std::uint8_t>(io::read_image_file(*dir / "gt_mask.png"));
+  return t;
+}
+}  // namespace
+
+TEST_CASE("Teddy: the balanced preset meets RMS_OF <= 1 px, EPE3D <= 5 mm, density >= 99 percent", "[flow]") {
+  const auto t = teddy();
+  if (!t) return;
+  const auto m = t->score(flow::estimate_scene_flow(t->a, t->b, flow::preset::balanced));
   INFO("EPE3D " << m.epe3d_mm << " mm, RMS_OF " << m.rms_of_px << " px, AAE " << m.aae_deg << " deg, density "
                 << m.density);
   CHECK(m.rms_of_px <= 1.0);
@@ -183,30 +201,24 @@ TEST_CASE("Teddy: the realtime preset beats OpenCV DIS medium lifted to 3-D", "[
   // The bar for `realtime`: more accurate than DIS (medium preset) + depth on the same pair,
   // both EPE3D and RMS_OF, computed here in the same run.  `fast` (no SIFT, 4 levels) is
   // printed for comparison: it cannot follow Teddy's large motions (docs/scene_flow.md).
-  const auto dir = testing_support::data_path("middlebury-teddy");
-  if (!dir) return;
-  const auto cam = io::read_camera(*dir / "camera.yaml");
-  const auto a = io::read_rgbd_frame(*dir / "rgb1.png", *dir / "depth1.png", cam);
-  const auto b = io::read_rgbd_frame(*dir / "rgb2.png", *dir / "depth2.png", cam);
-  const auto gt = io::read_pfm(*dir / "gt_scene_flow.pfm");
-  const auto gt_of = io::read_flo(*dir / "gt_optical_flow.flo");
-  const auto mask = to_image<std::uint8_t>(io::read_image_file(*dir / "gt_mask.png"));
+  const auto t = teddy();
+  if (!t) return;
   auto grey8 = [](const rgbd_frame& f) {
     cv::Mat m;
     as_mat(f.intensity).convertTo(m, CV_8U, 255.0);
     return m;
   };
   cv::Mat of;
-  cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM)->calc(grey8(a), grey8(b), of);
+  cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM)->calc(grey8(t->a), grey8(t->b), of);
   optical_flow_field dis_of{image<float>(of.cols, of.rows), image<float>(of.cols, of.rows)};
   for (int y = 0; y < of.rows; ++y)
     for (int x = 0; x < of.cols; ++x) {
       dis_of.u(x, y) = of.at<cv::Vec2f>(y, x)[0];
       dis_of.v(x, y) = of.at<cv::Vec2f>(y, x)[1];
     }
-  const auto dis = flow::score_scene_flow(flow::lift_optical_flow(dis_of, a, b), gt, gt_of, mask, a.depth_m, cam);
-  const auto rt = flow::score_scene_flow(flow::estimate_scene_flow(a, b, flow::preset::realtime), gt, gt_of, mask, a.depth_m, cam);
-  const auto fast = flow::score_scene_flow(flow::estimate_scene_flow(a, b, flow::preset::fast), gt, gt_of, mask, a.depth_m, cam);
+  const auto dis = t->score(flow::lift_optical_flow(dis_of, t->a, t->b));
+  const auto rt = t->score(flow::estimate_scene_flow(t->a, t->b, flow::preset::realtime));
+  const auto fast = t->score(flow::estimate_scene_flow(t->a, t->b, flow::preset::fast));
   INFO("realtime EPE3D " << rt.epe3d_mm << " mm, RMS_OF " << rt.rms_of_px << " px; DIS medium + depth " << dis.epe3d_mm
                          << " mm, " << dis.rms_of_px << " px; fast " << fast.epe3d_mm << " mm, " << fast.rms_of_px << " px");
   CHECK(rt.epe3d_mm < dis.epe3d_mm);
