@@ -8,9 +8,10 @@
 #  --fuzz-seed S     libFuzzer's -seed (default 1: CI draws the same inputs every run)
 #  --fuzz-runs FILE  per-harness caps on executions, lines "harness runs" (default
 #                    tests/fuzz/ci_runs.txt; "none" = time only).  With the fixed seed a
-#                    harness repeats the same inputs in the same order, so a CI run replays
-#                    a prefix of a sequence that was run through, and found clean, by hand
-#                    (docs/reliability.md): a green CI cannot turn red by luck
+#                    harness draws nearly the same inputs as the run by hand that found those
+#                    executions clean (OpenCV's coverage is not exactly repeatable, so the
+#                    corpora drift a little; docs/reliability.md): CI fuzzes no further than
+#                    that, which makes a red CI by a new input unlikely, not impossible
 #  --record-runs FILE write "harness runs" of this run to FILE (to refresh ci_runs.txt)
 #  --no-asan         skip `cmake --workflow --preset asan`
 #  --no-fuzz         skip the fuzzers
