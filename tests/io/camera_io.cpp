@@ -59,3 +59,16 @@ TEST_CASE("a camera file whose top level is not a map fails as a file_error", "[
   std::ofstream(p, std::ios::trunc) << "%YAML:1.0\n--f\n-x: 525.\n";
   CHECK_THROWS_WITH(kintraj::io::read_camera(p), Catch::Contains("camera.yaml"));
 }
+
+TEST_CASE("camera files on which OpenCV's YAML reader loops forever fail at once", "[io]") {
+  // Found by fuzz_camera in CI (a timeout) and then by hand: a '-' where OpenCV looks for the
+  // next document (kintraj/io/file_storage.hpp says why).
+  temp_dir tmp;
+  const auto p = tmp / "camera.yaml";
+  std::ofstream(p) << "%YAML:1.0\n---fyx: 525.\nfy: -1.\nfy: 525.\ncx: 1.\ncy: 1.\nde%YAML:0le: 100\n";
+  CHECK_THROWS_WITH(kintraj::io::read_camera(p), Catch::Contains("camera.yaml, line"));
+  std::ofstream(p, std::ios::trunc) << "%YAML:1.\n----d\n-\n";
+  CHECK_THROWS_WITH(kintraj::io::read_camera(p), Catch::Contains("camera.yaml, line 2"));
+  std::ofstream(p, std::ios::trunc) << "%YAML:1.\n---f: .\ny: -\n";
+  CHECK_THROWS_WITH(kintraj::io::read_camera(p), Catch::Contains("camera.yaml, line 2"));
+}

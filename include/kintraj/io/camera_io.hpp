@@ -12,20 +12,14 @@
 
 #include "kintraj/core/camera.hpp"
 #include "kintraj/core/error.hpp"
+#include "kintraj/io/file_storage.hpp"
 
 namespace kintraj::io {
 
-/// Reads a camera file.  Throws `file_error` naming the file when it is missing,
-/// not parseable, lacks a key, or holds fx/fy/depth_scale <= 0 or non-finite values.
+/// Reads a camera file (through `open_file_storage`).  Throws `file_error` naming the file
+/// when it is missing, not parseable, lacks a key, or holds fx/fy/depth_scale <= 0 or non-finite values.
 inline pinhole_camera<double> read_camera(const std::filesystem::path& path) {
-  if (!std::filesystem::is_regular_file(path)) throw file_error(path, "camera file not found");
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(path.string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_AUTO))
-      throw file_error(path, "cannot parse as an OpenCV FileStorage (YAML/XML/JSON) file");
-  } catch (const cv::Exception& e) {
-    throw file_error(path, std::string("cannot parse camera file: ") + e.err);
-  }
+  cv::FileStorage fs = open_file_storage(path, "camera file");
   pinhole_camera<double> cam;
   auto get = [&](const char* key, double& out) {
     const cv::FileNode n = fs[key];

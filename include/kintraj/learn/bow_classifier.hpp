@@ -22,6 +22,7 @@
 #include "kintraj/bow/standardiser.hpp"
 #include "kintraj/core/error.hpp"
 #include "kintraj/io/atomic_file.hpp"
+#include "kintraj/io/file_storage.hpp"
 #include "kintraj/learn/protocol.hpp"
 #include "kintraj/learn/svm.hpp"
 
@@ -215,10 +216,9 @@ class bow_classifier {
   }
   /// Loads a model saved by `save`; `extra` may read the keys it added.
   static bow_classifier load(const std::filesystem::path& path, const std::function<void(const cv::FileStorage&)>& extra = {}) {
-    if (!std::filesystem::is_regular_file(path)) throw file_error(path, "model file not found");
+    cv::FileStorage fs = io::open_file_storage(path, "model file");
     try {
-      cv::FileStorage fs(path.string(), cv::FileStorage::READ);
-      if (!fs.isOpened() || static_cast<int>(fs["kintraj_model"]) != 1) throw file_error(path, "not a kintraj model file");
+      if (!fs.root().isMap() || static_cast<int>(fs["kintraj_model"]) != 1) throw file_error(path, "not a kintraj model file");
       bow_classifier m;
       m.read(fs["classifier"]);
       if (extra) extra(fs);

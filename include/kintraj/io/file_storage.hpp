@@ -1,0 +1,138 @@
+#ifndef KINTRAJ_IO_FILE_STORAGE_HPP
+#define KINTRAJ_IO_FILE_STORAGE_HPP
+
+/// \file
+/// Reading OpenCV FileStorage files (camera.yaml, models) without hanging on bad input.
+///
+/// OpenCV 4.6's YAML reader (persistence_yml.cpp, `YAMLParser::parse`) loops forever when,
+/// after the root collection or a `...` marker, the next thing at the top level is a `-` that
+/// does not start `---`: the loop that skips to the next document has no branch that moves
+/// past it (found by fuzz_camera).  Every file kintraj reads through FileStorage is a map at
+/// the top level, so `open_file_storage` first checks, line by line, that YAML text has that
+/// shape (`check_yaml_top_level_map`) and refuses, with the line number, what does not,
+/// before OpenCV sees the text.  XML and JSON go to OpenCV unchanged.
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <opencv2/core.hpp>
+
+#include "kintraj/core/error.hpp"
+
+namespace kintraj::io {
+
+/// The text formats cv::FileStorage reads, as it tells them apart from the content.
+enum class file_storage_format { yaml, xml, json };
+
+/// The format of FileStorage text as OpenCV 4.6 reads it (persistence.cpp, `Impl::open`):
+/// after an optional UTF-8 byte-order mark the text must begin with `%YAML`, `{` (JSON) or
+/// `<?xml`; nullopt for anything else, which OpenCV refuses ("Unsupported file storage format").
+inline std::optional<file_storage_format> detect_file_storage_format(std::string_view text) {
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
+  if (text.starts_with("%YAML")) return file_storage_format::yaml;
+  if (text.starts_with("{")) return file_storage_format::json;
+  if (text.starts_with("<?xml")) return file_storage_format::xml;
+  return std::nullopt;
+}
+
+/// A problem found in YAML text: 1-based line and what is wrong.
+struct yaml_problem {
+  long line = 0;
+  std::string what;
+};
+
+/// Checks, line by line, that YAML text is one block map of keys at its top level, the shape
+/// of every file kintraj reads and of what cv::FileStorage writes:
+///  - blank lines, `#` comments and `%` directives may come anywhere;
+///  - `---` / `...` markers may come anywhere, alone on their line (or before a comment);
+///  - the first other line starts with a key (a letter or `_`) and sets the root indentation;
+///  - no later line is indented less than that, and each line indented exactly that much
+///    starts with a key.
+/// Lines end at `\n` or `\r`, as OpenCV reads them.  Returns the first offending line, or
+/// nullopt.  A precondition, not a parser: OpenCV still reports every other error.
+/// Why: after the root collection, OpenCV 4.6's top-level loop skips three characters and
+/// never moves past a `-` that follows (e.g. "%YAML:1.0\n---f: .\ny: -\n" or
+/// "%YAML:1.0\n----d\n-\n", both found by fuzz_camera, hang it).
+inline std::optional<yaml_problem> check_yaml_top_level_map(std::string_view text) {
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // UTF-8 byte-order mark
+  auto key_start = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
+  long line = 0;
+  long root_line = 0;
+  std::size_t root_indent = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t end = std::min(text.find_first_of("\r\n", pos), text.size());
+    const std::string_view l = text.substr(pos, end - pos);
+    ++line;
+    pos = end + 1;
+    const std::size_t indent = l.find_first_not_of(' ');
+    if (indent == std::string_view::npos) continue;  // blank
+    const std::string_view body = l.substr(indent);
+    if (body[0] == '#' || body[0] == '%') continue;
+    if (body.starts_with("---") || body.starts_with("...")) {
+      const auto rest = body.find_first_not_of(" \t", 3);
+      if (rest != std::string_view::npos && (body[rest] != '#' || rest == 3))
+        return yaml_problem{line, "content after the document marker '" + std::string(body.substr(0, 3)) +
+                                      "'; put it on the next line"};
+      continue;
+    }
+    if (root_line == 0) {
+      if (!key_start(body[0])) return yaml_problem{line, "the top level must be a map of keys (a key starts with a letter or '_')"};
+      root_line = line;
+      root_indent = indent;
+      continue;
+    }
+    if (indent < root_indent)
+      return yaml_problem{line, "indented less than the first key (line " + std::to_string(root_line) + ")"};
+    if (indent == root_indent && !key_start(body[0]))
+      return yaml_problem{line, body[0] == '-' ? "a sequence item ('-') at the top level; the file must hold a map of keys"
+                                               : "expected a key at the top level (a letter or '_')"};
+  }
+  return std::nullopt;
+}
+
+/// Largest FileStorage file read (bytes); kintraj's own files are far smaller.
+inline constexpr std::uintmax_t max_file_storage_bytes = std::uintmax_t{1} << 30;
+
+/// Opens `path` for reading as a cv::FileStorage file (YAML, XML or JSON, told by its first
+/// bytes as OpenCV does).
+/// `what` names the kind of file in messages ("camera file", "model file").  Throws
+/// `file_error` naming the file when it is missing, unreadable, larger than
+/// `max_file_storage_bytes`, empty, holds a NUL byte, does not begin as one of the three
+/// formats, is YAML that is not one map of keys (with the line), or does not parse.
+inline cv::FileStorage open_file_storage(const std::filesystem::path& path, const std::string& what) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw file_error(path, what + " not found");
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (ec) throw file_error(path, "cannot read " + what + ": " + ec.message());
+  if (bytes > max_file_storage_bytes) throw file_error(path, "too large for a " + what + " (" + std::to_string(bytes) + " bytes)");
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in && !in.eof()) throw file_error(path, "cannot read " + what);
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw file_error(path, what + " is empty");
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    throw file_error(path, "not a text file (NUL byte at offset " + std::to_string(nul) + ")");
+  const auto format = detect_file_storage_format(text);
+  if (!format) throw file_error(path, "not an OpenCV FileStorage file: it must begin with %YAML, <?xml or {");
+  if (*format == file_storage_format::yaml)
+    if (const auto p = check_yaml_top_level_map(text)) throw file_error(path, p->line, p->what);
+  const int flags = cv::FileStorage::READ | cv::FileStorage::MEMORY;
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(text, flags)) throw file_error(path, "cannot parse as an OpenCV FileStorage (YAML/XML/JSON) file");
+  } catch (const cv::Exception& e) {
+    throw file_error(path, "cannot parse " + what + ": " + e.err);
+  }
+  return fs;
+}
+
+}  // namespace kintraj::io
+
+#endif  // KINTRAJ_IO_FILE_STORAGE_HPP

@@ -1,0 +1,102 @@
+#include "kintraj/io/file_storage.hpp"
+
+#include <fstream>
+
+#include <catch2/catch.hpp>
+
+#include "test_support.hpp"
+
+using kintraj::io::check_yaml_top_level_map;
+using kintraj::io::detect_file_storage_format;
+using kintraj::io::file_storage_format;
+using kintraj::testing_support::temp_dir;
+
+TEST_CASE("the FileStorage format is told from the first bytes, as OpenCV does", "[io]") {
+  CHECK(detect_file_storage_format("%YAML:1.0\n---\na: 1\n") == file_storage_format::yaml);
+  CHECK(detect_file_storage_format("\xEF\xBB\xBF%YAML:1.0\n") == file_storage_format::yaml);
+  CHECK(detect_file_storage_format("<?xml version=\"1.0\"?>") == file_storage_format::xml);
+  CHECK(detect_file_storage_format("{ \"a\": 1 }") == file_storage_format::json);
+  CHECK_FALSE(detect_file_storage_format("a: 1\n").has_value());
+  CHECK_FALSE(detect_file_storage_format(" %YAML:1.0\n").has_value());
+  CHECK_FALSE(detect_file_storage_format("").has_value());
+  // The same decision as OpenCV's own: what it refuses, we refuse.
+  for (const char* text : {"a: 1\n", " %YAML:1.0\na: 1\n", "<opencv_storage/>"}) {
+    cv::FileStorage fs;
+    CHECK_THROWS_AS(fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY), cv::Exception);
+  }
+}
+
+TEST_CASE("the YAML top-level check accepts what OpenCV writes", "[io]") {
+  // A map with nested maps and indented sequences, comments, directives, markers.
+  CHECK_FALSE(check_yaml_top_level_map("%YAML:1.0\n---\nfx: 525.\nfy: -1.\n").has_value());
+  CHECK_FALSE(check_yaml_top_level_map("a: 1\nb:\n   - 1\n   -\n      c: 2\n# comment\n...\n").has_value());
+  CHECK_FALSE(check_yaml_top_level_map("  a: 1\n  b:\n    - x\n").has_value());
+  CHECK_FALSE(check_yaml_top_level_map("a: 1\r\nb: [ 1, 2 ]\r\n---\nc: 3\n").has_value());
+  CHECK_FALSE(check_yaml_top_level_map("").has_value());
+  // What a file written by OpenCV itself looks like passes too.
+  temp_dir tmp;
+  {
+    cv::FileStorage fs((tmp / "w.yml").string(), cv::FileStorage::WRITE);
+    fs << "k" << 1 << "seq" << "[" << 1 << 2 << "]" << "map" << "{" << "list" << "[" << "{" << "x" << 1 << "}" << "]" << "}";
+  }
+  std::ifstream in(tmp / "w.yml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_FALSE(check_yaml_top_level_map(text).has_value());
+}
+
+TEST_CASE("the YAML top-level check finds what is not one map of keys, with its line", "[io]") {
+  auto problem = [](std::string_view text) {
+    const auto p = check_yaml_top_level_map(text);
+    REQUIRE(p.has_value());
+    return *p;
+  };
+  // The two inputs fuzz_camera found: OpenCV 4.6 loops forever on each.
+  CHECK(problem("%YAML:1.\n---f: .\ny: -\n").line == 2);
+  CHECK(problem("%YAML:1.\n----d\n-\n").what.find("document marker") != std::string::npos);
+  CHECK(problem("a: 1\nb: 2\n- c\n").line == 3);
+  CHECK(problem("a: 1\nb: 2\n- c\n").what.find("sequence item") != std::string::npos);
+  CHECK(problem("...\n-x\n").line == 2);  // the other way into the same loop
+  CHECK(problem("  a: 1\n -\n").what.find("less than the first key (line 1)") != std::string::npos);
+  CHECK(problem("  a: 1\nb: 2\n").line == 2);
+  CHECK(problem("a: 1\r- b\r").line == 2);  // a lone CR ends a line as well
+  CHECK(problem("a: 1\n\"b\": 2\n").line == 2);
+  CHECK(problem("- 1\n- 2\n").line == 1);  // a sequence root
+  CHECK(problem("[ 1, 2 ]\n").line == 1);
+  CHECK(problem("--- # fine\n---x: 1\n").line == 2);
+}
+
+TEST_CASE("open_file_storage reads YAML, XML and JSON by content", "[io]") {
+  temp_dir tmp;
+  const auto p = tmp / "f.yaml";
+  auto write = [&](const std::string& text) { std::ofstream(p, std::ios::binary | std::ios::trunc) << text; };
+  write("%YAML:1.0\n---\nfx: 525.\n");
+  CHECK(static_cast<double>(kintraj::io::open_file_storage(p, "test file")["fx"]) == 525.);
+  write("\xEF\xBB\xBF%YAML:1.0\nfx: 7\n");  // a byte-order mark, no '---'
+  CHECK(static_cast<int>(kintraj::io::open_file_storage(p, "test file")["fx"]) == 7);
+  write("<?xml version=\"1.0\"?>\n<opencv_storage>\n<fx>3.5</fx>\n</opencv_storage>\n");
+  CHECK(static_cast<double>(kintraj::io::open_file_storage(p, "test file")["fx"]) == 3.5);
+  write("{\n  \"fx\": 2.5\n}\n");
+  CHECK(static_cast<double>(kintraj::io::open_file_storage(p, "test file")["fx"]) == 2.5);
+}
+
+TEST_CASE("open_file_storage fails naming the file and the problem", "[io]") {
+  temp_dir tmp;
+  const auto p = tmp / "f.yaml";
+  auto write = [&](const std::string& text) { std::ofstream(p, std::ios::binary | std::ios::trunc) << text; };
+  CHECK_THROWS_WITH(kintraj::io::open_file_storage(tmp / "none.yaml", "test file"),
+                    Catch::Contains("none.yaml") && Catch::Contains("test file not found"));
+  CHECK_THROWS_WITH(kintraj::io::open_file_storage(tmp.path(), "test file"), Catch::Contains("not found"));
+  write("");
+  CHECK_THROWS_WITH(kintraj::io::open_file_storage(p, "test file"), Catch::Contains("f.yaml") && Catch::Contains("empty"));
+  write(std::string("%YAML:1.0\nfx: 1\n\0\n", 18));
+  CHECK_THROWS_WITH(kintraj::io::open_file_storage(p, "test file"), Catch::Contains("NUL byte at offset 16"));
+  write("fx: 1\n");
+  CHECK_THROWS_WITH(kintraj::io::open_file_storage(p, "test file"), Catch::Contains("f.yaml") && Catch::Contains("must begin with %YAML"));
+  write("%YAML:1.0\nfx: 1\n- 2\n");
+  CHECK_THROWS_WITH(kintraj::io::open_file_storage(p, "test file"),
+                    Catch::Contains("f.yaml, line 3") && Catch::Contains("sequence item"));
+  write("<opencv_storage><fx>1</opencv_storage>");
+  CHECK_THROWS_WITH(kintraj::io::open_file_storage(p, "test file"), Catch::Contains("f.yaml"));
+  write("{ \"fx\": ");
+  CHECK_THROWS_WITH(kintraj::io::open_file_storage(p, "test file"), Catch::Contains("f.yaml"));
+}
