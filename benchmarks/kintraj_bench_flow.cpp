@@ -1,9 +1,10 @@
 // kintraj_bench_flow: scene-flow speed on real Kinect frames (TUM fr2/desk pair), kintraj's
 // presets against OpenCV optical-flow peers lifted to 3-D, the solver's parts, the presets on
-// 1 and 2 OpenMP threads, and the machine's memory bandwidth (for the roofline estimate of
+// 1 and 2 threads (OpenMP and OpenCV), and the machine's memory bandwidth (for the roofline estimate of
 // docs/performance.md).
 //   cmake --preset bench && cmake --build build/bench -j2 --target kintraj_bench_flow
 //   build/bench/benchmarks/kintraj_bench_flow --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
@@ -78,32 +79,46 @@ kintraj::optical_flow_field from_mat(const cv::Mat& flow) {
     return;                                                                  \
   }
 
-/// Sets the OpenMP thread count for one benchmark (0 = leave the default) and restores it.
-struct omp_thread_scope {
-  int before = 0;
-  explicit omp_thread_scope(int n) {
+/// Sets the thread count of one benchmark (0 = leave the defaults) and restores it: OpenMP's
+/// (the solver's loops) and OpenCV's (cv::SIFT, resize, medianBlur run on OpenCV's own pool),
+/// so "1 thread" is the whole solve on one core.
+struct thread_scope {
+  int omp_before = 0;
+  int cv_before = 0;
+  explicit thread_scope(int n) : cv_before(cv::getNumThreads()) {
 #if defined(_OPENMP)
-    before = omp_get_max_threads();
+    omp_before = omp_get_max_threads();
     if (n > 0) omp_set_num_threads(n);
-#else
-    (void)n;
 #endif
+    if (n > 0) cv::setNumThreads(n);
   }
-  ~omp_thread_scope() {
+  ~thread_scope() {
 #if defined(_OPENMP)
-    omp_set_num_threads(before);
+    omp_set_num_threads(omp_before);
 #endif
+    cv::setNumThreads(cv_before);
   }
+  thread_scope(const thread_scope&) = delete;
+  thread_scope& operator=(const thread_scope&) = delete;
 };
 
 void scene_flow(benchmark::State& state, kf::preset p, int w, int h, int threads) {
   KINTRAJ_BENCH_FRAMES(state, w, h);
-  const omp_thread_scope scope(threads);
+  const thread_scope scope(threads);
   kf::scene_flow_solver<kf::default_energy> solver(kf::make_default_energy(p), kf::parameters_for(p));
+  double pyramid = 0, matching = 0, levels = 0;
   for (auto _ : state) {
     auto v = solver.solve(data->t, data->t1);
     benchmark::DoNotOptimize(v.vx.data());
+    pyramid += solver.report().pyramid_ms;
+    matching += solver.report().matching_ms;
+    levels += solver.report().solve_ms;
   }
+  // Per-stage wall time (ms per solve): pyramids, matching (SIFT), the levels' iterations.
+  const auto n = static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
+  state.counters["pyramid_ms"] = pyramid / n;
+  state.counters["match_ms"] = matching / n;
+  state.counters["levels_ms"] = levels / n;
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
@@ -204,7 +219,7 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark(("scene_flow/" + std::string(kf::to_string(p)) + "/" + res).c_str(), scene_flow, p, w, h, 0)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
-    // Thread scaling: the same solves on exactly 1 and 2 OpenMP threads.
+    // Thread scaling: the same solves on exactly 1 and 2 threads (OpenMP and OpenCV).
     for (const auto p : {kf::preset::realtime, kf::preset::balanced})
       for (const int threads : {1, 2})
         benchmark::RegisterBenchmark(("threads/" + std::string(kf::to_string(p)) + "/" + res + "/threads:" + std::to_string(threads)).c_str(),

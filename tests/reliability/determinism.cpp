@@ -46,10 +46,12 @@ TEST_CASE("a reused solver gives the first solve's result again", "[reliability]
 
 #if defined(_OPENMP)
 TEST_CASE("scene flow with 1 and 2 OpenMP threads agrees within 1e-5 m per frame", "[reliability][determinism]") {
-  // 256x160 = 40960 pixels: the finest level is above detail::omp_min_pixels, so the
-  // parallel loops really run on two threads.  Red-black SOR updates of one colour are
+  // 320x240: the finest level solved (half size, 160x120 = 19,200 pixels) is above
+  // detail::omp_min_pixels, so the solver's loops, the banded median and the two SIFT
+  // detections really run on two threads.  Red-black SOR updates of one colour are
   // independent, so the tolerance only covers floating-point contraction differences.
-  const auto s = moving_plane(256, 160, 6);
+  static_assert(160L * 120 >= kintraj::detail::omp_min_pixels);
+  const auto s = moving_plane(320, 240, 6);
   const int before = omp_get_max_threads();
   omp_set_num_threads(1);
   const scene_flow_field one = flow::estimate_scene_flow(s.t, s.t1, flow::preset::realtime);

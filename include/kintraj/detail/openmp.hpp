@@ -5,20 +5,74 @@
 /// OpenMP loop pragmas that vanish without OpenMP (so -Wunknown-pragmas never fires).
 /// `KINTRAJ_OMP_PARALLEL_FOR_IF(cond)`: parallel only when `cond` holds, so small pyramid
 /// levels, where waking the thread team costs more than the loop, run serially.
+/// `KINTRAJ_OMP_PARALLEL_IF(cond)` opens one region for several `KINTRAJ_OMP_FOR` loops
+/// (orphaned work-sharing: outside a region they run serially), so a sequence of dependent
+/// passes pays a barrier per pass instead of a thread-team start per pass.
 
 #define KINTRAJ_DETAIL_PRAGMA(x) _Pragma(#x)
 
 #if defined(_OPENMP)
 #define KINTRAJ_OMP_PARALLEL_FOR _Pragma("omp parallel for schedule(static)")
 #define KINTRAJ_OMP_PARALLEL_FOR_IF(cond) KINTRAJ_DETAIL_PRAGMA(omp parallel for schedule(static) if (cond))
+#define KINTRAJ_OMP_PARALLEL_IF(cond) KINTRAJ_DETAIL_PRAGMA(omp parallel if (cond))
+#define KINTRAJ_OMP_FOR _Pragma("omp for schedule(static)")
 #else
+#define KINTRAJ_OMP_PARALLEL_IF(cond)
+#define KINTRAJ_OMP_FOR
 #define KINTRAJ_OMP_PARALLEL_FOR
 #define KINTRAJ_OMP_PARALLEL_FOR_IF(cond)
 #endif
 
+#include <exception>
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
 namespace kintraj::detail {
-/// Pixels below which a per-row loop is not worth a thread team.
-inline constexpr long omp_min_pixels = 32768;
+
+/// Runs `f()` and `g()`, on two OpenMP threads when more than one is available (else one
+/// after the other), and rethrows the first exception either threw once both are done.
+/// For two independent, internally serial-ish jobs (e.g. SIFT on each of two frames).
+template <class F, class G>
+void parallel_invoke(F&& f, G&& g) {
+  std::exception_ptr ef, eg;
+  auto run = [](auto& job, std::exception_ptr& e) {
+    try {
+      job();
+    } catch (...) {
+      e = std::current_exception();
+    }
+  };
+#if defined(_OPENMP)
+  if (omp_get_max_threads() > 1 && !omp_in_parallel()) {
+#pragma omp parallel num_threads(2)
+    {
+      // Thread 0 runs f, thread 1 runs g; a team of one (the runtime may give fewer
+      // threads) runs both.
+      const int id = omp_get_thread_num();
+      if (id == 0) run(f, ef);
+      if (id == 1 || omp_get_num_threads() == 1) run(g, eg);
+    }
+  } else {
+    run(f, ef);
+    run(g, eg);
+  }
+#else
+  run(f, ef);
+  run(g, eg);
+#endif
+  if (ef) std::rethrow_exception(ef);
+  if (eg) std::rethrow_exception(eg);
+}
+
+/// Pixels below which a per-row loop is not worth a thread team (define
+/// KINTRAJ_OMP_MIN_PIXELS to change it; docs/performance.md has the measurements).
+#ifdef KINTRAJ_OMP_MIN_PIXELS
+inline constexpr long omp_min_pixels = KINTRAJ_OMP_MIN_PIXELS;
+#else
+inline constexpr long omp_min_pixels = 16384;
+#endif
 }  // namespace kintraj::detail
 
 #endif  // KINTRAJ_DETAIL_OPENMP_HPP

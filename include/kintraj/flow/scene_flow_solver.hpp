@@ -30,6 +30,7 @@
 #include "kintraj/flow/scene_flow_field.hpp"
 #include "kintraj/flow/solver_parameters.hpp"
 #include "kintraj/opencv/convert.hpp"
+#include "kintraj/opencv/median_blur.hpp"
 
 namespace kintraj::flow {
 
@@ -111,10 +112,16 @@ class scene_flow_solver {
   /// One IRLS iteration (weights, then the SOR sweeps) at level `k`, after `linearise_level(k)`.
   void irls_iteration_level(int k) {
     const auto& L = levels_[static_cast<std::size_t>(k)];
-    update_weights(L);
-    for (int s = 0; s < params_.sor_iterations; ++s) {
-      sor_sweep(L, 0);
-      sor_sweep(L, 1);
+    // One thread team for the whole iteration: the passes below share out their rows
+    // (KINTRAJ_OMP_FOR) and meet at a barrier after each, which red-black SOR needs anyway.
+    const bool parallel = static_cast<long>(L.width()) * L.height() >= kintraj::detail::omp_min_pixels;
+    KINTRAJ_OMP_PARALLEL_IF(parallel)
+    {
+      update_weights(L);
+      for (int s = 0; s < params_.sor_iterations; ++s) {
+        sor_sweep(L, 0);
+        sor_sweep(L, 1);
+      }
     }
   }
   /// The median filtering of the flow between warps at level `k` (benchmarks).
@@ -271,12 +278,13 @@ class scene_flow_solver {
   }
 
   /// Lagged IRLS weights at the current v: g (regulariser) and the inverse of each pixel's
-  /// 3x3 system matrix plus its data right-hand side.
+  /// 3x3 system matrix plus its data right-hand side.  Work-shared loops: call inside the
+  /// iteration's parallel region (or serially).
   void update_weights(const level_data& L) {
     const int w = L.width(), h = L.height();
     const auto& R = energy_.regulariser();
     const image<float>&vx = v_[0], &vy = v_[1], &vz = v_[2];
-    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
+    KINTRAJ_OMP_FOR
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         float s = 0;
@@ -284,7 +292,7 @@ class scene_flow_solver {
         if (y + 1 < h) s += sq(vx(x, y + 1) - vx(x, y)) + sq(vy(x, y + 1) - vy(x, y)) + sq(vz(x, y + 1) - vz(x, y));
         g_(x, y) = R.weight * omega_(x, y) * static_cast<float>(R.penalty.weight(s));
       }
-    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
+    KINTRAJ_OMP_FOR
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         float a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0, b0 = 0, b1 = 0, b2 = 0;
@@ -342,12 +350,13 @@ class scene_flow_solver {
       }
   }
 
-  /// One half sweep of red-black SOR over the pixels with (x + y) % 2 == colour.
+  /// One half sweep of red-black SOR over the pixels with (x + y) % 2 == colour; a
+  /// work-shared loop, like `update_weights`.
   void sor_sweep(const level_data& L, int colour) {
     const int w = L.width(), h = L.height();
     const float om = params_.sor_relaxation;
     image<float>&vx = v_[0], &vy = v_[1], &vz = v_[2];
-    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
+    KINTRAJ_OMP_FOR
     for (int y = 0; y < h; ++y) {
       const float* g = g_.row(y);
       const float* gu = y > 0 ? g_.row(y - 1) : nullptr;
@@ -379,11 +388,11 @@ class scene_flow_solver {
   void median_filter(const level_data& L) {
     const int w = L.width(), h = L.height(), r = params_.median_radius;
     if (r <= 2) {
-      // OpenCV's vectorised float median (3x3, 5x5) over every pixel; pixels without depth
-      // hold the regulariser's fill-in, so they are plausible neighbours.
+      // OpenCV's vectorised float median (3x3, 5x5) over every pixel, in bands on the OpenMP
+      // threads; pixels without depth hold the regulariser's fill-in, so they are plausible
+      // neighbours.
       for (int c = 0; c < 3; ++c) {
-        cv::Mat dst = as_mat(tmp_);
-        cv::medianBlur(as_mat(v_[c]), dst, 2 * r + 1);
+        median_blur(v_[c], tmp_, 2 * r + 1);
         std::swap(v_[c], tmp_);
       }
       return;

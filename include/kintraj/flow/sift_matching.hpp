@@ -19,6 +19,7 @@
 
 #include "kintraj/core/rgbd_frame.hpp"
 #include "kintraj/detail/bilinear.hpp"
+#include "kintraj/detail/openmp.hpp"
 
 namespace kintraj::flow {
 
@@ -88,17 +89,18 @@ inline std::vector<match_3d> sift_matches_3d(const rgbd_frame& t, const rgbd_fra
     cv::resize(a, a, cv::Size(), s, s, cv::INTER_AREA);
     cv::resize(b, b, cv::Size(), s, s, cv::INTER_AREA);
   }
-  cv::Ptr<cv::SIFT> sift = cv::SIFT::create(o.max_features);
   std::vector<cv::KeyPoint> ka, kb;
   cv::Mat da, db;
-  sift->detectAndCompute(a, cv::noArray(), ka, da);
-  sift->detectAndCompute(b, cv::noArray(), kb, db);
+  // The two frames' keypoints are independent: on two threads when there are two (cv::SIFT's
+  // own parallel parts scale poorly on small images).  One detector per frame: no shared state.
+  kintraj::detail::parallel_invoke(
+      [&] { cv::SIFT::create(o.max_features)->detectAndCompute(a, cv::noArray(), ka, da); },
+      [&] { cv::SIFT::create(o.max_features)->detectAndCompute(b, cv::noArray(), kb, db); });
   std::vector<match_3d> out;
   if (ka.size() < 2 || kb.size() < 2) return out;
-  cv::BFMatcher matcher(cv::NORM_L2);
   std::vector<std::vector<cv::DMatch>> ab, ba;
-  matcher.knnMatch(da, db, ab, 2);
-  if (o.mutual) matcher.knnMatch(db, da, ba, 1);
+  kintraj::detail::parallel_invoke([&] { cv::BFMatcher(cv::NORM_L2).knnMatch(da, db, ab, 2); },
+                                   [&] { if (o.mutual) cv::BFMatcher(cv::NORM_L2).knnMatch(db, da, ba, 1); });
   const auto ca = t.camera.cast<float>();
   const auto cb = t1.camera.cast<float>();
   for (const auto& m : ab) {
