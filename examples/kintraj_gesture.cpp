@@ -92,11 +92,11 @@ long long integer(const std::string& flag, const std::string& v, long long lo, l
 /// Presets first, so that explicit flags override them.
 void apply_preset(options& o) {
   if (o.preset == "paper") return;  // whole trajectories, one channel, k = 250 (Castillo et al.)
-  if (o.preset == "skeleton") {     // skeleton joints: 15-frame windows, joint-group channels, body frame (docs/learning.md)
-    o.window = 15;
+  if (o.preset == "skeleton") {     // skeleton joints: 30-frame windows, joint-group channels, body frame (docs/learning.md)
+    o.window = 30;
     o.stride = 5;
     o.channels = "0-3/4-7/8-11/12-19";
-    o.codebook = 50;
+    o.codebook = 100;
     o.features = "bkin,pos,disp,shape";
     return;
   }
