@@ -40,6 +40,41 @@ TEST_CASE("image views alias their memory and honour the stride", "[core]") {
   CHECK(deep(2, 1) == 9);
 }
 
+TEST_CASE("image reshape keeps the storage when it is big enough and never aliases", "[core]") {
+  image<float> a(8, 6, 1.f);
+  const float* big = a.data();
+  a.reshape(4, 3);  // smaller: same storage, new geometry
+  CHECK(a.width() == 4);
+  CHECK(a.height() == 3);
+  CHECK(a.stride() == 4);
+  CHECK(a.contiguous());
+  CHECK(a.owns());
+  CHECK(a.data() == big);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 4; ++x) a(x, y) = static_cast<float>(10 * y + x);
+  a.reshape(8, 6);  // back to the old size: still no reallocation
+  CHECK(a.data() == big);
+  a.reshape(4, 3);
+  const image<float> copy = a;  // a copy has exactly the visible pixels
+  CHECK(copy.width() == 4);
+  CHECK(copy(3, 2) == 23.f);
+  CHECK(copy.data() != a.data());
+  a.reshape(9, 7);  // larger: grows, every pixel addressable
+  CHECK(a.size() == 63);
+  a(8, 6) = 5.f;
+  CHECK(a(8, 6) == 5.f);
+  // A reshaped view becomes an owning image and stops writing through to the viewed memory.
+  std::vector<float> buf(6, 2.f);
+  auto v = image<float>::view(buf.data(), 3, 2, 3);
+  v.reshape(2, 2);
+  CHECK(v.owns());
+  v(0, 0) = 9.f;
+  CHECK(buf[0] == 2.f);
+  a.reshape(0, 0);
+  CHECK(a.empty());
+  CHECK_THROWS_AS(a.reshape(-1, 2), kintraj::invalid_argument);
+}
+
 TEST_CASE("image checked access and bad geometry throw", "[core]") {
   image<float> a(2, 2);
   CHECK_THROWS_AS(a.at(2, 0), kintraj::invalid_argument);

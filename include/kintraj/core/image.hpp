@@ -98,6 +98,22 @@ class image {
   std::span<T> pixels() noexcept { return {data_, size()}; }
   std::span<const T> pixels() const noexcept { return {data_, size()}; }
 
+  /// Makes this an owning `width x height` image (stride = width) that keeps its storage
+  /// when the storage holds enough pixels and grows it otherwise; it never shrinks, so a
+  /// buffer reshaped across pyramid levels allocates once.  Pixel values afterwards are
+  /// unspecified (old contents or `T{}`): for buffers that are written before they are
+  /// read.  A view becomes an owning image.  Throws `invalid_argument` on negative sizes.
+  void reshape(int width, int height) {
+    if (width < 0 || height < 0)
+      throw invalid_argument("image::reshape: negative size " + std::to_string(width) + "x" + std::to_string(height));
+    const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+    if (storage_.size() < n) storage_.resize(n);
+    width_ = width;
+    height_ = height;
+    stride_ = width;
+    data_ = storage_.empty() ? nullptr : storage_.data();
+  }
+
   void fill(const T& v) {
     for (int y = 0; y < height_; ++y)
       for (int x = 0; x < width_; ++x) (*this)(x, y) = v;

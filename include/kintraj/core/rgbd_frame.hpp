@@ -43,7 +43,17 @@ struct rgbd_frame {
       throw invalid_argument("rgbd_frame: intensity is " + dims(intensity) + " but depth is " + dims(depth_m));
     if (!colour.empty() && !colour.same_size(intensity))
       throw invalid_argument("rgbd_frame: colour is " + dims(colour) + " but intensity is " + dims(intensity));
-    for (int y = 0; y < depth_m.height(); ++y)
+    constexpr float inf = std::numeric_limits<float>::infinity();
+    for (int y = 0; y < depth_m.height(); ++y) {
+      // A branch-free pass over the row first (it vectorises: validation runs on every
+      // solve); the pixel-by-pixel search below only runs to name a bad pixel.
+      const float* zr = depth_m.row(y);
+      const float* ir = intensity.row(y);
+      const int w = depth_m.width();
+      int bad = 0;
+      for (int x = 0; x < w; ++x)  // NaN depth passes: NaN <= 0 and NaN == inf are false
+        bad |= (zr[x] <= 0.f ? 1 : 0) | (zr[x] == inf ? 1 : 0) | (ir[x] >= 0.f ? 0 : 1) | (ir[x] <= 1.f ? 0 : 1);
+      if (bad == 0) continue;
       for (int x = 0; x < depth_m.width(); ++x) {
         const float z = depth_m(x, y);
         if (!(std::isnan(z) || (z > 0 && std::isfinite(z))))
@@ -54,6 +64,7 @@ struct rgbd_frame {
           throw invalid_argument("rgbd_frame: intensity outside [0, 1] at (" + std::to_string(x) + ", " +
                                  std::to_string(y) + ")");
       }
+    }
   }
 
   /// Number of pixels with a depth measurement.
