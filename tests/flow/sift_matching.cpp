@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -39,4 +40,36 @@ TEST_CASE("sift_matches_3d on Teddy: matches are mutual and their 3-D motion is 
     return std::abs(x.x_t1.y() - x.x_t.y()) < 1.5f && x.x_t1.x() < x.x_t.x();
   });
   CHECK(static_cast<double>(good) / static_cast<double>(m.size()) > 0.9);
+}
+
+TEST_CASE("nearest_descriptors agrees with cv::BFMatcher both ways, ties included", "[flow]") {
+  cv::RNG rng(7);
+  for (const auto& [na, nb] : {std::pair{1, 1}, std::pair{1, 5}, std::pair{40, 1}, std::pair{57, 63}, std::pair{200, 150}}) {
+    cv::Mat a(na, 128, CV_32F), b(nb, 128, CV_32F);
+    rng.fill(a, cv::RNG::UNIFORM, 0.f, 64.f);
+    rng.fill(b, cv::RNG::UNIFORM, 0.f, 64.f);
+    // Exact ties: repeated rows in b (two equally near neighbours) and in a.
+    if (nb > 3) b.row(0).copyTo(b.row(3));
+    if (na > 5) a.row(1).copyTo(a.row(5));
+    if (na > 2 && nb > 2) b.row(2).copyTo(a.row(2));  // a zero distance
+    const auto nn = kintraj::flow::detail::nearest_descriptors(a, b);
+    REQUIRE(nn.ab.size() == static_cast<std::size_t>(na));
+    REQUIRE(nn.ba.size() == static_cast<std::size_t>(nb));
+    std::vector<std::vector<cv::DMatch>> ab, ba;
+    cv::BFMatcher(cv::NORM_L2).knnMatch(a, b, ab, 2);
+    cv::BFMatcher(cv::NORM_L2).knnMatch(b, a, ba, 1);
+    for (int i = 0; i < na; ++i) {
+      const auto& mine = nn.ab[static_cast<std::size_t>(i)];
+      const auto& ref = ab[static_cast<std::size_t>(i)];
+      REQUIRE(!ref.empty());
+      CHECK(mine.j == ref[0].trainIdx);
+      CHECK(mine.d1 == ref[0].distance);
+      if (ref.size() > 1) CHECK(mine.d2 == ref[1].distance);
+      else CHECK(std::isinf(mine.d2));
+    }
+    for (int j = 0; j < nb; ++j) CHECK(nn.ba[static_cast<std::size_t>(j)] == ba[static_cast<std::size_t>(j)][0].trainIdx);
+  }
+  const auto none = kintraj::flow::detail::nearest_descriptors(cv::Mat(0, 128, CV_32F), cv::Mat(4, 128, CV_32F, cv::Scalar(1)));
+  CHECK(none.ab.empty());
+  CHECK(none.ba == std::vector<int>(4, -1));
 }

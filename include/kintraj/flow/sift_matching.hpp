@@ -10,6 +10,7 @@
 #include <cmath>
 #include <utility>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -68,50 +69,104 @@ inline std::vector<match_3d> consistent_matches(const std::vector<match_3d>& m, 
   return out;
 }
 
+namespace detail {
+
+/// Brute-force nearest neighbours between two sets of float descriptors (one per row), in
+/// both directions from one L2 distance matrix (cv::batchDistance, the distances
+/// cv::BFMatcher computes; this replaces its two knnMatch calls, a and b each way, by one
+/// pass).  `ab[i]`: the nearest and second-nearest row of `b` for row i of `a` (j, d1 <= d2;
+/// d2 = +inf when b has one row); `ba[j]`: the nearest row of `a` for row j of `b` (-1 when a
+/// is empty).  Ties go to the lower index, as in BFMatcher.
+struct nearest_pairs {
+  struct two_best {
+    int j = -1;
+    float d1 = std::numeric_limits<float>::infinity(), d2 = std::numeric_limits<float>::infinity();
+  };
+  std::vector<two_best> ab;
+  std::vector<int> ba;
+};
+
+inline nearest_pairs nearest_descriptors(const cv::Mat& a, const cv::Mat& b) {
+  nearest_pairs r;
+  r.ab.resize(static_cast<std::size_t>(a.rows));
+  r.ba.assign(static_cast<std::size_t>(b.rows), -1);
+  if (a.rows == 0 || b.rows == 0) return r;
+  cv::Mat D;  // a.rows x b.rows, CV_32F, on OpenCV's threads
+  cv::batchDistance(a, b, D, CV_32F, cv::noArray(), cv::NORM_L2);
+  const int na = a.rows, nb = b.rows;
+  kintraj::detail::parallel_invoke(
+      [&] {
+        for (int i = 0; i < na; ++i) {
+          const float* d = D.ptr<float>(i);
+          auto& m = r.ab[static_cast<std::size_t>(i)];
+          for (int j = 0; j < nb; ++j) {
+            if (!(d[j] < m.d2)) continue;
+            if (d[j] < m.d1) {
+              m.d2 = m.d1;
+              m.d1 = d[j];
+              m.j = j;
+            } else {
+              m.d2 = d[j];
+            }
+          }
+        }
+      },
+      [&] {
+        std::vector<float> best(static_cast<std::size_t>(nb), std::numeric_limits<float>::infinity());
+        for (int i = 0; i < na; ++i) {
+          const float* d = D.ptr<float>(i);
+          for (int j = 0; j < nb; ++j)
+            if (d[j] < best[static_cast<std::size_t>(j)]) {
+              best[static_cast<std::size_t>(j)] = d[j];
+              r.ba[static_cast<std::size_t>(j)] = i;
+            }
+        }
+      });
+  return r;
+}
+
+}  // namespace detail
+
 /// SIFT (cv::SIFT) keypoints of both intensity images, brute-force L2 matching with the
 /// ratio test and the mutual check, lifted to 3-D with bilinear depth at both ends;
 /// matches that touch a missing depth, or move more than `max_motion_m`, are dropped, and so
 /// are those that fail `consistent_matches`.
 inline std::vector<match_3d> sift_matches_3d(const rgbd_frame& t, const rgbd_frame& t1,
                                              const sift_match_options& o = {}) {
-  auto to8 = [](const image<float>& I) {
+  const bool shrink = o.image_scale > 0.f && o.image_scale < 1.f &&
+                      static_cast<float>(t.width()) * o.image_scale >= static_cast<float>(o.min_scaled_width);
+  const float s = shrink ? o.image_scale : 1.f;
+  // 8-bit (cv::SIFT's input), resized by s.
+  auto to8 = [s](const image<float>& I) {
     cv::Mat m(I.height(), I.width(), CV_8U);
-    for (int y = 0; y < I.height(); ++y)
-      for (int x = 0; x < I.width(); ++x)
-        m.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(I(x, y) * 255.f + 0.5f);
+    for (int y = 0; y < I.height(); ++y) {
+      const float* src = I.row(y);
+      auto* dst = m.ptr<std::uint8_t>(y);
+      for (int x = 0; x < I.width(); ++x) dst[x] = cv::saturate_cast<std::uint8_t>(src[x] * 255.f + 0.5f);
+    }
+    if (s < 1.f) cv::resize(m, m, cv::Size(), s, s, cv::INTER_AREA);
     return m;
   };
-  cv::Mat a = to8(t.intensity), b = to8(t1.intensity);
-  const bool shrink = o.image_scale > 0.f && o.image_scale < 1.f &&
-                      static_cast<float>(a.cols) * o.image_scale >= static_cast<float>(o.min_scaled_width);
-  const float s = shrink ? o.image_scale : 1.f;
-  if (s < 1.f) {
-    cv::resize(a, a, cv::Size(), s, s, cv::INTER_AREA);
-    cv::resize(b, b, cv::Size(), s, s, cv::INTER_AREA);
-  }
   std::vector<cv::KeyPoint> ka, kb;
   cv::Mat da, db;
   // The two frames' keypoints are independent: on two threads when there are two (cv::SIFT's
-  // own parallel parts scale poorly on small images).  One detector per frame: no shared state.
+  // own parallel parts scale poorly on small images; running the two detections as jobs of
+  // cv::parallel_for_ instead measured slower).  One detector per frame: no shared state.
   kintraj::detail::parallel_invoke(
-      [&] { cv::SIFT::create(o.max_features)->detectAndCompute(a, cv::noArray(), ka, da); },
-      [&] { cv::SIFT::create(o.max_features)->detectAndCompute(b, cv::noArray(), kb, db); });
+      [&] { cv::SIFT::create(o.max_features)->detectAndCompute(to8(t.intensity), cv::noArray(), ka, da); },
+      [&] { cv::SIFT::create(o.max_features)->detectAndCompute(to8(t1.intensity), cv::noArray(), kb, db); });
   std::vector<match_3d> out;
   if (ka.size() < 2 || kb.size() < 2) return out;
-  std::vector<std::vector<cv::DMatch>> ab, ba;
-  kintraj::detail::parallel_invoke([&] { cv::BFMatcher(cv::NORM_L2).knnMatch(da, db, ab, 2); },
-                                   [&] { if (o.mutual) cv::BFMatcher(cv::NORM_L2).knnMatch(db, da, ba, 1); });
+  const auto nn = detail::nearest_descriptors(da, db);
   const auto ca = t.camera.cast<float>();
   const auto cb = t1.camera.cast<float>();
-  for (const auto& m : ab) {
-    if (m.size() < 2 || !(m[0].distance < o.ratio * m[1].distance)) continue;
-    if (o.mutual && (ba[static_cast<std::size_t>(m[0].trainIdx)].empty() ||
-                     ba[static_cast<std::size_t>(m[0].trainIdx)][0].trainIdx != m[0].queryIdx))
-      continue;
+  for (std::size_t i = 0; i < nn.ab.size(); ++i) {
+    const auto& m = nn.ab[i];
+    if (!(std::isfinite(m.d2) && m.d1 < o.ratio * m.d2)) continue;
+    if (o.mutual && nn.ba[static_cast<std::size_t>(m.j)] != static_cast<int>(i)) continue;
     // Back to full-resolution pixel centres: x = (x_s + 0.5) / s - 0.5.
-    const cv::Point2f pa = (ka[static_cast<std::size_t>(m[0].queryIdx)].pt + cv::Point2f(0.5f, 0.5f)) / s -
-                           cv::Point2f(0.5f, 0.5f);
-    const cv::Point2f pb = (kb[static_cast<std::size_t>(m[0].trainIdx)].pt + cv::Point2f(0.5f, 0.5f)) / s -
+    const cv::Point2f pa = (ka[i].pt + cv::Point2f(0.5f, 0.5f)) / s - cv::Point2f(0.5f, 0.5f);
+    const cv::Point2f pb = (kb[static_cast<std::size_t>(m.j)].pt + cv::Point2f(0.5f, 0.5f)) / s -
                            cv::Point2f(0.5f, 0.5f);
     const float za = kintraj::detail::bilinear(t.depth_m, pa.x, pa.y);
     const float zb = kintraj::detail::bilinear(t1.depth_m, pb.x, pb.y);
