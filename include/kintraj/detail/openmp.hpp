@@ -5,6 +5,8 @@
 /// OpenMP loop pragmas that vanish without OpenMP (so -Wunknown-pragmas never fires).
 /// `KINTRAJ_OMP_PARALLEL_FOR_IF(cond)`: parallel only when `cond` holds, so small pyramid
 /// levels, where waking the thread team costs more than the loop, run serially.
+/// `KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC_IF(cond)`: the same with one iteration at a time handed to
+/// the next free thread (a few unequal jobs).
 /// `KINTRAJ_OMP_PARALLEL_IF(cond)` opens one region for several `KINTRAJ_OMP_FOR` loops
 /// (orphaned work-sharing: outside a region they run serially), so a sequence of dependent
 /// passes pays a barrier per pass instead of a thread-team start per pass.
@@ -14,6 +16,7 @@
 #if defined(_OPENMP)
 #define KINTRAJ_OMP_PARALLEL_FOR _Pragma("omp parallel for schedule(static)")
 #define KINTRAJ_OMP_PARALLEL_FOR_IF(cond) KINTRAJ_DETAIL_PRAGMA(omp parallel for schedule(static) if (cond))
+#define KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC_IF(cond) KINTRAJ_DETAIL_PRAGMA(omp parallel for schedule(dynamic, 1) if (cond))
 #define KINTRAJ_OMP_PARALLEL_IF(cond) KINTRAJ_DETAIL_PRAGMA(omp parallel if (cond))
 #define KINTRAJ_OMP_FOR _Pragma("omp for schedule(static)")
 #else
@@ -21,6 +24,7 @@
 #define KINTRAJ_OMP_FOR
 #define KINTRAJ_OMP_PARALLEL_FOR
 #define KINTRAJ_OMP_PARALLEL_FOR_IF(cond)
+#define KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC_IF(cond)
 #endif
 
 #include <exception>
@@ -66,12 +70,22 @@ void parallel_invoke(F&& f, G&& g) {
   if (eg) std::rethrow_exception(eg);
 }
 
-/// Pixels below which a per-row loop is not worth a thread team (define
-/// KINTRAJ_OMP_MIN_PIXELS to change it; docs/performance.md has the measurements).
+/// Pixels below which a loop of heavy per-pixel work (the solver's linearisation, its IRLS
+/// iterations: tens of floating-point operations and several planes per pixel) is not worth
+/// a thread team.  Define KINTRAJ_OMP_MIN_PIXELS to change it (docs/performance.md has the
+/// measurements: 4,096 lets the quarter-size level of a 320x240 solve, 80x60, run on two
+/// threads; 16,384 left it serial).
 #ifdef KINTRAJ_OMP_MIN_PIXELS
 inline constexpr long omp_min_pixels = KINTRAJ_OMP_MIN_PIXELS;
 #else
-inline constexpr long omp_min_pixels = 16384;
+inline constexpr long omp_min_pixels = 4096;
+#endif
+/// The same for light streaming loops (finite differences, masks, the banded median: a few
+/// operations per pixel), whose time at a few thousand pixels is below a team's cost.
+#ifdef KINTRAJ_OMP_MIN_PIXELS_LIGHT
+inline constexpr long omp_min_pixels_light = KINTRAJ_OMP_MIN_PIXELS_LIGHT;
+#else
+inline constexpr long omp_min_pixels_light = 16384;
 #endif
 }  // namespace kintraj::detail
 

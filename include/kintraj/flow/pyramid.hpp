@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -89,7 +91,7 @@ inline void derivative_5pt(const image<float>& I, image<float>& dx, image<float>
   dy = image<float>(w, h);
   auto cx = [w](int x) { return std::clamp(x, 0, w - 1); };
   auto cy = [h](int y) { return std::clamp(y, 0, h - 1); };
-  KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
+  KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light)
   for (int y = 0; y < h; ++y) {
     const float* r = I.row(y);
     const float *um2 = I.row(cy(y - 2)), *um1 = I.row(cy(y - 1)), *up1 = I.row(cy(y + 1)), *up2 = I.row(cy(y + 2));
@@ -107,7 +109,7 @@ inline void derivative_central(const image<float>& Z, image<float>& dx, image<fl
   const int w = Z.width(), h = Z.height();
   dx = image<float>(w, h);
   dy = image<float>(w, h);
-  KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
+  KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light)
   for (int y = 0; y < h; ++y) {
     const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, h - 1);
     const float* r = Z.row(y);
@@ -121,6 +123,7 @@ inline void derivative_central(const image<float>& Z, image<float>& dx, image<fl
   }
 }
 
+/// The derivative planes of a level whose four planes are set.
 inline void finish_level(level_data& L) {
   derivative_5pt(L.I2, L.I2x, L.I2y);
   derivative_central(L.Z2, L.Z2x, L.Z2y);
@@ -132,6 +135,8 @@ inline void finish_level(level_data& L) {
 /// Level k has size round(W s^k) x round(H s^k) with s = `scale_factor`; levels stop before
 /// one would be smaller than `min_width` in either direction.
 /// Preconditions (throws `invalid_argument`): same sizes, non-empty, valid parameters.
+/// The four chains (I and Z of each frame, the derivatives with frame t+1's) are
+/// independent: with OpenMP they run as four jobs on the available threads.
 inline std::vector<level_data> build_pyramid(const rgbd_frame& t, const rgbd_frame& t1, const pyramid_parameters& p) {
   if (t.intensity.empty() || !t.intensity.same_size(t1.intensity) || !t.depth_m.same_size(t.intensity) ||
       !t1.depth_m.same_size(t1.intensity))
@@ -139,31 +144,14 @@ inline std::vector<level_data> build_pyramid(const rgbd_frame& t, const rgbd_fra
   if (!(p.max_levels >= 1 && p.scale_factor > 0.3f && p.scale_factor <= 0.95f && p.min_width >= 4))
     throw invalid_argument("build_pyramid: bad pyramid parameters");
   const int W = t.width(), H = t.height();
-  std::vector<level_data> levels;
-  levels.reserve(static_cast<std::size_t>(p.max_levels));
-  {
-    level_data L;
-    L.camera = t.camera.cast<float>();
-    if (p.presmooth_sigma > 0) {
-      L.I1 = image<float>(W, H);
-      L.I2 = image<float>(W, H);
-      cv::Mat d1 = as_mat(L.I1), d2 = as_mat(L.I2);
-      cv::GaussianBlur(as_mat(t.intensity), d1, cv::Size(0, 0), p.presmooth_sigma);
-      cv::GaussianBlur(as_mat(t1.intensity), d2, cv::Size(0, 0), p.presmooth_sigma);
-    } else {
-      L.I1 = clone(t.intensity);
-      L.I2 = clone(t1.intensity);
-    }
-    L.Z1 = clone(t.depth_m);
-    L.Z2 = clone(t1.depth_m);
-    detail::finish_level(L);
-    levels.push_back(std::move(L));
-  }
+  // Geometry first: sizes, scales and cameras of every level.
+  std::vector<level_data> levels(1);
+  std::vector<std::pair<int, int>> sizes{{W, H}};
+  levels[0].camera = t.camera.cast<float>();
   for (int k = 1; k < p.max_levels; ++k) {
     const double s = std::pow(static_cast<double>(p.scale_factor), k);
     const int w = static_cast<int>(std::lround(W * s)), h = static_cast<int>(std::lround(H * s));
     if (w < p.min_width || h < p.min_width) break;
-    const level_data& F = levels.back();
     level_data L;
     L.level = k;
     L.scale_x = static_cast<float>(w) / static_cast<float>(W);
@@ -173,13 +161,59 @@ inline std::vector<level_data> build_pyramid(const rgbd_frame& t, const rgbd_fra
                                      static_cast<float>((c.cx + 0.5) * L.scale_x - 0.5),
                                      static_cast<float>((c.cy + 0.5) * L.scale_y - 0.5),
                                      static_cast<float>(c.depth_scale)};
-    L.I1 = detail::downsample_intensity(F.I1, w, h);
-    L.I2 = detail::downsample_intensity(F.I2, w, h);
-    L.Z1 = detail::downsample_depth(F.Z1, w, h);
-    L.Z2 = detail::downsample_depth(F.Z2, w, h);
-    detail::finish_level(L);
     levels.push_back(std::move(L));
+    sizes.emplace_back(w, h);
   }
+  // One plane's chain down the levels, each level from the one above.
+  const auto intensity_chain = [&](const image<float>& I0, image<float> level_data::*plane) {
+    if (p.presmooth_sigma > 0) {
+      image<float> out(W, H);
+      cv::Mat d = as_mat(out);
+      cv::GaussianBlur(as_mat(I0), d, cv::Size(0, 0), p.presmooth_sigma);
+      levels[0].*plane = std::move(out);
+    } else {
+      levels[0].*plane = clone(I0);
+    }
+    for (std::size_t k = 1; k < levels.size(); ++k) {
+      const auto [w, h] = sizes[k];
+      levels[k].*plane = detail::downsample_intensity(levels[k - 1].*plane, w, h);
+    }
+  };
+  const auto depth_chain = [&](const image<float>& Z0, image<float> level_data::*plane) {
+    levels[0].*plane = clone(Z0);
+    for (std::size_t k = 1; k < levels.size(); ++k) {
+      const auto [w, h] = sizes[k];
+      levels[k].*plane = detail::downsample_depth(levels[k - 1].*plane, w, h);
+    }
+  };
+  const auto job = [&](int j) {
+    switch (j) {
+      case 0:
+        depth_chain(t1.depth_m, &level_data::Z2);
+        for (auto& L : levels) detail::derivative_central(L.Z2, L.Z2x, L.Z2y);
+        break;
+      case 1:
+        intensity_chain(t1.intensity, &level_data::I2);
+        for (auto& L : levels) detail::derivative_5pt(L.I2, L.I2x, L.I2y);
+        break;
+      case 2: depth_chain(t.depth_m, &level_data::Z1); break;
+      default: intensity_chain(t.intensity, &level_data::I1); break;
+    }
+  };
+  // Longest jobs first; a thread that finishes early takes the next one.  The jobs only
+  // allocate and run OpenCV's resize / blur, which throw only on out-of-memory: those
+  // (or any) exceptions are carried out of the parallel loop and rethrown.
+  std::exception_ptr failed[4];
+  KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC_IF(static_cast<long>(W) * H >= kintraj::detail::omp_min_pixels_light)
+  for (int j = 0; j < 4; ++j) {
+    try {
+      job(j);
+    } catch (...) {
+      failed[j] = std::current_exception();
+    }
+  }
+  for (auto& e : failed)
+    if (e) std::rethrow_exception(e);
   return levels;
 }
 

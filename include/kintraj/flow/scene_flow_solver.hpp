@@ -197,6 +197,7 @@ class scene_flow_solver {
     out.vy = std::move(v_[1]);
     out.vz = std::move(v_[2]);
     constexpr float nan = std::numeric_limits<float>::quiet_NaN();
+    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(W) * H >= kintraj::detail::omp_min_pixels_light)
     for (int y = 0; y < H; ++y)
       for (int x = 0; x < W; ++x)
         if (std::isnan(t.depth_m(x, y))) out.vx(x, y) = out.vy(x, y) = out.vz(x, y) = nan;
@@ -234,17 +235,17 @@ class scene_flow_solver {
       if constexpr (requires { term.level_weight(L); }) term_weight_.push_back(static_cast<float>(term.level_weight(L)));
       else term_weight_.push_back(static_cast<float>(term.weight));
     });
-    auto fit = [&](image<float>& p) {
-      if (p.width() != w || p.height() != h) p = image<float>(w, h, 0.f);
-    };
-    for (auto& p : r0_) fit(p);
-    for (auto& p : J_) fit(p);
-    for (auto& p : v0_) fit(p);
-    for (auto& p : Ainv_) fit(p);
-    for (auto& p : b_) fit(p);
-    fit(g_);
-    fit(omega_);
-    fit(tmp_);
+    // Every one of these planes is written before it is read (linearise, update_weights,
+    // the omega loop below, the median's output), so they only need the right shape:
+    // `reshape` reuses the storage of the finest level seen, no allocation or fill per level.
+    for (auto& p : r0_) p.reshape(w, h);
+    for (auto& p : J_) p.reshape(w, h);
+    for (auto& p : v0_) p.reshape(w, h);
+    for (auto& p : Ainv_) p.reshape(w, h);
+    for (auto& p : b_) p.reshape(w, h);
+    g_.reshape(w, h);
+    omega_.reshape(w, h);
+    tmp_.reshape(w, h);
     const auto& R = energy_.regulariser();
     KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
     for (int y = 0; y < h; ++y)
@@ -254,11 +255,11 @@ class scene_flow_solver {
   /// r0 and J for every data term and pixel at v0 = the current v (NaN r0 = term off).
   void linearise(const level_data& L) {
     const int w = L.width(), h = L.height();
-    for (int c = 0; c < 3; ++c) v0_[c] = clone(v_[c]);
     constexpr float nan = std::numeric_limits<float>::quiet_NaN();
     KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
+        for (int c = 0; c < 3; ++c) v0_[c](x, y) = v_[c](x, y);
         pixel_state px;
         const bool ok = make_pixel_state(L, x, y, Eigen::Vector3f(v_[0](x, y), v_[1](x, y), v_[2](x, y)), px);
         energy_.for_each_data_term([&](const auto& term, auto first) {

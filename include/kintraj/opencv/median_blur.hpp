@@ -20,7 +20,7 @@ namespace kintraj {
 /// dst = cv::medianBlur(src, ksize) for ksize 3 or 5 (replicated borders), bit for bit:
 /// each band is filtered with `ksize / 2` extra rows of its neighbours, so every output row
 /// sees the same window as in one call over the whole image.  Bands = the OpenMP threads
-/// (one band, i.e. one plain call, below `detail::omp_min_pixels` pixels or inside a parallel
+/// (one band, i.e. one plain call, below `detail::omp_min_pixels_light` pixels or inside a parallel
 /// region).  `dst` is resized to `src`'s size and must not be `src`.
 inline void median_blur(const image<float>& src, image<float>& dst, int ksize) {
   if (ksize != 3 && ksize != 5) throw invalid_argument("median_blur: ksize must be 3 or 5");
@@ -31,7 +31,7 @@ inline void median_blur(const image<float>& src, image<float>& dst, int ksize) {
   cv::Mat d = as_mat(dst);
   int bands = 1;
 #if defined(_OPENMP)
-  if (static_cast<long>(w) * h >= detail::omp_min_pixels && !omp_in_parallel())
+  if (static_cast<long>(w) * h >= detail::omp_min_pixels_light && !omp_in_parallel())
     bands = std::clamp(omp_get_max_threads(), 1, std::max(1, h / (4 * ksize)));
 #endif
   if (bands == 1) {
