@@ -17,8 +17,11 @@ kintraj::image<float> random_image(int w, int h, unsigned seed) {
 }  // namespace
 
 TEST_CASE("median_blur equals one cv::medianBlur over the whole image, bit for bit", "[opencv]") {
-  // Sizes above and below omp_min_pixels_light, odd heights, bands of a few rows.
-  for (const auto& [w, h] : {std::pair{320, 240}, std::pair{257, 131}, std::pair{640, 61}, std::pair{40, 30}, std::pair{2000, 21}}) {
+  static_assert(80L * 60 >= kintraj::detail::omp_min_pixels && 80L * 60 < kintraj::detail::omp_min_pixels_light);
+  // Sizes above omp_min_pixels_light, between it and omp_min_pixels (banded for ksize 5
+  // only), below both; odd heights, bands of a few rows.
+  for (const auto& [w, h] : {std::pair{320, 240}, std::pair{257, 131}, std::pair{640, 61}, std::pair{80, 60},
+                             std::pair{97, 53}, std::pair{40, 30}, std::pair{2000, 21}}) {
     for (const int k : {3, 5}) {
       const auto src = random_image(w, h, static_cast<unsigned>(w * 31 + h + k));
       kintraj::image<float> ours;

@@ -6,7 +6,8 @@
 /// `KINTRAJ_OMP_PARALLEL_FOR_IF(cond)`: parallel only when `cond` holds, so small pyramid
 /// levels, where waking the thread team costs more than the loop, run serially.
 /// `KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC_IF(cond)`: the same with one iteration at a time handed to
-/// the next free thread (a few unequal jobs).
+/// the next free thread (a few unequal jobs); `..._DYNAMIC2_IF`: two at a time (rows whose
+/// cost varies, e.g. with the pixels that have depth).
 /// `KINTRAJ_OMP_PARALLEL_IF(cond)` opens one region for several `KINTRAJ_OMP_FOR` loops
 /// (orphaned work-sharing: outside a region they run serially), so a sequence of dependent
 /// passes pays a barrier per pass instead of a thread-team start per pass.
@@ -17,6 +18,7 @@
 #define KINTRAJ_OMP_PARALLEL_FOR _Pragma("omp parallel for schedule(static)")
 #define KINTRAJ_OMP_PARALLEL_FOR_IF(cond) KINTRAJ_DETAIL_PRAGMA(omp parallel for schedule(static) if (cond))
 #define KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC_IF(cond) KINTRAJ_DETAIL_PRAGMA(omp parallel for schedule(dynamic, 1) if (cond))
+#define KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC2_IF(cond) KINTRAJ_DETAIL_PRAGMA(omp parallel for schedule(dynamic, 2) if (cond))
 #define KINTRAJ_OMP_PARALLEL_IF(cond) KINTRAJ_DETAIL_PRAGMA(omp parallel if (cond))
 #define KINTRAJ_OMP_FOR _Pragma("omp for schedule(static)")
 #else
@@ -25,6 +27,7 @@
 #define KINTRAJ_OMP_PARALLEL_FOR
 #define KINTRAJ_OMP_PARALLEL_FOR_IF(cond)
 #define KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC_IF(cond)
+#define KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC2_IF(cond)
 #endif
 
 #include <exception>

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <concepts>
+#include <exception>
 #include <limits>
 #include <string>
 #include <type_traits>
@@ -64,6 +65,11 @@ struct solve_report {
 /// Flow is metric, so it is carried between levels by bilinear upsampling without rescaling.
 /// Pixels without depth in frame t get no data term (the regulariser fills them) and are NaN
 /// in the output.  Not thread-safe: one solver per thread (it reuses its buffers).
+/// Threads: the solve runs on OpenMP's threads, including the OpenCV calls that matter (both
+/// frames' SIFT, the pyramid's chains, the flow's resizes and median bands run as parallel
+/// jobs); OpenCV's own pool only adds workers that compete for the cores, so on a machine with
+/// few cores `cv::setNumThreads(1)` makes it faster (docs/performance.md: 1.6-1.8x on two
+/// threads against one, 1.4-1.6x with OpenCV's pool on too).
 template <class Energy>
 class scene_flow_solver {
  public:
@@ -178,7 +184,7 @@ class scene_flow_solver {
           for (int c = 0; c < 3; ++c) v_[c] = resized(zero_nan(*src[c]), L.width(), L.height(), cv::INTER_AREA);
         }
       } else {
-        for (auto& p : v_) p = resized(p, L.width(), L.height(), cv::INTER_LINEAR);
+        resize_flow(L.width(), L.height());
       }
       start_level(k, false);
       if (params_.record_energy) report_.energy.push_back({k, 0, energy_.evaluate(L, v_[0], v_[1], v_[2])});
@@ -192,7 +198,7 @@ class scene_flow_solver {
     scene_flow_field out;
     const int W = t.width(), H = t.height();
     if (finest > 0)
-      for (auto& p : v_) p = resized(p, W, H, cv::INTER_LINEAR);
+      resize_flow(W, H);
     out.vx = std::move(v_[0]);
     out.vy = std::move(v_[1]);
     out.vz = std::move(v_[2]);
@@ -212,6 +218,21 @@ class scene_flow_solver {
     for (int y = 0; y < a.height(); ++y)
       for (int x = 0; x < a.width(); ++x) o(x, y) = std::isnan(a(x, y)) ? 0.f : a(x, y);
     return o;
+  }
+  /// Bilinear resize of the three flow planes to w x h: one plane per job, on the OpenMP
+  /// threads for large targets (each plane's cv::resize is the same call either way).
+  void resize_flow(int w, int h) {
+    std::exception_ptr failed[3];
+    KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light)
+    for (int c = 0; c < 3; ++c) {
+      try {
+        v_[static_cast<std::size_t>(c)] = resized(v_[static_cast<std::size_t>(c)], w, h, cv::INTER_LINEAR);
+      } catch (...) {
+        failed[c] = std::current_exception();
+      }
+    }
+    for (auto& e : failed)
+      if (e) std::rethrow_exception(e);
   }
   static image<float> resized(const image<float>& a, int w, int h, int interp) {
     if (a.width() == w && a.height() == h) return clone(a);
@@ -256,7 +277,9 @@ class scene_flow_solver {
   void linearise(const level_data& L) {
     const int w = L.width(), h = L.height();
     constexpr float nan = std::numeric_limits<float>::quiet_NaN();
-    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
+    // Rows handed out two at a time: a row's cost depends on how many of its pixels have
+    // depth (the others skip the terms), and a static split left one thread waiting.
+    KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC2_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         for (int c = 0; c < 3; ++c) v0_[c](x, y) = v_[c](x, y);

@@ -74,7 +74,7 @@ namespace detail {
 /// Brute-force nearest neighbours between two sets of float descriptors (one per row), in
 /// both directions from one L2 distance matrix (cv::batchDistance, the distances
 /// cv::BFMatcher computes; this replaces its two knnMatch calls, a and b each way, by one
-/// pass).  `ab[i]`: the nearest and second-nearest row of `b` for row i of `a` (j, d1 <= d2;
+/// pass), on two OpenMP threads when there are two.  `ab[i]`: the nearest and second-nearest row of `b` for row i of `a` (j, d1 <= d2;
 /// d2 = +inf when b has one row); `ba[j]`: the nearest row of `a` for row j of `b` (-1 when a
 /// is empty).  Ties go to the lower index, as in BFMatcher.
 struct nearest_pairs {
@@ -91,9 +91,16 @@ inline nearest_pairs nearest_descriptors(const cv::Mat& a, const cv::Mat& b) {
   r.ab.resize(static_cast<std::size_t>(a.rows));
   r.ba.assign(static_cast<std::size_t>(b.rows), -1);
   if (a.rows == 0 || b.rows == 0) return r;
-  cv::Mat D;  // a.rows x b.rows, CV_32F, on OpenCV's threads
-  cv::batchDistance(a, b, D, CV_32F, cv::noArray(), cv::NORM_L2);
   const int na = a.rows, nb = b.rows;
+  // D(i, j) = |a_i - b_j|: the two halves of a's rows on two threads (each row of D is
+  // computed alone, so the split changes no value).
+  cv::Mat D(na, nb, CV_32F);
+  const auto rows = [&](int r0, int r1) {
+    if (r1 <= r0) return;
+    cv::Mat part = D.rowRange(r0, r1);
+    cv::batchDistance(a.rowRange(r0, r1), b, part, CV_32F, cv::noArray(), cv::NORM_L2);
+  };
+  kintraj::detail::parallel_invoke([&] { rows(0, na / 2); }, [&] { rows(na / 2, na); });
   kintraj::detail::parallel_invoke(
       [&] {
         for (int i = 0; i < na; ++i) {

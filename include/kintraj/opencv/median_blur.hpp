@@ -20,8 +20,9 @@ namespace kintraj {
 /// dst = cv::medianBlur(src, ksize) for ksize 3 or 5 (replicated borders), bit for bit:
 /// each band is filtered with `ksize / 2` extra rows of its neighbours, so every output row
 /// sees the same window as in one call over the whole image.  Bands = the OpenMP threads
-/// (one band, i.e. one plain call, below `detail::omp_min_pixels_light` pixels or inside a parallel
-/// region).  `dst` is resized to `src`'s size and must not be `src`.
+/// (one band, i.e. one plain call, inside a parallel region or below `detail::omp_min_pixels`
+/// pixels for ksize 5, `detail::omp_min_pixels_light` for the cheaper ksize 3).  `dst` is
+/// resized to `src`'s size and must not be `src`.
 inline void median_blur(const image<float>& src, image<float>& dst, int ksize) {
   if (ksize != 3 && ksize != 5) throw invalid_argument("median_blur: ksize must be 3 or 5");
   if (&src == &dst) throw invalid_argument("median_blur: dst must not be src");
@@ -31,7 +32,7 @@ inline void median_blur(const image<float>& src, image<float>& dst, int ksize) {
   cv::Mat d = as_mat(dst);
   int bands = 1;
 #if defined(_OPENMP)
-  if (static_cast<long>(w) * h >= detail::omp_min_pixels_light && !omp_in_parallel())
+  if (static_cast<long>(w) * h >= (ksize == 5 ? detail::omp_min_pixels : detail::omp_min_pixels_light) && !omp_in_parallel())
     bands = std::clamp(omp_get_max_threads(), 1, std::max(1, h / (4 * ksize)));
 #endif
   if (bands == 1) {
