@@ -79,18 +79,18 @@ kintraj::optical_flow_field from_mat(const cv::Mat& flow) {
     return;                                                                  \
   }
 
-/// Sets the thread count of one benchmark (0 = leave the defaults) and restores it: OpenMP's
-/// (the solver's loops) and OpenCV's (cv::SIFT, resize, medianBlur run on OpenCV's own pool),
-/// so "1 thread" is the whole solve on one core.
+/// Sets the thread counts of one benchmark (0 = leave the default) and restores them:
+/// OpenMP's (the solver's loops and its parallel jobs: both frames' SIFT, the pyramid's
+/// chains) and OpenCV's own pool (cv::SIFT's, resize's and batchDistance's inner loops).
 struct thread_scope {
   int omp_before = 0;
   int cv_before = 0;
-  explicit thread_scope(int n) : cv_before(cv::getNumThreads()) {
+  thread_scope(int omp, int cv) : cv_before(cv::getNumThreads()) {
 #if defined(_OPENMP)
     omp_before = omp_get_max_threads();
-    if (n > 0) omp_set_num_threads(n);
+    if (omp > 0) omp_set_num_threads(omp);
 #endif
-    if (n > 0) cv::setNumThreads(n);
+    if (cv > 0) cv::setNumThreads(cv);
   }
   ~thread_scope() {
 #if defined(_OPENMP)
@@ -102,9 +102,9 @@ struct thread_scope {
   thread_scope& operator=(const thread_scope&) = delete;
 };
 
-void scene_flow(benchmark::State& state, kf::preset p, int w, int h, int threads) {
+void scene_flow(benchmark::State& state, kf::preset p, int w, int h, int threads, int cv_threads) {
   KINTRAJ_BENCH_FRAMES(state, w, h);
-  const thread_scope scope(threads);
+  const thread_scope scope(threads, cv_threads);
   kf::scene_flow_solver<kf::default_energy> solver(kf::make_default_energy(p), kf::parameters_for(p));
   double pyramid = 0, matching = 0, levels = 0;
   for (auto _ : state) {
@@ -216,16 +216,22 @@ int main(int argc, char** argv) {
   for (const auto& [w, h] : sizes) {
     const std::string res = std::to_string(w) + "x" + std::to_string(h);
     for (const auto p : {kf::preset::fast, kf::preset::realtime, kf::preset::balanced, kf::preset::accurate})
-      benchmark::RegisterBenchmark(("scene_flow/" + std::string(kf::to_string(p)) + "/" + res).c_str(), scene_flow, p, w, h, 0)
+      benchmark::RegisterBenchmark(("scene_flow/" + std::string(kf::to_string(p)) + "/" + res).c_str(), scene_flow, p, w, h, 0, 0)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
-    // Thread scaling: the same solves on exactly 1 and 2 threads (OpenMP and OpenCV).
-    for (const auto p : {kf::preset::realtime, kf::preset::balanced})
+    // Thread scaling: the same solves on exactly 1 and exactly 2 threads (OpenMP's threads
+    // run everything, OpenCV's pool off), and on 2 OpenMP threads with OpenCV's pool of 2 on
+    // top (the defaults: its workers then compete with the solver's threads for the cores).
+    for (const auto p : {kf::preset::realtime, kf::preset::balanced}) {
+      const std::string name = "threads/" + std::string(kf::to_string(p)) + "/" + res + "/threads:";
       for (const int threads : {1, 2})
-        benchmark::RegisterBenchmark(("threads/" + std::string(kf::to_string(p)) + "/" + res + "/threads:" + std::to_string(threads)).c_str(),
-                                     scene_flow, p, w, h, threads)
+        benchmark::RegisterBenchmark((name + std::to_string(threads)).c_str(), scene_flow, p, w, h, threads, 1)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
+      benchmark::RegisterBenchmark((name + "2/opencv:2").c_str(), scene_flow, p, w, h, 2, 2)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
     benchmark::RegisterBenchmark(("peer/dis_medium+depth/" + res).c_str(), peer_flow, peer::dis_medium, w, h)
         ->Unit(benchmark::kMillisecond)->UseRealTime();
     benchmark::RegisterBenchmark(("peer/dis_fast+depth/" + res).c_str(), peer_flow, peer::dis_fast, w, h)
