@@ -54,24 +54,6 @@ const std::optional<pair_data>& frames(int w, int h) {
   return w == 320 ? qvga : full;
 }
 
-cv::Mat grey8(const kintraj::rgbd_frame& f) {
-  cv::Mat m;
-  kintraj::as_mat(f.intensity).convertTo(m, CV_8U, 255.0);
-  return m;
-}
-
-kintraj::optical_flow_field from_mat(const cv::Mat& flow) {
-  kintraj::optical_flow_field of{kintraj::image<float>(flow.cols, flow.rows), kintraj::image<float>(flow.cols, flow.rows)};
-  for (int y = 0; y < flow.rows; ++y) {
-    const auto* r = flow.ptr<cv::Vec2f>(y);
-    for (int x = 0; x < flow.cols; ++x) {
-      of.u(x, y) = r[x][0];
-      of.v(x, y) = r[x][1];
-    }
-  }
-  return of;
-}
-
 #define KINTRAJ_BENCH_FRAMES(state, w, h)                                   \
   const auto& data = frames(w, h);                                           \
   if (!data) {                                                               \
@@ -126,14 +108,14 @@ enum class peer { dis_medium, dis_fast, farneback };
 
 void peer_flow(benchmark::State& state, peer which, int w, int h) {
   KINTRAJ_BENCH_FRAMES(state, w, h);
-  const cv::Mat a = grey8(data->t), b = grey8(data->t1);
+  const cv::Mat a = kintraj::intensity_to_mat8(data->t.intensity), b = kintraj::intensity_to_mat8(data->t1.intensity);
   cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(
       which == peer::dis_fast ? cv::DISOpticalFlow::PRESET_FAST : cv::DISOpticalFlow::PRESET_MEDIUM);
   cv::Mat f;
   for (auto _ : state) {
     if (which == peer::farneback) cv::calcOpticalFlowFarneback(a, b, f, 0.5, 5, 15, 3, 5, 1.2, 0);
     else dis->calc(a, b, f);
-    auto v = kf::lift_optical_flow(from_mat(f), data->t, data->t1);
+    auto v = kf::lift_optical_flow(kintraj::optical_flow_from_mat(f), data->t, data->t1);
     benchmark::DoNotOptimize(v.vx.data());
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

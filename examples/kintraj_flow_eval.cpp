@@ -21,23 +21,6 @@
 namespace fs = std::filesystem;
 namespace kf = kintraj::flow;
 
-namespace {
-cv::Mat grey8(const kintraj::rgbd_frame& f) {
-  cv::Mat m;
-  kintraj::as_mat(f.intensity).convertTo(m, CV_8U, 255.0);
-  return m;
-}
-kintraj::optical_flow_field from_mat(const cv::Mat& flow) {
-  kintraj::optical_flow_field of{kintraj::image<float>(flow.cols, flow.rows), kintraj::image<float>(flow.cols, flow.rows)};
-  for (int y = 0; y < flow.rows; ++y)
-    for (int x = 0; x < flow.cols; ++x) {
-      const auto d = flow.at<cv::Vec2f>(y, x);
-      of.u(x, y) = d[0];
-      of.v(x, y) = d[1];
-    }
-  return of;
-}
-}  // namespace
 
 int main(int argc, char** argv) try {
   fs::path dir = fs::path(KINTRAJ_DEFAULT_DATA_DIR) / "middlebury-teddy";
@@ -52,7 +35,7 @@ int main(int argc, char** argv) try {
   const auto gt = kintraj::io::read_pfm(dir / "gt_scene_flow.pfm");
   const auto gt_of = kintraj::io::read_flo(dir / "gt_optical_flow.flo");
   const auto mask = kintraj::to_image<std::uint8_t>(kintraj::io::read_image_file(dir / "gt_mask.png"));
-  const cv::Mat a = grey8(t), b = grey8(t1);
+  const cv::Mat a = kintraj::intensity_to_mat8(t.intensity), b = kintraj::intensity_to_mat8(t1.intensity);
 
   struct method {
     std::string name;
@@ -62,7 +45,7 @@ int main(int argc, char** argv) try {
   for (const auto p : {kf::preset::fast, kf::preset::realtime, kf::preset::balanced, kf::preset::accurate})
     methods.push_back({std::string("kintraj ") + kf::to_string(p), [&, p] { return kf::estimate_scene_flow(t, t1, p); }});
   auto lifted = [&](std::function<cv::Mat()> of) {
-    return [&, of] { return kf::lift_optical_flow(from_mat(of()), t, t1); };
+    return [&, of] { return kf::lift_optical_flow(kintraj::optical_flow_from_mat(of()), t, t1); };
   };
   methods.push_back({"DIS medium + depth", lifted([&] {
                        cv::Mat f;

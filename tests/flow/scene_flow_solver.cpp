@@ -14,6 +14,7 @@
 #include "kintraj/io/flow_io.hpp"
 #include "kintraj/io/frame_io.hpp"
 #include "kintraj/flow/lift_optical_flow.hpp"
+#include "kintraj/opencv/convert.hpp"
 #include "test_support.hpp"
 
 using namespace kintraj;
@@ -203,19 +204,9 @@ TEST_CASE("Teddy: the realtime preset beats OpenCV DIS medium lifted to 3-D", "[
   // printed for comparison: it cannot follow Teddy's large motions (docs/scene_flow.md).
   const auto t = teddy();
   if (!t) return;
-  auto grey8 = [](const rgbd_frame& f) {
-    cv::Mat m;
-    as_mat(f.intensity).convertTo(m, CV_8U, 255.0);
-    return m;
-  };
   cv::Mat of;
-  cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM)->calc(grey8(t->a), grey8(t->b), of);
-  optical_flow_field dis_of{image<float>(of.cols, of.rows), image<float>(of.cols, of.rows)};
-  for (int y = 0; y < of.rows; ++y)
-    for (int x = 0; x < of.cols; ++x) {
-      dis_of.u(x, y) = of.at<cv::Vec2f>(y, x)[0];
-      dis_of.v(x, y) = of.at<cv::Vec2f>(y, x)[1];
-    }
+  cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM)->calc(intensity_to_mat8(t->a.intensity), intensity_to_mat8(t->b.intensity), of);
+  const optical_flow_field dis_of = optical_flow_from_mat(of);
   const auto dis = t->score(flow::lift_optical_flow(dis_of, t->a, t->b));
   const auto rt = t->score(flow::estimate_scene_flow(t->a, t->b, flow::preset::realtime));
   const auto fast = t->score(flow::estimate_scene_flow(t->a, t->b, flow::preset::fast));

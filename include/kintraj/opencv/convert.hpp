@@ -17,6 +17,7 @@
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/image.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/flow/scene_flow_field.hpp"
 
 namespace kintraj {
 
@@ -142,6 +143,46 @@ inline cv::Mat colour_to_mat_bgr(const rgbd_frame& f) {
     }
   }
   return out;
+}
+
+/// An intensity plane ([0, 1]) as CV_8UC1 grey, x 255 rounded to nearest and saturated (the
+/// input of OpenCV's optical-flow methods, e.g. the DIS and Farneback peers).
+inline cv::Mat intensity_to_mat8(const image<float>& intensity) {
+  cv::Mat m;
+  as_mat(intensity).convertTo(m, CV_8U, 255.0);
+  return m;
+}
+
+/// An optical flow from OpenCV's layout, one CV_32FC2 Mat of (dx, dy) pixels per pixel (what
+/// cv::DISOpticalFlow::calc, cv::calcOpticalFlowFarneback and cv::readOpticalFlow give).
+/// Throws `invalid_argument` naming the type on any other Mat.
+inline optical_flow_field optical_flow_from_mat(const cv::Mat& flow) {
+  if (flow.type() != CV_32FC2 || flow.dims != 2)
+    throw invalid_argument("optical_flow_from_mat: expected a 2-D CV_32FC2 flow, got " + detail::mat_description(flow));
+  optical_flow_field of{image<float>(flow.cols, flow.rows), image<float>(flow.cols, flow.rows)};
+  for (int y = 0; y < flow.rows; ++y) {
+    const auto* r = flow.ptr<cv::Vec2f>(y);
+    for (int x = 0; x < flow.cols; ++x) {
+      of.u(x, y) = r[x][0];
+      of.v(x, y) = r[x][1];
+    }
+  }
+  return of;
+}
+
+/// The inverse of `optical_flow_from_mat`: CV_32FC2 (u, v).  Throws `invalid_argument` when
+/// the two planes differ in size.
+inline cv::Mat optical_flow_to_mat(const optical_flow_field& of) {
+  if (!of.u.same_size(of.v))
+    throw invalid_argument("optical_flow_to_mat: u is " + std::to_string(of.u.width()) + "x" +
+                           std::to_string(of.u.height()) + " but v is " + std::to_string(of.v.width()) + "x" +
+                           std::to_string(of.v.height()));
+  cv::Mat m(of.u.height(), of.u.width(), CV_32FC2);
+  for (int y = 0; y < m.rows; ++y) {
+    auto* r = m.ptr<cv::Vec2f>(y);
+    for (int x = 0; x < m.cols; ++x) r[x] = cv::Vec2f(of.u(x, y), of.v(x, y));
+  }
+  return m;
 }
 
 }  // namespace kintraj
