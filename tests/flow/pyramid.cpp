@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include <opencv2/imgproc.hpp>
+
 #include <catch2/catch.hpp>
 
 #include "flow/scenes.hpp"
@@ -48,4 +50,50 @@ TEST_CASE("build_pyramid rejects mismatched frames and bad parameters", "[flow]"
   CHECK_THROWS_AS(flow::build_pyramid(a.t, b.t, {}), invalid_argument);
   CHECK_THROWS_AS(flow::build_pyramid(a.t, a.t1, {0, 0.5f, 16, 0.f}), invalid_argument);
   CHECK_THROWS_AS(flow::build_pyramid(a.t, a.t1, {3, 1.5f, 16, 0.f}), invalid_argument);
+}
+
+TEST_CASE("every pyramid level is the downsampled level above, with its derivatives; presmoothing blurs level 0", "[flow]") {
+  // 200x150 = 30,000 pixels: above omp_min_pixels_light, so the four chains run as parallel jobs.
+  auto s = test_scenes::textured_plane(200, 150, 1.4f, {0.01f, 0.f, 0.02f}, 0.f, 5);
+  s.t1.depth_m(7, 9) = std::numeric_limits<float>::quiet_NaN();  // a hole that must propagate
+  auto same = [](const image<float>& a, const image<float>& b) {
+    if (!a.same_size(b)) return false;
+    for (int y = 0; y < a.height(); ++y)
+      for (int x = 0; x < a.width(); ++x)
+        if (!(a(x, y) == b(x, y) || (std::isnan(a(x, y)) && std::isnan(b(x, y))))) return false;
+    return true;
+  };
+  for (const float sigma : {0.f, 1.2f}) {
+    const auto levels = flow::build_pyramid(s.t, s.t1, {4, 0.5f, 16, sigma});
+    REQUIRE(levels.size() == 4);
+    if (sigma > 0) {
+      cv::Mat blurred;
+      cv::GaussianBlur(as_mat(s.t.intensity), blurred, cv::Size(0, 0), sigma);
+      CHECK(same(levels[0].I1, to_image<float>(blurred)));
+      CHECK_FALSE(same(levels[0].I1, s.t.intensity));
+    } else {
+      CHECK(same(levels[0].I1, s.t.intensity));
+      CHECK(same(levels[0].I2, s.t1.intensity));
+    }
+    CHECK(same(levels[0].Z1, s.t.depth_m));
+    CHECK(same(levels[0].Z2, s.t1.depth_m));
+    for (std::size_t k = 0; k < levels.size(); ++k) {
+      const auto& L = levels[k];
+      if (k > 0) {
+        const auto& F = levels[k - 1];
+        CHECK(same(L.I1, flow::detail::downsample_intensity(F.I1, L.width(), L.height())));
+        CHECK(same(L.I2, flow::detail::downsample_intensity(F.I2, L.width(), L.height())));
+        CHECK(same(L.Z1, flow::detail::downsample_depth(F.Z1, L.width(), L.height())));
+        CHECK(same(L.Z2, flow::detail::downsample_depth(F.Z2, L.width(), L.height())));
+      }
+      image<float> ix, iy, zx, zy;
+      flow::detail::derivative_5pt(L.I2, ix, iy);
+      flow::detail::derivative_central(L.Z2, zx, zy);
+      CHECK(same(L.I2x, ix));
+      CHECK(same(L.I2y, iy));
+      CHECK(same(L.Z2x, zx));
+      CHECK(same(L.Z2y, zy));
+    }
+    CHECK(std::isnan(levels[0].Z2x(8, 9)));  // next to the hole
+  }
 }

@@ -68,8 +68,8 @@ struct solve_report {
 /// Threads: the solve runs on OpenMP's threads, including the OpenCV calls that matter (both
 /// frames' SIFT, the pyramid's chains, the flow's resizes and median bands run as parallel
 /// jobs); OpenCV's own pool only adds workers that compete for the cores, so on a machine with
-/// few cores `cv::setNumThreads(1)` makes it faster (docs/performance.md: 1.6-1.8x on two
-/// threads against one, 1.4-1.6x with OpenCV's pool on too).
+/// few cores `cv::setNumThreads(1)` makes it faster (docs/performance.md: 1.6-2.0x on two
+/// threads against one, 1.4-1.8x with OpenCV's pool on too).
 template <class Energy>
 class scene_flow_solver {
  public:

@@ -74,9 +74,10 @@ namespace detail {
 /// Brute-force nearest neighbours between two sets of float descriptors (one per row), in
 /// both directions from one L2 distance matrix (cv::batchDistance, the distances
 /// cv::BFMatcher computes; this replaces its two knnMatch calls, a and b each way, by one
-/// pass), on two OpenMP threads when there are two.  `ab[i]`: the nearest and second-nearest row of `b` for row i of `a` (j, d1 <= d2;
-/// d2 = +inf when b has one row); `ba[j]`: the nearest row of `a` for row j of `b` (-1 when a
-/// is empty).  Ties go to the lower index, as in BFMatcher.
+/// pass), on two OpenMP threads when there are two.  `ab[i]`: the nearest and second-nearest
+/// row of `b` for row i of `a` (j, d1 <= d2; d2 = +inf when b has one row); `ba[j]`: the
+/// nearest row of `a` for row j of `b` (-1 when a is empty).  Ties go to the lower index, as
+/// in BFMatcher.
 struct nearest_pairs {
   struct two_best {
     int j = -1;

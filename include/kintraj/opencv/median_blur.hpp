@@ -32,7 +32,8 @@ inline void median_blur(const image<float>& src, image<float>& dst, int ksize) {
   cv::Mat d = as_mat(dst);
   int bands = 1;
 #if defined(_OPENMP)
-  if (static_cast<long>(w) * h >= (ksize == 5 ? detail::omp_min_pixels : detail::omp_min_pixels_light) && !omp_in_parallel())
+  const long min_pixels = ksize == 5 ? detail::omp_min_pixels : detail::omp_min_pixels_light;
+  if (static_cast<long>(w) * h >= min_pixels && !omp_in_parallel())
     bands = std::clamp(omp_get_max_threads(), 1, std::max(1, h / (4 * ksize)));
 #endif
   if (bands == 1) {
