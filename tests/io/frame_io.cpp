@@ -8,6 +8,7 @@
 #include <iterator>
 #include <random>
 #include <string>
+#include <utility>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -131,4 +132,39 @@ TEST_CASE("a PNG truncated at any length or with a flipped byte fails naming the
   std::ofstream(p, std::ios::binary | std::ios::trunc) << full;
   const cv::Mat back = kintraj::io::read_image_file(p);
   CHECK(cv::norm(back, depth, cv::NORM_INF) == 0);
+}
+
+TEST_CASE("only the image formats kintraj names reach the decoders; others fail naming the file", "[io]") {
+  temp_dir tmp;
+  const auto f = random_frame(16, 12, 3);
+  kintraj::io::write_rgbd_frame(tmp / "c.png", tmp / "d.png", f);
+  const auto write = [&](const char* name, const std::string& bytes) {
+    std::ofstream(tmp / name, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    return tmp / name;
+  };
+  // A DICOM preamble (GDCM's reader aborted the process on such input, found by fuzz_frame_pair),
+  // a PNG signature with one byte changed, Radiance HDR and plain text: refused before decoding.
+  const std::string dicom = std::string(128, '\0') + "DICM" + std::string(60, '\x01');
+  const std::string bent_png = std::string("\x89PNG\r+\n\x1a\n", 8) + std::string(40, '\0');
+  for (const auto& [name, bytes] : {std::pair{"scan.dcm", dicom}, std::pair{"bent.png", bent_png},
+                                    std::pair{"sky.hdr", std::string("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n")},
+                                    std::pair{"notes.png", std::string("just text, no image")}}) {
+    const auto p = write(name, bytes);
+    CHECK_THROWS_WITH(kintraj::io::read_image_file(p), Catch::Contains(name) && Catch::Contains("not an image kintraj reads"));
+    CHECK_THROWS_AS(kintraj::io::read_rgbd_frame(p, tmp / "d.png", f.camera), kintraj::file_error);
+  }
+  // The formats it names still decode: the frame's colour written as JPEG, TIFF, BMP, PPM and
+  // WebP reads back at its size (lossless ones exactly).
+  const cv::Mat bgr = kintraj::colour_to_mat_bgr(f);
+  for (const char* ext : {".png", ".jpg", ".tif", ".bmp", ".ppm", ".webp"}) {
+    const auto p = tmp / (std::string("colour") + ext);
+    REQUIRE(cv::imwrite(p.string(), bgr));
+    const cv::Mat back = kintraj::io::read_image_file(p);
+    CHECK(back.size() == bgr.size());
+    const std::string e = ext;
+    if (e == ".png" || e == ".tif" || e == ".bmp" || e == ".ppm") CHECK(cv::norm(back, bgr, cv::NORM_INF) == 0);
+  }
+  CHECK(kintraj::io::detail::sniff_image_format({'P', '5', '\n'}) != nullptr);
+  CHECK(kintraj::io::detail::sniff_image_format({'P', '7', '\n'}) == nullptr);
+  CHECK(kintraj::io::detail::sniff_image_format({}) == nullptr);
 }

@@ -305,7 +305,7 @@ TEST_CASE("bad sequence folders fail with the file and the problem", "[io]") {
     write_text(tmp / "s" / "rgb" / "000001.png", "\x89PNG\r\n");
     io::rgbd_sequence s(tmp / "s");
     CHECK_THROWS_WITH(s.frame(0), Contains("000000.png") && Contains("16-bit"));
-    CHECK_THROWS_WITH(s.frame(1), Contains("000001.png") && Contains("decode"));
+    CHECK_THROWS_WITH(s.frame(1), Contains("000001.png") && Contains("truncated PNG"));
   }
   SECTION("out-of-range frame index") {
     io::write_sequence(tmp / "s", frames);

@@ -205,7 +205,7 @@ std::vector<bad_case> kintraj_flow_cases(const inputs& in, const fs::path& out) 
        "depth_truncated\\.png: truncated PNG", {o}},
       {"truncated colour PNG", pair("rgb_truncated.png", "depth1.png", "rgb2.png", "depth2.png"),
        "rgb_truncated\\.png: truncated PNG", {o}},
-      {"text file as colour", pair("text.png", "depth1.png", "rgb2.png", "depth2.png"), "text\\.png: cannot decode", {o}},
+      {"text file as colour", pair("text.png", "depth1.png", "rgb2.png", "depth2.png"), "text\\.png: not an image kintraj reads", {o}},
       {"8-bit depth", pair("rgb1.png", "depth1.png", "rgb2.png", "depth_8bit.png"), "depth_8bit\\.png: depth must be 16-bit", {o}},
       {"colour image as depth", pair("rgb1.png", "depth_rgb.png", "rgb2.png", "depth2.png"),
        "depth_rgb\\.png: depth must be 16-bit", {o}},

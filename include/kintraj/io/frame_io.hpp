@@ -5,12 +5,15 @@
 /// One RGB-D frame from / to two PNG files (8-bit colour or grey, 16-bit depth).
 
 #include <algorithm>
+#include <cctype>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -55,11 +58,29 @@ inline void check_png_structure(const std::filesystem::path& path, const std::ve
   }
 }
 
+/// The image formats `read_image_file` hands to OpenCV, by their first bytes: PNG, JPEG,
+/// TIFF, BMP, PNM (P1-P6) and WebP; nullptr for anything else.  cv::imdecode tries every
+/// decoder it was built with on unknown bytes, and some of Debian's (GDCM's DICOM reader)
+/// abort the process on malformed input instead of failing, so kintraj only decodes these.
+inline const char* sniff_image_format(const std::vector<unsigned char>& b) {
+  auto starts = [&](std::initializer_list<unsigned char> m, std::size_t at = 0) {
+    return b.size() >= at + m.size() && std::equal(m.begin(), m.end(), b.begin() + static_cast<std::ptrdiff_t>(at));
+  };
+  if (starts({0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'})) return "PNG";
+  if (starts({0xff, 0xd8, 0xff})) return "JPEG";
+  if (starts({'I', 'I', 0x2a, 0x00}) || starts({'M', 'M', 0x00, 0x2a})) return "TIFF";
+  if (starts({'B', 'M'})) return "BMP";
+  if (b.size() >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6' && std::isspace(b[2])) return "PNM";
+  if (starts({'R', 'I', 'F', 'F'}) && starts({'W', 'E', 'B', 'P'}, 8)) return "WebP";
+  return nullptr;
+}
+
 }  // namespace detail
 
 /// Reads an image with `cv::imdecode(IMREAD_UNCHANGED)`; throws `file_error` when
-/// the file is missing, empty, or not a decodable image.  PNG files have their chunk
-/// structure checked first (`detail::check_png_structure`): truncated or corrupt.
+/// the file is missing, empty, not one of the formats of `detail::sniff_image_format`, or
+/// not decodable.  PNG files have their chunk structure checked first
+/// (`detail::check_png_structure`): truncated or corrupt.
 inline cv::Mat read_image_file(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw file_error(path, "file not found");
@@ -68,8 +89,12 @@ inline cv::Mat read_image_file(const std::filesystem::path& path) {
   if (!in) throw file_error(path, "cannot open");
   const std::vector<unsigned char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   static constexpr unsigned char png_signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (bytes.size() >= 8 && std::equal(png_signature, png_signature + 8, bytes.begin()))
-    detail::check_png_structure(path, bytes);
+  if (bytes.size() < 8 && std::equal(bytes.begin(), bytes.end(), png_signature))
+    throw file_error(path, "truncated PNG: " + std::to_string(bytes.size()) + " bytes, cut inside the signature");
+  const char* format = detail::sniff_image_format(bytes);
+  if (!format)
+    throw file_error(path, "not an image kintraj reads (PNG, JPEG, TIFF, BMP, PNM or WebP by its first bytes)");
+  if (std::string_view(format) == "PNG") detail::check_png_structure(path, bytes);
   cv::Mat m;
   try {
     m = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
