@@ -62,11 +62,13 @@ inline void check_png_structure(const std::filesystem::path& path, const std::ve
 /// TIFF, BMP, PNM (P1-P6) and WebP; nullptr for anything else.  cv::imdecode tries every
 /// decoder it was built with on unknown bytes, and some of Debian's (GDCM's DICOM reader)
 /// abort the process on malformed input instead of failing, so kintraj only decodes these.
+inline constexpr unsigned char png_signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+
 inline const char* sniff_image_format(const std::vector<unsigned char>& b) {
   auto starts = [&](std::initializer_list<unsigned char> m, std::size_t at = 0) {
     return b.size() >= at + m.size() && std::equal(m.begin(), m.end(), b.begin() + static_cast<std::ptrdiff_t>(at));
   };
-  if (starts({0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'})) return "PNG";
+  if (b.size() >= 8 && std::equal(png_signature, png_signature + 8, b.begin())) return "PNG";
   if (starts({0xff, 0xd8, 0xff})) return "JPEG";
   if (starts({'I', 'I', 0x2a, 0x00}) || starts({'M', 'M', 0x00, 0x2a})) return "TIFF";
   if (starts({'B', 'M'})) return "BMP";
@@ -88,8 +90,7 @@ inline cv::Mat read_image_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw file_error(path, "cannot open");
   const std::vector<unsigned char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  static constexpr unsigned char png_signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (bytes.size() < 8 && std::equal(bytes.begin(), bytes.end(), png_signature))
+  if (bytes.size() < 8 && std::equal(bytes.begin(), bytes.end(), detail::png_signature))
     throw file_error(path, "truncated PNG: " + std::to_string(bytes.size()) + " bytes, cut inside the signature");
   const char* format = detail::sniff_image_format(bytes);
   if (!format)
