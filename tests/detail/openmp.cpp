@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -56,4 +57,25 @@ TEST_CASE("parallel_invoke finishes both jobs and rethrows the first job's excep
   CHECK_THROWS_WITH(kintraj::detail::parallel_invoke([] { throw std::runtime_error("first"); },
                                                      [] { throw std::runtime_error("second"); }),
                     "first");
+}
+
+TEST_CASE("parallel_jobs runs every job once and rethrows the lowest-index failure after all", "[detail]") {
+  for (const bool parallel : {false, true}) {
+    std::vector<std::atomic<int>> runs(5);
+    kintraj::detail::parallel_jobs(5, parallel, [&](int j) { ++runs[static_cast<std::size_t>(j)]; });
+    for (const auto& r : runs) CHECK(r.load() == 1);
+    std::vector<std::atomic<int>> again(5);
+    try {
+      kintraj::detail::parallel_jobs(5, parallel, [&](int j) {
+        ++again[static_cast<std::size_t>(j)];
+        if (j == 1) throw std::runtime_error("one");
+        if (j == 3) throw std::runtime_error("three");
+      });
+      FAIL("no exception");
+    } catch (const std::runtime_error& e) {
+      CHECK(std::string(e.what()) == "one");
+    }
+    for (const auto& r : again) CHECK(r.load() == 1);  // the others still ran
+  }
+  kintraj::detail::parallel_jobs(0, true, [](int) { FAIL("no job to run"); });
 }

@@ -30,7 +30,9 @@
 #define KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC2_IF(cond)
 #endif
 
+#include <cstddef>
 #include <exception>
+#include <vector>
 
 #if defined(_OPENMP)
 #include <omp.h>
@@ -71,6 +73,24 @@ void parallel_invoke(F&& f, G&& g) {
 #endif
   if (ef) std::rethrow_exception(ef);
   if (eg) std::rethrow_exception(eg);
+}
+
+/// Runs `job(0)`, ..., `job(n - 1)`, a few unequal independent jobs, handed one at a time
+/// to the next free OpenMP thread when `parallel` holds (else in order on this thread), and
+/// rethrows the first exception (lowest index) once all are done.
+template <class Job>
+void parallel_jobs(int n, bool parallel, Job&& job) {
+  std::vector<std::exception_ptr> failed(static_cast<std::size_t>(n > 0 ? n : 0));
+  KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC_IF(parallel)
+  for (int j = 0; j < n; ++j) {
+    try {
+      job(j);
+    } catch (...) {
+      failed[static_cast<std::size_t>(j)] = std::current_exception();
+    }
+  }
+  for (auto& e : failed)
+    if (e) std::rethrow_exception(e);
 }
 
 /// Pixels below which a loop of heavy per-pixel work (the solver's linearisation, its IRLS

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -200,20 +199,8 @@ inline std::vector<level_data> build_pyramid(const rgbd_frame& t, const rgbd_fra
       default: intensity_chain(t.intensity, &level_data::I1); break;
     }
   };
-  // Longest jobs first; a thread that finishes early takes the next one.  The jobs only
-  // allocate and run OpenCV's resize / blur, which throw only on out-of-memory: those
-  // (or any) exceptions are carried out of the parallel loop and rethrown.
-  std::exception_ptr failed[4];
-  KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC_IF(static_cast<long>(W) * H >= kintraj::detail::omp_min_pixels_light)
-  for (int j = 0; j < 4; ++j) {
-    try {
-      job(j);
-    } catch (...) {
-      failed[j] = std::current_exception();
-    }
-  }
-  for (auto& e : failed)
-    if (e) std::rethrow_exception(e);
+  // Longest jobs first; a thread that finishes early takes the next one.
+  kintraj::detail::parallel_jobs(4, static_cast<long>(W) * H >= kintraj::detail::omp_min_pixels_light, job);
   return levels;
 }
 

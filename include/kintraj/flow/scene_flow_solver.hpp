@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cmath>
 #include <concepts>
-#include <exception>
 #include <limits>
 #include <string>
 #include <type_traits>
@@ -222,17 +221,11 @@ class scene_flow_solver {
   /// Bilinear resize of the three flow planes to w x h: one plane per job, on the OpenMP
   /// threads for large targets (each plane's cv::resize is the same call either way).
   void resize_flow(int w, int h) {
-    std::exception_ptr failed[3];
-    KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light)
-    for (int c = 0; c < 3; ++c) {
-      try {
-        v_[static_cast<std::size_t>(c)] = resized(v_[static_cast<std::size_t>(c)], w, h, cv::INTER_LINEAR);
-      } catch (...) {
-        failed[c] = std::current_exception();
-      }
-    }
-    for (auto& e : failed)
-      if (e) std::rethrow_exception(e);
+    const bool parallel = static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light;
+    kintraj::detail::parallel_jobs(3, parallel, [&](int c) {
+      auto& p = v_[static_cast<std::size_t>(c)];
+      p = resized(p, w, h, cv::INTER_LINEAR);
+    });
   }
   static image<float> resized(const image<float>& a, int w, int h, int interp) {
     if (a.width() == w && a.height() == h) return clone(a);
