@@ -24,6 +24,7 @@
 
 namespace fs = std::filesystem;
 namespace kf = kintraj::flow;
+using access = kf::detail::solver_access;  // single solver stages, for the part_ benchmarks
 
 namespace {
 struct pair_data {
@@ -87,7 +88,7 @@ struct thread_scope {
 void scene_flow(benchmark::State& state, kf::preset p, int w, int h, int threads, int cv_threads) {
   KINTRAJ_BENCH_FRAMES(state, w, h);
   const thread_scope scope(threads, cv_threads);
-  kf::scene_flow_solver<kf::default_energy> solver(kf::make_default_energy(p), kf::parameters_for(p));
+  auto solver = kf::make_solver(p);
   double pyramid = 0, matching = 0, levels = 0;
   for (auto _ : state) {
     auto v = solver.solve(data->t, data->t1);
@@ -140,39 +141,36 @@ void part_sift(benchmark::State& state, int w, int h) {
 
 void part_linearise(benchmark::State& state, int level, int w, int h) {
   KINTRAJ_BENCH_FRAMES(state, w, h);
-  kf::scene_flow_solver<kf::default_energy> solver(kf::make_default_energy(kf::preset::realtime),
-                                                   kf::parameters_for(kf::preset::balanced));
-  solver.prepare(data->t, data->t1);
-  if (level >= static_cast<int>(solver.pyramid().size())) {
+  auto solver = kf::make_solver(kf::preset::balanced);
+  access::prepare(solver, data->t, data->t1);
+  if (level >= static_cast<int>(access::pyramid(solver).size())) {
     state.SkipWithError("no such level");
     return;
   }
-  for (auto _ : state) solver.linearise_level(level);
+  for (auto _ : state) access::linearise_level(solver, level);
 }
 
 void part_inner_iteration(benchmark::State& state, int level, int w, int h) {
   KINTRAJ_BENCH_FRAMES(state, w, h);
-  kf::scene_flow_solver<kf::default_energy> solver(kf::make_default_energy(kf::preset::realtime),
-                                                   kf::parameters_for(kf::preset::balanced));
-  solver.prepare(data->t, data->t1);
-  if (level >= static_cast<int>(solver.pyramid().size())) {
+  auto solver = kf::make_solver(kf::preset::balanced);
+  access::prepare(solver, data->t, data->t1);
+  if (level >= static_cast<int>(access::pyramid(solver).size())) {
     state.SkipWithError("no such level");
     return;
   }
-  solver.linearise_level(level);
-  for (auto _ : state) solver.irls_iteration_level(level);
-  state.counters["pixels/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * solver.pyramid()[static_cast<std::size_t>(level)].width() *
-                                                      solver.pyramid()[static_cast<std::size_t>(level)].height(),
+  access::linearise_level(solver, level);
+  for (auto _ : state) access::irls_iteration_level(solver, level);
+  state.counters["pixels/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * access::pyramid(solver)[static_cast<std::size_t>(level)].width() *
+                                                      access::pyramid(solver)[static_cast<std::size_t>(level)].height(),
                                                   benchmark::Counter::kIsRate);
 }
 
 void part_median(benchmark::State& state, int w, int h) {
   KINTRAJ_BENCH_FRAMES(state, w, h);
-  kf::scene_flow_solver<kf::default_energy> solver(kf::make_default_energy(kf::preset::realtime),
-                                                   kf::parameters_for(kf::preset::balanced));
-  solver.prepare(data->t, data->t1);
-  solver.linearise_level(0);
-  for (auto _ : state) solver.median_filter_level(0);
+  auto solver = kf::make_solver(kf::preset::balanced);
+  access::prepare(solver, data->t, data->t1);
+  access::linearise_level(solver, 0);
+  for (auto _ : state) access::median_filter_level(solver, 0);
   state.counters["pixels/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * w * h, benchmark::Counter::kIsRate);
 }
 

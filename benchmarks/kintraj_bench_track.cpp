@@ -22,8 +22,8 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
 #include "kintraj/flow/estimate_scene_flow.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
 #include "kintraj/opencv/convert.hpp"
 #include "kintraj/track/dense_tracker.hpp"
 

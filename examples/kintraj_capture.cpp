@@ -20,7 +20,7 @@
 
 using namespace kintraj;
 
-static_assert(io::FrameSource<io::openni2_source>);
+static_assert(kintraj::FrameSource<io::openni2_source>);
 
 namespace {
 
@@ -32,7 +32,7 @@ struct options {
   bool show = false;
   long long frames = -1;
   int timeout_ms = 2000;
-  learn::online_params online{};
+  pipeline::online_params online{};
 };
 
 double number(const std::string& flag, const std::string& v) {
@@ -105,8 +105,8 @@ int run(const options& o) {
   const pinhole_camera<double> camera = source->camera();
   std::printf("capturing from %s: fx %.1f fy %.1f cx %.1f cy %.1f%s\n", o.oni.empty() ? "the first OpenNI2 device" : o.oni.c_str(),
               camera.fx, camera.fy, camera.cx, camera.cy, source->has_colour() ? "" : " (no colour stream)");
-  std::optional<learn::online_recognizer<>> recogniser;
-  if (!o.model.empty()) recogniser.emplace(learn::load_online_model(o.model), o.online);
+  std::optional<pipeline::online_recognizer<>> recogniser;
+  if (!o.model.empty()) recogniser.emplace(pipeline::load_online_model(o.model), o.online);
   bool show = o.show;
   if (show && !have_display()) {
     std::fprintf(stderr, "kintraj_capture: --show: no display (DISPLAY is not set); continuing without a window\n");
@@ -131,7 +131,7 @@ int run(const options& o) {
       if (const auto d = recogniser->push(std::move(*f))) {
         label = d->name(recogniser->class_names());
         std::printf("frame %6d  t %8.3f s  %-12s %8.4f  (%zu parts, %s)\n", d->frame, d->time_s, label.c_str(), d->score, d->parts,
-                    learn::to_string(d->kind));
+                    pipeline::to_string(d->kind));
         std::fflush(stdout);
       }
     }

@@ -94,8 +94,7 @@ int main(int argc, char** argv) {
     if (f2.valid_depth_count() == 0) throw kintraj::file_error(a["--depth2"], "no valid depth (every pixel is 0)");
     const double read_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
 
-    kintraj::flow::scene_flow_solver<kintraj::flow::default_energy> solver(kintraj::flow::make_default_energy(preset),
-                                                                           kintraj::flow::parameters_for(preset));
+    auto solver = kintraj::flow::make_solver(preset);
     const kintraj::scene_flow_field v = solver.solve(f1, f2);
 
     const auto t_out = clock::now();

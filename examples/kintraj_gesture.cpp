@@ -52,12 +52,12 @@ struct options {
   unsigned seed = 1;
   kinematics::kinematic_params kin{};
   /// RGB-D sequences (sequence manifests, predict --sequence): scene flow + dense tracker.
-  track::video_tracking_params tracking{};
+  pipeline::video_tracking_params tracking{};
 };
 
 /// The tracker defaults of sequence inputs: Kinect-noise-aware static threshold (docs/learning.md).
-track::video_tracking_params default_tracking() {
-  track::video_tracking_params t;
+pipeline::video_tracking_params default_tracking() {
+  pipeline::video_tracking_params t;
   t.flow_preset = flow::preset::fast;
   t.pruning.min_spread_m = 0.03;
   return t;
@@ -281,8 +281,8 @@ struct dataset {
 dataset load(const options& o) {
   if (o.dataset.empty()) throw invalid_argument("--dataset manifest.csv is required");
   const auto m = io::read_manifest(o.dataset);
-  const auto sequences = learn::rgbd_sequence_provider(o.tracking);
-  const auto provider = learn::provider_for(m, &sequences);
+  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking);
+  const auto provider = pipeline::provider_for(m, &sequences);
   std::set<std::string> wanted;
   for (const auto& g : split(o.gestures, ',')) wanted.insert(g);
   const auto all = m.gestures();
@@ -301,7 +301,7 @@ dataset load(const options& o) {
   if (o.command == "eval")
     for (const auto& [g, n] : per_class)
       if (n < 2) throw file_error(o.dataset, "gesture '" + g + "' has only one video: it cannot be both trained and tested");
-  std::optional<learn::descriptor_cache> cache;
+  std::optional<pipeline::descriptor_cache> cache;
   if (!o.cache.empty()) cache.emplace(o.cache);
   const std::string params = descriptor_key(o);
   progress_bar bar("descriptors", entries.size());
@@ -486,7 +486,7 @@ int predict(options o) {
       o.tracking.pruning.min_spread_m = static_cast<double>(t["min_spread_m"]);
     }
   });
-  const auto tracks = o.tracks.empty() ? learn::rgbd_sequence_provider(o.tracking).tracks(o.sequence) : io::read_trajectories(o.tracks);
+  const auto tracks = o.tracks.empty() ? pipeline::rgbd_sequence_provider(o.tracking).tracks(o.sequence) : io::read_trajectories(o.tracks);
   const auto p = m.predict(describe(tracks, o));
   std::printf("%s\n", m.class_names()[static_cast<std::size_t>(p.label)].c_str());
   for (std::size_t c = 0; c < m.class_names().size(); ++c)
@@ -601,7 +601,7 @@ int demo(int argc, char** argv) {
               d.learning.codebook, d.learning.kernel.c_str());
   std::fflush(stdout);
 
-  track::video_tracking_params tp;
+  pipeline::video_tracking_params tp;
   tp.flow_preset = d.flow_preset;
   tp.sampling.stride_px = d.stride;
   tp.pruning.length = d.length;
@@ -619,7 +619,7 @@ int demo(int argc, char** argv) {
     try {
       const synth::video v(specs[i]);
       rendered_source src{&v};
-      auto tracks = track::track_video(src, tp);
+      auto tracks = pipeline::track_video(src, tp);
       track_counts[i] = tracks.size();
       videos[i] = describe(tracks, d.learning);
       if (i == 0) figure_tracks = std::move(tracks);
@@ -662,7 +662,7 @@ int demo(int argc, char** argv) {
   const synth::video v0(specs.front());
   const int mid = v0.size() / 2;
   const rgbd_frame fa = v0.frame(mid), fb = v0.frame(mid + 1);
-  flow::scene_flow_solver<flow::default_energy> solver(flow::make_default_energy(d.flow_preset), flow::parameters_for(d.flow_preset));
+  auto solver = flow::make_solver(d.flow_preset);
   const scene_flow_field sf = solver.solve(fa, fb);
   const cv::Mat panel = scene_flow_panel(sf, to_optical_flow(sf, fa.depth_m, fa.camera));
   io::write_atomically(fs::path(d.report) / "scene_flow.png", [&](const fs::path& tmp) { io::write_image_file(tmp, panel); });

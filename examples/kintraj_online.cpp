@@ -20,7 +20,7 @@ namespace {
 
 struct options {
   std::string model, sequence, out;
-  learn::online_params online{};
+  pipeline::online_params online{};
   int smooth = 2;
 };
 
@@ -62,11 +62,11 @@ options parse(int argc, char** argv) {
 }
 
 int run(const options& o) {
-  learn::online_recognizer<> r(learn::load_online_model(o.model), o.online);
+  pipeline::online_recognizer<> r(pipeline::load_online_model(o.model), o.online);
   io::rgbd_sequence seq(o.sequence);
   seq.require_frames(2, "online recognition");
   const auto& names = r.class_names();
-  std::vector<learn::online_decision> decisions;
+  std::vector<pipeline::online_decision> decisions;
   std::vector<double> ms;
   using clock = std::chrono::steady_clock;
   while (true) {
@@ -78,10 +78,10 @@ int run(const options& o) {
     if (!d) continue;
     decisions.push_back(*d);
     std::printf("frame %6d  t %8.3f s  %-12s %8.4f  (%zu parts, %s)\n", d->frame, d->time_s, d->name(names).c_str(), d->score,
-                d->parts, learn::to_string(d->kind));
+                d->parts, pipeline::to_string(d->kind));
   }
   std::printf("segments:\n");
-  for (const auto& s : learn::decision_segments(learn::smooth_decisions(decisions, o.smooth), o.online.every_frames))
+  for (const auto& s : pipeline::decision_segments(pipeline::smooth_decisions(decisions, o.smooth), o.online.every_frames))
     std::printf("  frames %6d - %6d  %s\n", s.first_frame, s.last_frame, names[static_cast<std::size_t>(s.label)].c_str());
   std::vector<double> sorted = ms;
   std::sort(sorted.begin(), sorted.end());
@@ -93,7 +93,7 @@ int run(const options& o) {
       out << "frame,first_frame,time_s,label,score,parts,kind\n";
       for (const auto& d : decisions)
         out << d.frame << ',' << d.first_frame << ',' << d.time_s << ',' << d.name(names) << ',' << d.score << ',' << d.parts
-            << ',' << learn::to_string(d.kind) << '\n';
+            << ',' << pipeline::to_string(d.kind) << '\n';
       if (!out) throw file_error(o.out, "cannot write");
     });
   }

@@ -6,7 +6,7 @@ include(Catch)
 add_library(kintraj_catch_main OBJECT catch_main.cpp)
 target_link_libraries(kintraj_catch_main PUBLIC Catch2::Catch2 kintraj::kintraj)
 
-set(KINTRAJ_TEST_AREAS core flow track kinematics bow learn io opencv synth testing detail reliability)
+set(KINTRAJ_TEST_AREAS core flow track kinematics bow learn pipeline io opencv synth testing detail reliability)
 foreach(area IN LISTS KINTRAJ_TEST_AREAS)
   file(GLOB_RECURSE _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp")
   if(NOT _srcs)
@@ -26,6 +26,16 @@ file(GLOB _program_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/programs
 foreach(f IN LISTS _program_tests)
   include("${f}")
 endforeach()
+
+# The module layering of include/kintraj (docs/design.md): no module includes one above it.
+# The second test runs the same check on a fixture with an upward include and expects it named.
+add_test(NAME layers.module_dependencies
+  COMMAND ${CMAKE_COMMAND} -DKINTRAJ_SOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
+add_test(NAME layers.check_names_an_upward_include
+  COMMAND ${CMAKE_COMMAND} -DKINTRAJ_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layers/upward
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
+set_tests_properties(layers.check_names_an_upward_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "include/kintraj/core/shared.hpp: core may not include flow")
 
 # Packaging: install into the build tree, then build and run a consumer project.
 add_test(NAME package.find_package_consumer

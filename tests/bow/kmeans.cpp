@@ -90,6 +90,22 @@ TEST_CASE("k-means clamps k to the sample count and rejects bad input", "[bow]")
   CHECK_THROWS_AS(kmeans_codebook{}.encode(Eigen::RowVectorXd::Zero(2)), kintraj::invalid_argument);
 }
 
+TEST_CASE("invalid k-means parameters are refused by name, not clamped", "[bow]") {
+  using Catch::Contains;
+  CHECK_NOTHROW(kmeans_params{}.validate());
+  auto with = [](auto set) {
+    kmeans_params p;
+    set(p);
+    return p;
+  };
+  CHECK_THROWS_WITH(kmeans_codebook(with([](auto& p) { p.k = 0; })), Contains("k must be >= 1"));
+  CHECK_THROWS_WITH(kmeans_codebook(with([](auto& p) { p.restarts = 0; })), Contains("restarts"));
+  CHECK_THROWS_WITH(kmeans_codebook(with([](auto& p) { p.max_iterations = -1; })), Contains("max_iterations"));
+  CHECK_THROWS_WITH(kmeans_codebook(with([](auto& p) { p.max_samples = 0; })), Contains("max_samples"));
+  CHECK_THROWS_WITH(kmeans_codebook(with([](auto& p) { p.tolerance = std::nan(""); })), Contains("tolerance"));
+  CHECK_THROWS_AS(kmeans_codebook(with([](auto& p) { p.tolerance = -1; })), kintraj::invalid_argument);
+}
+
 TEST_CASE("the fit sample is capped at max_samples", "[bow]") {
   const auto X = blobs(random_centres(4, 2, 5, 1), 1000, 0.3, 2);
   kmeans_codebook a(kmeans_params{4, 1, 50, 200, 1e-6, 5});

@@ -67,9 +67,7 @@ TEST_CASE("crop keeps every pixel's ray", "[flow]") {
 
 TEST_CASE("solving in the motion region agrees with the full solve on the moving patch", "[flow]") {
   const auto [t, t1] = patch_scene(0.01);
-  kintraj::flow::scene_flow_solver<kintraj::flow::default_energy> solver(
-      kintraj::flow::make_default_energy(kintraj::flow::preset::realtime),
-      kintraj::flow::parameters_for(kintraj::flow::preset::realtime));
+  auto solver = kintraj::flow::make_solver(kintraj::flow::preset::realtime);
   kintraj::flow::pixel_rect r;
   const auto part = kintraj::flow::solve_in_motion_region(solver, t, t1, {}, &r);
   REQUIRE_FALSE(r.empty());

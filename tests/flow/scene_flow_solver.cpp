@@ -1,8 +1,11 @@
 #include "kintraj/flow/scene_flow_solver.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
+#include <vector>
 
 #include <catch2/catch.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -10,10 +13,10 @@
 #include "flow/scenes.hpp"
 #include "kintraj/flow/estimate_scene_flow.hpp"
 #include "kintraj/flow/flow_metrics.hpp"
+#include "kintraj/flow/lift_optical_flow.hpp"
 #include "kintraj/io/camera_io.hpp"
 #include "kintraj/io/flow_io.hpp"
 #include "kintraj/io/frame_io.hpp"
-#include "kintraj/flow/lift_optical_flow.hpp"
 #include "kintraj/opencv/convert.hpp"
 #include "test_support.hpp"
 
@@ -22,9 +25,7 @@ using namespace kintraj;
 namespace {
 using solver_t = flow::scene_flow_solver<flow::default_energy>;
 
-solver_t make_solver(flow::preset p = flow::preset::balanced) {
-  return solver_t(flow::make_default_energy(p), flow::parameters_for(p));
-}
+using flow::make_solver;
 
 bool all_finite_where_depth(const scene_flow_field& v, const image<float>& Z) {
   for (int y = 0; y < v.height(); ++y)
@@ -215,4 +216,41 @@ TEST_CASE("Teddy: the realtime preset beats OpenCV DIS medium lifted to 3-D", "[
   CHECK(rt.epe3d_mm < dis.epe3d_mm);
   CHECK(rt.rms_of_px < dis.rms_of_px);
   CHECK(rt.density >= 0.99);
+}
+
+TEST_CASE("the masked median uses the whole window at every radius, depth-less pixels skipped", "[flow]") {
+  // A seeded random field with holes; the median at each pixel with depth is checked against
+  // a sort of every in-window pixel with depth (the old solver kept only the first 121 of a
+  // window for radius > 5).
+  const int w = 23, h = 19;
+  image<float> src(w, h), Z(w, h), out;
+  std::uint32_t state = 12345u;
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<float>(state >> 8) / static_cast<float>(1u << 24);
+  };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      src(x, y) = next();
+      Z(x, y) = next() < 0.2f ? std::numeric_limits<float>::quiet_NaN() : 1.f + next();
+    }
+  for (int r : {0, 1, 3, 6, 9}) {
+    flow::detail::masked_median(src, Z, r, out);
+    REQUIRE(out.width() == w);
+    REQUIRE(out.height() == h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (std::isnan(Z(x, y))) {
+          CHECK(out(x, y) == src(x, y));
+          continue;
+        }
+        std::vector<float> win;
+        for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
+          for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx)
+            if (!std::isnan(Z(xx, yy))) win.push_back(src(xx, yy));
+        std::sort(win.begin(), win.end());
+        CHECK(out(x, y) == win[win.size() / 2]);
+      }
+  }
+  CHECK_THROWS_AS(flow::detail::masked_median(src, image<float>(w, h - 1), 3, out), kintraj::invalid_argument);
 }

@@ -12,7 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "kintraj/core/rgbd_frame.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
 
 namespace kintraj::test_scenes {
 

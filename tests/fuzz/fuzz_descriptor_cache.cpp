@@ -1,4 +1,4 @@
-// Fuzzes kintraj::learn::descriptor_cache::load on an arbitrary entry file.  A corrupt
+// Fuzzes kintraj::pipeline::descriptor_cache::load on an arbitrary entry file.  A corrupt
 // or truncated entry must read as a miss (nullopt), never throw, crash or allocate
 // absurdly.  Property: an entry that loads stores back byte for byte.
 #include <fstream>
@@ -6,13 +6,13 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "kintraj/learn/descriptor_cache.hpp"
+#include "kintraj/pipeline/descriptor_cache.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) { return 0; }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace kintraj;
-  const learn::descriptor_cache cache(fuzz::scratch() / "cache");
+  const pipeline::descriptor_cache cache(fuzz::scratch() / "cache");
   const std::string key = "fuzz";
   const auto entry = cache.entry(key);
   fuzz::put(entry, std::string_view(reinterpret_cast<const char*>(data), size));

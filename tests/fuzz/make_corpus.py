@@ -149,7 +149,7 @@ def msrc12():
 
 
 def fnv1a(data):
-    h = 1469598103934665603
+    h = 14695981039346656037
     for b in data:
         h = ((h ^ b) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
     return h

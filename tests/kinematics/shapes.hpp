@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "kintraj/track/trajectory.hpp"
+#include "kintraj/core/trajectory.hpp"
 
 namespace kintraj::testing_support {
 

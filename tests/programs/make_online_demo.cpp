@@ -27,17 +27,17 @@ int main(int argc, char** argv) {
     o.height = 120;
     o.seed = 5;
     o.difficulty = 0.3;
-    learn::online_params p;  // kintraj_online's test passes the same --stride, --min-parts, --spread
+    pipeline::online_params p;  // kintraj_online's test passes the same --stride, --min-parts, --spread
     p.tracking.sampling.stride_px = 3;
     p.min_parts = 4;
     p.min_spread_m = 0.015;
-    learn::descriptor_settings d;
+    pipeline::descriptor_settings d;
     std::vector<learn::video_features> samples;
     std::vector<int> labels;
     for (const auto& spec : synth::make_dataset(o)) {
       synth::video v(spec);
-      const auto tracks = track::track_video(v, p.tracking);
-      for (auto& w : learn::training_windows(tracks, v.size(), p, d)) {
+      const auto tracks = pipeline::track_video(v, p.tracking);
+      for (auto& w : pipeline::training_windows(tracks, v.size(), p, d)) {
         samples.push_back(std::move(w));
         labels.push_back(spec.motion.kind == synth::gesture::ring ? 0 : 1);
       }
@@ -46,13 +46,13 @@ int main(int argc, char** argv) {
     cp.codebook.k = 16;
     cp.codebook.restarts = 1;
     cp.c_grid = {10};
-    learn::online_model m;
+    pipeline::online_model m;
     m.descriptors = d;
     m.classifier = learn::bow_classifier(cp);
     std::vector<const learn::video_features*> ptrs;
     for (const auto& s : samples) ptrs.push_back(&s);
     m.classifier.fit(ptrs, labels, {"ring", "push"});
-    learn::save_online_model(dir / "model.yml", m);
+    pipeline::save_online_model(dir / "model.yml", m);
     synth::playlist stream(synth::gesture_sequence(o, 1, o.gestures, 0, 0.5));
     const std::size_t n = io::write_sequence(dir / "sequence", stream);
     std::ofstream played(dir / "played.csv");

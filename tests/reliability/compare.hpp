@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
 
 namespace kintraj::reliability {
 

@@ -36,8 +36,7 @@ TEST_CASE("a reused solver gives the first solve's result again", "[reliability]
   // The solver keeps its buffers between solves; a solve of another pair in between
   // must leave no trace in the next result.
   const auto s = moving_plane(80, 60, 4), other = moving_plane(64, 48, 5);
-  flow::scene_flow_solver<flow::default_energy> solver(flow::make_default_energy(flow::preset::balanced),
-                                                        flow::parameters_for(flow::preset::balanced));
+  auto solver = flow::make_solver(flow::preset::balanced);
   const scene_flow_field first = solver.solve(s.t, s.t1);
   solver.solve(other.t, other.t1);
   const scene_flow_field again = solver.solve(s.t, s.t1);

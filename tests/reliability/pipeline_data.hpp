@@ -13,8 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "kintraj/pipeline/track_video.hpp"
 #include "kintraj/synth/dataset.hpp"
-#include "kintraj/track/track_video.hpp"
 
 namespace kintraj::reliability {
 
@@ -45,8 +45,8 @@ struct clip_source {
   }
 };
 
-inline track::video_tracking_params clip_tracking() {
-  track::video_tracking_params p;
+inline pipeline::video_tracking_params clip_tracking() {
+  pipeline::video_tracking_params p;
   p.flow_preset = flow::preset::realtime;
   p.sampling.stride_px = 4;
   p.pruning.length = 8;
@@ -55,7 +55,7 @@ inline track::video_tracking_params clip_tracking() {
 
 inline std::vector<trajectory> track_clip(const gesture_clip& c) {
   clip_source src{&c.frames};
-  return track::track_video(src, clip_tracking());
+  return pipeline::track_video(src, clip_tracking());
 }
 
 /// Same tracks in the same order, every coordinate identical bit for bit.

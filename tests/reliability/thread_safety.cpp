@@ -21,8 +21,7 @@ TEST_CASE("two scene flow solvers in parallel threads match the sequential resul
   scenes.push_back(test_scenes::textured_plane(72, 54, 1.3f, Eigen::Vector3f(0.01f, 0.f, 0.01f), 0.f, 11));
   scenes.push_back(test_scenes::textured_plane(64, 64, 1.8f, Eigen::Vector3f(-0.01f, 0.01f, -0.02f), 3.f, 12));
   auto solve = [](const test_scenes::scene& s) {
-    flow::scene_flow_solver<flow::default_energy> solver(flow::make_default_energy(flow::preset::balanced),
-                                                          flow::parameters_for(flow::preset::balanced));
+    auto solver = flow::make_solver(flow::preset::balanced);
     return solver.solve(s.t, s.t1);
   };
   std::vector<scene_flow_field> sequential;

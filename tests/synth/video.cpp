@@ -184,7 +184,7 @@ TEST_CASE("a video is a sized frame source that keeps the frame source laws", "[
   s.width = 32;
   s.height = 24;
   video v(s);
-  static_assert(io::SizedFrameSource<video>);
+  static_assert(kintraj::SizedFrameSource<video>);
   const auto r = testing::check_frame_source_laws(v);
   INFO(r.message());
   CHECK(r.ok());

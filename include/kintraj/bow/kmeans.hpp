@@ -7,10 +7,12 @@
 /// descriptors; nearest-word assignment by ||x||^2 - 2 x.c + ||c||^2 in blocks.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numeric>
 #include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -18,34 +20,51 @@
 
 #include "kintraj/bow/concepts.hpp"
 #include "kintraj/core/error.hpp"
+#include "kintraj/detail/openmp.hpp"
 
 namespace kintraj::bow {
 
 /// Parameters of `kmeans_codebook`.
 struct kmeans_params {
-  int k = 250;                        ///< words (clamped to the number of training descriptors)
+  int k = 250;                        ///< words (a fit on fewer descriptors gets one word per descriptor)
   int restarts = 3;                   ///< independent k-means++ runs; the lowest objective wins
   int max_iterations = 100;           ///< Lloyd iterations per run
   Eigen::Index max_samples = 100000;  ///< fit on a seeded random sample of at most this many rows
   double tolerance = 1e-4;            ///< stop when the objective falls by less than this fraction
   std::uint64_t seed = 1;             ///< seeds sampling, seeding and restarts
+
+  /// Throws `invalid_argument` naming the field unless k, restarts, max_iterations and
+  /// max_samples are >= 1 and tolerance is finite and >= 0 (as solver_parameters::validate).
+  void validate() const {
+    auto need = [](bool ok, const char* what) {
+      if (!ok) throw invalid_argument(std::string("kmeans_params: ") + what);
+    };
+    need(k >= 1, "k must be >= 1");
+    need(restarts >= 1, "restarts must be >= 1");
+    need(max_iterations >= 1, "max_iterations must be >= 1");
+    need(max_samples >= 1, "max_samples must be >= 1");
+    need(std::isfinite(tolerance) && tolerance >= 0, "tolerance must be finite and >= 0");
+  }
 };
 
 /// A k-means vocabulary.  Models `MetricCodebook`.
 class kmeans_codebook {
  public:
   kmeans_codebook() = default;
-  explicit kmeans_codebook(kmeans_params p) : params_(p) {}
+  /// A codebook to fit with `p`; throws `invalid_argument` on invalid parameters.
+  explicit kmeans_codebook(kmeans_params p) : params_(p) { params_.validate(); }
   /// A codebook with given words (rows), e.g. read from a model file.
   static kmeans_codebook from_centroids(Eigen::MatrixXd centroids, kmeans_params p = {}) {
     if (centroids.rows() == 0) throw invalid_argument("kmeans_codebook: no centroids");
-    kmeans_codebook c(p);
+    kmeans_codebook c;
+    c.params_ = p;  // the parameters of an earlier fit, kept as read: no fit follows
     c.centroids_ = std::move(centroids);
     c.norms_ = c.centroids_.rowwise().squaredNorm();
     return c;
   }
 
-  /// Learns the words from the rows of X (at least one row, finite values).
+  /// Learns the words from the rows of X (at least one row, finite values): min(k, rows of
+  /// the sample) words, so `size() < params().k` tells a caller the data had too few rows.
   void fit(const Eigen::MatrixXd& X) {
     if (X.rows() == 0) throw invalid_argument("kmeans_codebook::fit: no descriptors");
     if (!X.allFinite()) throw invalid_argument("kmeans_codebook::fit: descriptors hold NaN or Inf");
@@ -63,9 +82,9 @@ class kmeans_codebook {
     } else {
       S = X;
     }
-    const int k = static_cast<int>(std::min<Eigen::Index>(std::max(1, params_.k), S.rows()));
+    const int k = static_cast<int>(std::min<Eigen::Index>(params_.k, S.rows()));
     double best = std::numeric_limits<double>::infinity();
-    for (int r = 0; r < std::max(1, params_.restarts); ++r) {
+    for (int r = 0; r < params_.restarts; ++r) {
       std::vector<double> history;
       Eigen::MatrixXd C = lloyd(S, seed_plus_plus(S, k, rng), history);
       if (history.back() < best) {
@@ -117,9 +136,7 @@ class kmeans_codebook {
     constexpr Eigen::Index block = 4096;
     const Eigen::Index n = X.rows();
     const Eigen::Index nb = (n + block - 1) / block;
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static)
-#endif
+    KINTRAJ_OMP_PARALLEL_FOR
     for (Eigen::Index b = 0; b < nb; ++b) {
       const Eigen::Index r0 = b * block, m = std::min(block, n - r0);
       Eigen::MatrixXd D = (-2.0 * X.middleRows(r0, m) * C.transpose()).rowwise() + cn.transpose();
@@ -167,7 +184,7 @@ class kmeans_codebook {
     const int k = static_cast<int>(C.rows());
     std::vector<int> label(static_cast<std::size_t>(n), -1), previous;
     std::vector<double> dist(static_cast<std::size_t>(n));
-    for (int it = 0; it < std::max(1, params_.max_iterations); ++it) {
+    for (int it = 0; it < params_.max_iterations; ++it) {
       previous = label;
       const Eigen::VectorXd cn = C.rowwise().squaredNorm();
       assign(S, C, cn, label, &dist);

@@ -11,6 +11,8 @@
 /// `KINTRAJ_OMP_PARALLEL_IF(cond)` opens one region for several `KINTRAJ_OMP_FOR` loops
 /// (orphaned work-sharing: outside a region they run serially), so a sequence of dependent
 /// passes pays a barrier per pass instead of a thread-team start per pass.
+/// `KINTRAJ_OMP(clauses)`: any other OpenMP directive, e.g.
+/// `KINTRAJ_OMP(parallel for schedule(dynamic, 8))`; nothing without OpenMP.
 
 #define KINTRAJ_DETAIL_PRAGMA(x) _Pragma(#x)
 
@@ -21,7 +23,9 @@
 #define KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC2_IF(cond) KINTRAJ_DETAIL_PRAGMA(omp parallel for schedule(dynamic, 2) if (cond))
 #define KINTRAJ_OMP_PARALLEL_IF(cond) KINTRAJ_DETAIL_PRAGMA(omp parallel if (cond))
 #define KINTRAJ_OMP_FOR _Pragma("omp for schedule(static)")
+#define KINTRAJ_OMP(...) KINTRAJ_DETAIL_PRAGMA(omp __VA_ARGS__)
 #else
+#define KINTRAJ_OMP(...)
 #define KINTRAJ_OMP_PARALLEL_IF(cond)
 #define KINTRAJ_OMP_FOR
 #define KINTRAJ_OMP_PARALLEL_FOR

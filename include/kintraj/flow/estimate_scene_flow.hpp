@@ -6,12 +6,12 @@
 /// with its preset weights, and the one-call `estimate_scene_flow`.
 
 #include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
 #include "kintraj/flow/brightness_constancy.hpp"
 #include "kintraj/flow/charbonnier.hpp"
 #include "kintraj/flow/depth_constancy.hpp"
 #include "kintraj/flow/edge_aware_smoothness.hpp"
 #include "kintraj/flow/scene_flow_energy.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
 #include "kintraj/flow/scene_flow_solver.hpp"
 #include "kintraj/flow/solver_parameters.hpp"
 #include "kintraj/flow/sparse_matching.hpp"
@@ -45,10 +45,16 @@ inline default_energy make_default_energy(preset p = preset::balanced) {
   return default_energy(b, d, m, r);
 }
 
-/// The scene flow from `t` to `t1` with the default energy and the solver of `p`.
+/// The solver of preset `p`: its default energy (make_default_energy) with its solver
+/// parameters (parameters_for).  The one place where a preset's name becomes a solver: every
+/// program, benchmark and pipeline stage that runs a preset builds it here.
+inline scene_flow_solver<default_energy> make_solver(preset p = preset::balanced) {
+  return scene_flow_solver<default_energy>(make_default_energy(p), parameters_for(p));
+}
+
+/// The scene flow from `t` to `t1` with the solver of `p` (make_solver).
 inline scene_flow_field estimate_scene_flow(const rgbd_frame& t, const rgbd_frame& t1, preset p = preset::balanced) {
-  scene_flow_solver<default_energy> solver(make_default_energy(p), parameters_for(p));
-  return solver.solve(t, t1);
+  return make_solver(p).solve(t, t1);
 }
 
 }  // namespace kintraj::flow

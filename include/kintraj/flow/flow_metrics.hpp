@@ -13,7 +13,7 @@
 #include "kintraj/core/camera.hpp"
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/image.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
 
 namespace kintraj::flow {
 

@@ -7,10 +7,10 @@
 
 #include <cmath>
 
-#include "kintraj/core/rgbd_frame.hpp"
 #include "kintraj/core/error.hpp"
+#include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
 #include "kintraj/detail/bilinear.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
 
 namespace kintraj::flow {
 

@@ -22,7 +22,7 @@
 
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
 
 namespace kintraj::flow {
 

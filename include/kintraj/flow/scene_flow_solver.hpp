@@ -22,17 +22,56 @@
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/image.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
 #include "kintraj/detail/openmp.hpp"
 #include "kintraj/flow/concepts.hpp"
 #include "kintraj/flow/linearisation.hpp"
 #include "kintraj/flow/pyramid.hpp"
 #include "kintraj/flow/scene_flow_energy.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
 #include "kintraj/flow/solver_parameters.hpp"
 #include "kintraj/opencv/convert.hpp"
 #include "kintraj/opencv/median_blur.hpp"
 
 namespace kintraj::flow {
+
+namespace detail {
+
+/// The (2r+1)^2 median of `src` over the window's pixels where `Z` has depth, written at
+/// the pixels where `Z` has depth (elsewhere `src` is copied).  The whole window counts,
+/// whatever r (a window of any size is sorted in full; the median of an even count is the
+/// upper middle value).  `out` is resized to `src`'s size; `src`, `Z` and `out` are distinct.
+inline void masked_median(const image<float>& src, const image<float>& Z, int r, image<float>& out) {
+  if (r < 0) throw invalid_argument("masked_median: radius must be >= 0");
+  if (Z.width() != src.width() || Z.height() != src.height())
+    throw invalid_argument("masked_median: depth and flow sizes differ");
+  const int w = src.width(), h = src.height();
+  out.reshape(w, h);
+  KINTRAJ_OMP_PARALLEL_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
+  {
+    std::vector<float> buf(static_cast<std::size_t>(2 * r + 1) * static_cast<std::size_t>(2 * r + 1));
+    KINTRAJ_OMP_FOR
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (std::isnan(Z(x, y))) {
+          out(x, y) = src(x, y);
+          continue;
+        }
+        std::size_t n = 0;
+        for (int yy = std::max(y - r, 0); yy <= std::min(y + r, h - 1); ++yy)
+          for (int xx = std::max(x - r, 0); xx <= std::min(x + r, w - 1); ++xx)
+            if (!std::isnan(Z(xx, yy))) buf[n++] = src(xx, yy);
+        std::nth_element(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n / 2), buf.begin() + static_cast<std::ptrdiff_t>(n));
+        out(x, y) = buf[n / 2];
+      }
+  }
+}
+
+/// The solver's stages one at a time, for the benchmarks that time a single stage
+/// (benchmarks/kintraj_bench_flow.cpp).  Not part of the public interface: its members
+/// follow the solver's internals and may change with them.
+struct solver_access;
+
+}  // namespace detail
 
 /// The smallest frame width and height the solver accepts, pixels: below it the image
 /// gradients, the 3x3 regulariser stencil and the matching have no interior to work on.
@@ -98,7 +137,10 @@ class scene_flow_solver {
   const Energy& energy() const noexcept { return energy_; }
   const solver_parameters& parameters() const noexcept { return params_; }
 
-  /// The pyramid of the last solve (finest first); for tests and benchmarks.
+ private:
+  friend struct detail::solver_access;
+
+  /// The pyramid of the last solve (finest first).
   const std::vector<level_data>& pyramid() const noexcept { return levels_; }
 
   /// Builds the pyramid and runs the terms' `begin_pair` hooks without solving (benchmarks).
@@ -132,7 +174,6 @@ class scene_flow_solver {
   /// The median filtering of the flow between warps at level `k` (benchmarks).
   void median_filter_level(int k) { median_filter(levels_[static_cast<std::size_t>(k)]); }
 
- private:
   static constexpr int C = Energy::residual_channels;
   using clock = std::chrono::steady_clock;
   static double ms_since(clock::time_point a) {
@@ -403,35 +444,15 @@ class scene_flow_solver {
   /// (2r+1)^2 median of each component; for r > 2 over the window's pixels that have depth
   /// (frame t), applied at pixels with depth (Sun, Roth & Black 2010: median filtering between warps).
   void median_filter(const level_data& L) {
-    const int w = L.width(), h = L.height(), r = params_.median_radius;
-    if (r <= 2) {
-      // OpenCV's vectorised float median (3x3, 5x5) over every pixel, in bands on the OpenMP
-      // threads; pixels without depth hold the regulariser's fill-in, so they are plausible
-      // neighbours.
-      for (int c = 0; c < 3; ++c) {
-        median_blur(v_[c], tmp_, 2 * r + 1);
-        std::swap(v_[c], tmp_);
-      }
-      return;
-    }
+    const int r = params_.median_radius;
     for (int c = 0; c < 3; ++c) {
-      const image<float>& src = v_[c];
-      KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
-      for (int y = 0; y < h; ++y) {
-        std::array<float, 121> buf;
-        for (int x = 0; x < w; ++x) {
-          if (std::isnan(L.Z1(x, y))) {
-            tmp_(x, y) = src(x, y);
-            continue;
-          }
-          std::size_t n = 0;
-          for (int yy = std::max(y - r, 0); yy <= std::min(y + r, h - 1); ++yy)
-            for (int xx = std::max(x - r, 0); xx <= std::min(x + r, w - 1); ++xx)
-              if (!std::isnan(L.Z1(xx, yy)) && n < buf.size()) buf[n++] = src(xx, yy);
-          std::nth_element(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n / 2),
-                           buf.begin() + static_cast<std::ptrdiff_t>(n));
-          tmp_(x, y) = buf[n / 2];
-        }
+      if (r <= 2) {
+        // OpenCV's vectorised float median (3x3, 5x5) over every pixel, in bands on the OpenMP
+        // threads; pixels without depth hold the regulariser's fill-in, so they are plausible
+        // neighbours.
+        median_blur(v_[c], tmp_, 2 * r + 1);
+      } else {
+        detail::masked_median(v_[c], L.Z1, r, tmp_);
       }
       std::swap(v_[c], tmp_);
     }
@@ -450,6 +471,28 @@ class scene_flow_solver {
   image<float> g_, omega_, tmp_;
   std::vector<float> term_weight_;  // each data term's weight at the current level
 };
+
+namespace detail {
+
+struct solver_access {
+  /// The pyramid of the last solve or `prepare` (finest first).
+  template <class Energy>
+  static const auto& pyramid(const scene_flow_solver<Energy>& s) noexcept { return s.levels_; }
+  /// Builds the pyramid and runs the terms' `begin_pair` hooks without solving.
+  template <class Energy>
+  static void prepare(scene_flow_solver<Energy>& s, const rgbd_frame& t, const rgbd_frame& t1) { s.prepare(t, t1); }
+  /// One warp's linearisation of every data term at level `k`, at that level's current flow.
+  template <class Energy>
+  static void linearise_level(scene_flow_solver<Energy>& s, int k) { s.linearise_level(k); }
+  /// One IRLS iteration (weights, then the SOR sweeps) at level `k`, after `linearise_level`.
+  template <class Energy>
+  static void irls_iteration_level(scene_flow_solver<Energy>& s, int k) { s.irls_iteration_level(k); }
+  /// The median filtering of the flow between warps at level `k`.
+  template <class Energy>
+  static void median_filter_level(scene_flow_solver<Energy>& s, int k) { s.median_filter_level(k); }
+};
+
+}  // namespace detail
 
 }  // namespace kintraj::flow
 

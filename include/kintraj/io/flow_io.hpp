@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "kintraj/core/error.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
 #include "kintraj/io/atomic_file.hpp"
 
 namespace kintraj::io {

@@ -38,7 +38,7 @@
 #include "kintraj/core/error.hpp"
 #include "kintraj/io/manifest.hpp"
 #include "kintraj/io/trajectory_io.hpp"
-#include "kintraj/track/trajectory.hpp"
+#include "kintraj/core/trajectory.hpp"
 
 namespace kintraj::io::msrc12 {
 

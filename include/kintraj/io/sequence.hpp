@@ -32,10 +32,10 @@
 
 #include "kintraj/core/camera.hpp"
 #include "kintraj/core/error.hpp"
+#include "kintraj/core/frame_source.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
 #include "kintraj/io/atomic_file.hpp"
 #include "kintraj/io/camera_io.hpp"
-#include "kintraj/io/concepts.hpp"
 #include "kintraj/io/frame_io.hpp"
 #include "kintraj/opencv/convert.hpp"
 

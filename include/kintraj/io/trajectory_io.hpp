@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/core/trajectory.hpp"
 #include "kintraj/io/atomic_file.hpp"
 #include "kintraj/io/csv.hpp"
-#include "kintraj/track/trajectory.hpp"
 
 namespace kintraj::io {
 

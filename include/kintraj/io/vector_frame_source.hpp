@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "kintraj/core/frame_source.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
-#include "kintraj/io/concepts.hpp"
 
 namespace kintraj::io {
 

@@ -14,7 +14,7 @@
 
 #include <Eigen/Core>
 
-#include "kintraj/track/trajectory.hpp"
+#include "kintraj/core/trajectory.hpp"
 
 namespace kintraj::kinematics {
 

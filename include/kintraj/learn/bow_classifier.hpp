@@ -21,6 +21,7 @@
 #include "kintraj/bow/kmeans.hpp"
 #include "kintraj/bow/standardiser.hpp"
 #include "kintraj/core/error.hpp"
+#include "kintraj/detail/hash.hpp"
 #include "kintraj/io/atomic_file.hpp"
 #include "kintraj/io/file_storage.hpp"
 #include "kintraj/learn/protocol.hpp"
@@ -134,11 +135,8 @@ class bow_classifier {
   /// FNV-1a hash of every fitted number (normalisers, words, channel weights,
   /// support vectors, C): equal fingerprints mean equal models.
   std::uint64_t fingerprint() const {
-    std::uint64_t h = 1469598103934665603ull;
-    auto mix = [&](const void* p, std::size_t n) {
-      const auto* b = static_cast<const unsigned char*>(p);
-      for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-    };
+    std::uint64_t h = detail::fnv1a_offset;
+    auto mix = [&](const void* p, std::size_t n) { h = detail::fnv1a(p, n, h); };
     for (const auto& c : channels_) {
       mix(c.norm.mean().data(), sizeof(double) * static_cast<std::size_t>(c.norm.mean().size()));
       mix(c.norm.scale().data(), sizeof(double) * static_cast<std::size_t>(c.norm.scale().size()));

@@ -20,6 +20,7 @@
 #include <opencv2/ml.hpp>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/detail/openmp.hpp"
 
 namespace kintraj::learn {
 
@@ -89,9 +90,7 @@ inline Eigen::MatrixXf kernel_matrix(const Eigen::MatrixXd& A, const Eigen::Matr
   if (A.cols() != B.cols()) throw invalid_argument("kernel_matrix: feature dimensions differ");
   const Eigen::MatrixXf a = A.cast<float>(), b = B.cast<float>();
   Eigen::MatrixXf K(A.rows(), B.rows());
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 8)
-#endif
+  KINTRAJ_OMP(parallel for schedule(dynamic, 8))
   for (Eigen::Index i = 0; i < a.rows(); ++i)
     for (Eigen::Index j = 0; j < b.rows(); ++j) {
       double v = 0;

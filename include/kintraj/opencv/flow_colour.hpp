@@ -14,7 +14,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
 
 namespace kintraj {
 

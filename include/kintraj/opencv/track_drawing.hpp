@@ -20,7 +20,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "kintraj/core/error.hpp"
-#include "kintraj/track/trajectory.hpp"
+#include "kintraj/core/trajectory.hpp"
 
 namespace kintraj::opencv {
 

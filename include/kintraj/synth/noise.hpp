@@ -18,6 +18,7 @@
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/image.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/detail/openmp.hpp"
 #include "kintraj/synth/random.hpp"
 
 namespace kintraj::synth {
@@ -123,7 +124,7 @@ inline void apply_depth_noise(const kinect_v1_noise& m, image<float>& depth, con
               s2 = static_cast<float>(m.sigma_2_per_m), z0 = static_cast<float>(m.sigma_z0_m),
               sa = static_cast<float>(m.sigma_angle_m), q = static_cast<float>(m.disparity_step_per_m),
               zmin = static_cast<float>(m.min_depth_m), zmax = static_cast<float>(m.max_depth_m);
-#pragma omp parallel for schedule(static)
+  KINTRAJ_OMP_PARALLEL_FOR
   for (int y = 0; y < h; ++y) {
     // Projector column of pixel u: p(u) = u - f b / z(u).  Scanning right to left,
     // u is shadowed when a pixel to its right reaches a smaller projector column.
@@ -187,7 +188,7 @@ inline void apply_colour_noise(const kinect_v1_noise& m, const image<float>& r, 
   const double s = m.colour_sigma;
   const std::uint64_t k_colour = mix({key, std::uint64_t(noise_stream::colour)});
   auto q = [](double v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0, 255.0) + 0.5); };
-#pragma omp parallel for schedule(static)
+  KINTRAJ_OMP_PARALLEL_FOR
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const std::uint64_t pix = static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(w) + static_cast<std::uint64_t>(x);

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/core/frame_source.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
-#include "kintraj/io/concepts.hpp"
 #include "kintraj/synth/dataset.hpp"
 #include "kintraj/synth/gesture.hpp"
 #include "kintraj/synth/variation.hpp"
@@ -32,7 +32,7 @@ struct played_gesture {
   int last_frame = 0;
 };
 
-/// The videos of `specs` played in order as one `io::SizedFrameSource`: frame k of video j
+/// The videos of `specs` played in order as one `kintraj::SizedFrameSource`: frame k of video j
 /// is stream frame o_j + k (o_j = frames of the videos before it), with timestamp
 /// (o_j + k) / fps.  All specs must share size and fps (so the camera).
 class playlist {
@@ -82,7 +82,7 @@ class playlist {
   int total_ = 0;
 };
 
-static_assert(io::SizedFrameSource<playlist>);
+static_assert(kintraj::SizedFrameSource<playlist>);
 
 /// One person of dataset `o` (subject index `subject`) performing `gestures` in a row:
 /// repetition `rep` of each, drawn as `make_dataset` draws it, but all staged where the

@@ -21,6 +21,7 @@
 #include "kintraj/core/camera.hpp"
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/image.hpp"
+#include "kintraj/detail/openmp.hpp"
 #include "kintraj/synth/random.hpp"
 
 namespace kintraj::synth {
@@ -288,7 +289,7 @@ inline void render(const scene& s, const pinhole_camera<double>& cam, int w, int
     cands.push_back(c);
   }
 
-#pragma omp parallel for schedule(dynamic, 8)
+  KINTRAJ_OMP(parallel for schedule(dynamic, 8))
   for (int y = 0; y < h; ++y) {
     std::vector<const candidate*> row;
     row.reserve(cands.size());

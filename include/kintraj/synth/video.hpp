@@ -18,16 +18,16 @@
 
 #include "kintraj/core/camera.hpp"
 #include "kintraj/core/error.hpp"
+#include "kintraj/core/frame_source.hpp"
 #include "kintraj/core/image.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
-#include "kintraj/io/concepts.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
+#include "kintraj/core/trajectory.hpp"
 #include "kintraj/synth/body.hpp"
 #include "kintraj/synth/gesture.hpp"
 #include "kintraj/synth/noise.hpp"
 #include "kintraj/synth/random.hpp"
 #include "kintraj/synth/render.hpp"
-#include "kintraj/track/trajectory.hpp"
 
 namespace kintraj::synth {
 
@@ -76,7 +76,7 @@ struct sequence_spec {
 /// deterministic: frame(i) depends only on the spec and i (not on the order of
 /// calls or on the number of OpenMP threads).
 ///
-/// Streaming: a `io::SizedFrameSource` (`next()` yields frames 0, 1, ... then
+/// Streaming: a `kintraj::SizedFrameSource` (`next()` yields frames 0, 1, ... then
 /// nullopt; `size()` frames), also `next(f)` filling a frame in place, random access
 /// `frame(i)`, and `rewind()` to start again.
 class video {
@@ -221,7 +221,7 @@ class video {
     f = frame(cursor_++);
     return true;
   }
-  /// The next frame of the stream, or nullopt after the last (io::FrameSource).
+  /// The next frame of the stream, or nullopt after the last (kintraj::FrameSource).
   std::optional<rgbd_frame> next() {
     if (cursor_ >= size()) return std::nullopt;
     return frame(cursor_++);
@@ -245,7 +245,7 @@ class video {
   int cursor_ = 0;
 };
 
-static_assert(io::SizedFrameSource<video>);
+static_assert(kintraj::SizedFrameSource<video>);
 
 }  // namespace kintraj::synth
 

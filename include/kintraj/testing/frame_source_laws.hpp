@@ -2,7 +2,7 @@
 #define KINTRAJ_TESTING_FRAME_SOURCE_LAWS_HPP
 
 /// \file
-/// Checks the laws of `kintraj::io::FrameSource` (kintraj/io/concepts.hpp) on a
+/// Checks the laws of `kintraj::FrameSource` (kintraj/core/frame_source.hpp) on a
 /// user's source, without any test framework: the report lists every violation.
 
 #include <cmath>
@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/core/frame_source.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
-#include "kintraj/io/concepts.hpp"
 
 namespace kintraj::testing {
 
@@ -37,10 +37,10 @@ struct frame_source_law_report {
 /// and camera; timestamps are all NaN or all finite and non-decreasing; once
 /// exhausted, `next()` stays nullopt (asked twice more); for a `SizedFrameSource`,
 /// the number of frames equals `size()` read before the first `next()`.
-template <io::FrameSource S>
+template <kintraj::FrameSource S>
 frame_source_law_report check_frame_source_laws(S& source, std::size_t max_frames = 100000) {
   frame_source_law_report r;
-  const std::optional<std::size_t> announced = io::known_size(source);
+  const std::optional<std::size_t> announced = kintraj::known_size(source);
   std::optional<rgbd_frame> first;
   double last_t = 0;
   auto fail = [&](std::size_t i, const std::string& what) {

@@ -15,7 +15,7 @@
 
 #include <Eigen/Geometry>
 
-#include "kintraj/track/trajectory.hpp"
+#include "kintraj/core/trajectory.hpp"
 
 namespace kintraj::testing {
 

@@ -14,10 +14,10 @@
 #include <Eigen/Core>
 
 #include "kintraj/core/rgbd_frame.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
+#include "kintraj/core/trajectory.hpp"
 #include "kintraj/track/cell_grid.hpp"
 #include "kintraj/track/track_step.hpp"
-#include "kintraj/track/trajectory.hpp"
 
 namespace kintraj::track {
 

@@ -22,14 +22,14 @@
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/image.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
+#include "kintraj/core/trajectory.hpp"
 #include "kintraj/track/cell_grid.hpp"
 #include "kintraj/track/concepts.hpp"
 #include "kintraj/track/grid_sampling.hpp"
 #include "kintraj/track/median_flow_motion.hpp"
 #include "kintraj/track/surface_depth.hpp"
 #include "kintraj/track/track_step.hpp"
-#include "kintraj/track/trajectory.hpp"
 #include "kintraj/track/trajectory_pruning.hpp"
 
 namespace kintraj::track {

@@ -18,7 +18,7 @@
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/image.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
 #include "kintraj/track/concepts.hpp"
 #include "kintraj/track/surface_depth.hpp"
 #include "kintraj/track/track_step.hpp"

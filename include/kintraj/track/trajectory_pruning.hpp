@@ -13,9 +13,9 @@
 #include <Eigen/Core>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/core/trajectory.hpp"
 #include "kintraj/track/concepts.hpp"
 #include "kintraj/track/track_step.hpp"
-#include "kintraj/track/trajectory.hpp"
 
 namespace kintraj::track {
 

@@ -1,4 +1,4 @@
-#include "kintraj/learn/rgbd_provider.hpp"
+#include "kintraj/pipeline/rgbd_provider.hpp"
 
 #include <cmath>
 
@@ -35,13 +35,13 @@ void write_plane_sequence(const std::filesystem::path& dir, int frames, double s
 }
 }  // namespace
 
-TEST_CASE("the RGB-D provider tracks a sequence folder and keys it by content", "[learn]") {
+TEST_CASE("the RGB-D provider tracks a sequence folder and keys it by content", "[pipeline]") {
   temp_dir tmp;
   write_plane_sequence(tmp / "a", 7, 0.012);
-  kintraj::track::video_tracking_params p;
+  kintraj::pipeline::video_tracking_params p;
   p.flow_preset = kintraj::flow::preset::realtime;
   p.pruning.length = 5;
-  const auto provider = kintraj::learn::rgbd_sequence_provider(p);
+  const auto provider = kintraj::pipeline::rgbd_sequence_provider(p);
   const auto tracks = provider.tracks(tmp / "a");
   REQUIRE(tracks.size() > 10);
   double mean_dx = 0;
@@ -56,13 +56,13 @@ TEST_CASE("the RGB-D provider tracks a sequence folder and keys it by content", 
   CHECK(provider.content_key(tmp / "a") != k1);
   auto q = p;
   q.pruning.length = 6;
-  CHECK(kintraj::learn::rgbd_sequence_provider(q).content_key(tmp / "a") != provider.content_key(tmp / "a"));
+  CHECK(kintraj::pipeline::rgbd_sequence_provider(q).content_key(tmp / "a") != provider.content_key(tmp / "a"));
 }
 
-TEST_CASE("the RGB-D provider names a sequence that is too short", "[learn]") {
+TEST_CASE("the RGB-D provider names a sequence that is too short", "[pipeline]") {
   temp_dir tmp;
   write_plane_sequence(tmp / "short", 1);
-  const auto provider = kintraj::learn::rgbd_sequence_provider();
+  const auto provider = kintraj::pipeline::rgbd_sequence_provider();
   CHECK_THROWS_WITH(provider.tracks(tmp / "short"), Catch::Contains("short") && Catch::Contains("at least 2"));
   CHECK_THROWS_WITH(provider.tracks(tmp / "missing"), Catch::Contains("missing") && Catch::Contains("not found"));
 }

@@ -1,4 +1,4 @@
-#include "kintraj/learn/video_source.hpp"
+#include "kintraj/pipeline/video_source.hpp"
 
 #include <fstream>
 
@@ -6,9 +6,9 @@
 
 #include "test_support.hpp"
 
-using namespace kintraj::learn;
+using namespace kintraj::pipeline;
 
-TEST_CASE("the tracks provider reads trajectories and keys them by content", "[learn]") {
+TEST_CASE("the tracks provider reads trajectories and keys them by content", "[pipeline]") {
   kintraj::testing_support::temp_dir tmp;
   kintraj::trajectory t;
   t.id = 3;
@@ -24,7 +24,7 @@ TEST_CASE("the tracks provider reads trajectories and keys them by content", "[l
   CHECK(p.content_key(tmp / "a.csv") != k1);
 }
 
-TEST_CASE("sequence manifests need a wired provider", "[learn]") {
+TEST_CASE("sequence manifests need a wired provider", "[pipeline]") {
   kintraj::io::manifest m;
   m.kind = kintraj::io::manifest_kind::sequences;
   CHECK_THROWS_WITH(provider_for(m), Catch::Contains("not yet supported"));

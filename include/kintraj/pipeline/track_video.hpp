@@ -1,5 +1,5 @@
-#ifndef KINTRAJ_TRACK_TRACK_VIDEO_HPP
-#define KINTRAJ_TRACK_TRACK_VIDEO_HPP
+#ifndef KINTRAJ_PIPELINE_TRACK_VIDEO_HPP
+#define KINTRAJ_PIPELINE_TRACK_VIDEO_HPP
 
 /// \file
 /// The RGB-D -> 3D+t trajectories pipeline: the scene flow between consecutive
@@ -16,18 +16,18 @@
 #include <vector>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/core/frame_source.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/core/trajectory.hpp"
 #include "kintraj/flow/estimate_scene_flow.hpp"
 #include "kintraj/flow/motion_region.hpp"
 #include "kintraj/flow/scene_flow_solver.hpp"
 #include "kintraj/flow/solver_parameters.hpp"
-#include "kintraj/io/concepts.hpp"
 #include "kintraj/track/dense_tracker.hpp"
 #include "kintraj/track/grid_sampling.hpp"
-#include "kintraj/track/trajectory.hpp"
 #include "kintraj/track/trajectory_pruning.hpp"
 
-namespace kintraj::track {
+namespace kintraj::pipeline {
 
 /// Everything that decides the trajectories of a video (a plain aggregate).
 struct video_tracking_params {
@@ -38,9 +38,9 @@ struct video_tracking_params {
   /// Fixed camera: solve only where the frames change, zero motion elsewhere
   /// (flow/motion_region.hpp).  Off (nullopt) by default; wrong for a moving camera.
   std::optional<flow::motion_region_params> static_camera;
-  grid_sampling sampling{};
-  trajectory_pruning pruning{};
-  dense_tracker_options tracker{};
+  track::grid_sampling sampling{};
+  track::trajectory_pruning pruning{};
+  track::dense_tracker_options tracker{};
 
   /// A compact, stable text of the parameters (part of cache keys).  The preset enters with
   /// its solver schedule and SIFT weight and scale, so a cache made under an earlier
@@ -72,12 +72,12 @@ using video_observer = std::function<void(std::size_t, const rgbd_frame&, const 
 /// the scene flow of `energy` (any `scene_flow_energy<Terms...>`) and the solver of the preset.
 /// Frames must share one size (a change throws `invalid_argument`); a source with fewer
 /// than two frames throws `invalid_argument` (no motion can be seen in it).
-template <io::FrameSource Source, class Energy>
+template <kintraj::FrameSource Source, class Energy>
   requires(!std::same_as<std::remove_cvref_t<Energy>, video_tracking_params>)
 std::vector<trajectory> track_video(Source& source, Energy energy, const video_tracking_params& p = {},
                                     const video_observer& observe = {}) {
   flow::scene_flow_solver<Energy> solver(std::move(energy), flow::parameters_for(p.flow_preset));
-  dense_tracker<> tracker(p.sampling, {}, p.pruning, p.tracker);
+  track::dense_tracker<> tracker(p.sampling, {}, p.pruning, p.tracker);
   std::vector<trajectory> out;
   auto sink = [&](trajectory&& t) { out.push_back(std::move(t)); };
   std::optional<rgbd_frame> previous = source.next();
@@ -105,13 +105,13 @@ std::vector<trajectory> track_video(Source& source, Energy energy, const video_t
   return out;
 }
 
-/// `track_video` with the default energy (flow::make_default_energy) of `p.flow_preset`.
-template <io::FrameSource Source>
+/// `track_video` with the solver of `p.flow_preset` (flow::make_solver).
+template <kintraj::FrameSource Source>
 std::vector<trajectory> track_video(Source& source, const video_tracking_params& p = {},
                                     const video_observer& observe = {}) {
   return track_video(source, flow::make_default_energy(p.flow_preset), p, observe);
 }
 
-}  // namespace kintraj::track
+}  // namespace kintraj::pipeline
 
-#endif  // KINTRAJ_TRACK_TRACK_VIDEO_HPP
+#endif  // KINTRAJ_PIPELINE_TRACK_VIDEO_HPP

@@ -1,5 +1,5 @@
-#ifndef KINTRAJ_LEARN_ONLINE_RECOGNIZER_HPP
-#define KINTRAJ_LEARN_ONLINE_RECOGNIZER_HPP
+#ifndef KINTRAJ_PIPELINE_ONLINE_RECOGNIZER_HPP
+#define KINTRAJ_PIPELINE_ONLINE_RECOGNIZER_HPP
 
 /// \file
 /// Online gesture recognition over any frame source: the scene flow of each new
@@ -24,19 +24,19 @@
 #include <opencv2/core.hpp>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/core/frame_source.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
+#include "kintraj/core/trajectory.hpp"
 #include "kintraj/flow/estimate_scene_flow.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
 #include "kintraj/flow/scene_flow_solver.hpp"
 #include "kintraj/flow/solver_parameters.hpp"
-#include "kintraj/io/concepts.hpp"
 #include "kintraj/kinematics/descriptor.hpp"
 #include "kintraj/learn/bow_classifier.hpp"
+#include "kintraj/pipeline/track_video.hpp"
 #include "kintraj/track/dense_tracker.hpp"
-#include "kintraj/track/track_video.hpp"
-#include "kintraj/track/trajectory.hpp"
 
-namespace kintraj::learn {
+namespace kintraj::pipeline {
 
 /// How trajectories become descriptors: the `descriptor` section of a model file, with the
 /// keys `kintraj_gesture train` writes (so its one-channel models serve online too).
@@ -74,7 +74,7 @@ struct descriptor_settings {
 
 /// A classifier and the settings of its descriptors, as one model file holds them.
 struct online_model {
-  bow_classifier classifier;
+  learn::bow_classifier classifier;
   descriptor_settings descriptors;
 };
 
@@ -87,7 +87,7 @@ inline void save_online_model(const std::filesystem::path& path, const online_mo
 /// Loads a model file written by `save_online_model` or `kintraj_gesture train`.
 inline online_model load_online_model(const std::filesystem::path& path) {
   online_model m;
-  m.classifier = bow_classifier::load(path, [&](const cv::FileStorage& fs) { m.descriptors = descriptor_settings::read(fs, path); });
+  m.classifier = learn::bow_classifier::load(path, [&](const cv::FileStorage& fs) { m.descriptors = descriptor_settings::read(fs, path); });
   if (m.classifier.channel_count() != 1 || m.descriptors.channels != "all")
     throw file_error(path, "online recognition needs a one-channel model (--channels all): dense tracks have no joint ids");
   return m;
@@ -106,10 +106,10 @@ struct online_params {
   double min_score = -std::numeric_limits<double>::infinity();
   /// Flow and tracker; the `fast` preset (no SIFT: a fixed camera sees small inter-frame
   /// motions) by default (docs/capture.md has the costs).
-  track::video_tracking_params tracking = realtime_tracking();
+  video_tracking_params tracking = realtime_tracking();
 
-  static track::video_tracking_params realtime_tracking() {
-    track::video_tracking_params p;
+  static video_tracking_params realtime_tracking() {
+    video_tracking_params p;
     p.flow_preset = flow::preset::fast;
     return p;
   }
@@ -199,8 +199,8 @@ inline std::vector<trajectory> window_parts(const std::vector<trajectory>& track
 
 /// One-channel features of track parts (the paper's 8-scalar descriptor per part or per
 /// descriptor window of it).
-inline video_features describe_parts(const std::vector<trajectory>& parts, const descriptor_settings& d) {
-  video_features v;
+inline learn::video_features describe_parts(const std::vector<trajectory>& parts, const descriptor_settings& d) {
+  learn::video_features v;
   v.channels.push_back(kinematics::descriptor_matrix(kinematics::make_paper_descriptor(d.kin), parts, d.window, d.stride));
   return v;
 }
@@ -209,11 +209,11 @@ inline video_features describe_parts(const std::vector<trajectory>& parts, const
 /// whose trajectories are `tracks`: the windows the recogniser would see, ending at frames
 /// N-1, 2N-1, ... (N = p.every_frames) and at the last frame, keeping those with at least
 /// p.min_parts counting parts (the others would be "no gesture" online).
-inline std::vector<video_features> training_windows(const std::vector<trajectory>& tracks, int frames, const online_params& p,
+inline std::vector<learn::video_features> training_windows(const std::vector<trajectory>& tracks, int frames, const online_params& p,
                                                     const descriptor_settings& d) {
   p.validate();
   const int w = p.window_frames(d.kin.fps);
-  std::vector<video_features> out;
+  std::vector<learn::video_features> out;
   for (int end = p.every_frames - 1; end < frames + p.every_frames - 1; end += p.every_frames) {
     const int last = std::min(end, frames - 1);
     const auto parts = window_parts(tracks, last - w + 1, last, p.min_part_points, p.min_spread_m);
@@ -298,7 +298,7 @@ class online_recognizer {
     const auto p = parts(t);
     d.parts = p.size();
     if (static_cast<int>(p.size()) < params_.min_parts) return d;
-    const prediction r = model_.classifier.predict(describe_parts(p, model_.descriptors));
+    const learn::prediction r = model_.classifier.predict(describe_parts(p, model_.descriptors));
     d.score = r.scores(r.label);
     if (d.score < params_.min_score) {
       d.kind = decision_kind::rejected;
@@ -321,7 +321,7 @@ class online_recognizer {
 
 /// Runs `r` over `source` (at most `max_frames` frames; unbounded sources stop there),
 /// calling `on_decision(const online_decision&)` for each decision; returns the frames pushed.
-template <io::FrameSource Source, class Energy, class OnDecision>
+template <kintraj::FrameSource Source, class Energy, class OnDecision>
 std::size_t recognise(Source& source, online_recognizer<Energy>& r, OnDecision&& on_decision,
                       std::size_t max_frames = std::numeric_limits<std::size_t>::max()) {
   std::size_t n = 0;
@@ -334,6 +334,6 @@ std::size_t recognise(Source& source, online_recognizer<Energy>& r, OnDecision&&
   return n;
 }
 
-}  // namespace kintraj::learn
+}  // namespace kintraj::pipeline
 
-#endif  // KINTRAJ_LEARN_ONLINE_RECOGNIZER_HPP
+#endif  // KINTRAJ_PIPELINE_ONLINE_RECOGNIZER_HPP

@@ -1,10 +1,10 @@
-#include <kintraj/learn/online_recognizer.hpp>
+#include <kintraj/pipeline/online_recognizer.hpp>
 
 #include <kintraj/io/vector_frame_source.hpp>
-#include <kintraj/learn/decision_segments.hpp>
+#include <kintraj/pipeline/decision_segments.hpp>
 #include <kintraj/synth/playlist.hpp>
 #include <kintraj/testing/synthetic_gestures.hpp>
-#include <kintraj/track/track_video.hpp>
+#include <kintraj/pipeline/track_video.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -28,7 +28,7 @@ trajectory line_track(int id, int start, int n, Eigen::Vector3d step) {
 }
 
 /// A one-channel model trained in milliseconds on testing::synthetic_gesture_video.
-learn::online_model tiny_model() {
+pipeline::online_model tiny_model() {
   learn::classifier_params cp;
   cp.codebook.k = 8;
   cp.c_grid = {10};
@@ -42,7 +42,7 @@ learn::online_model tiny_model() {
     }
   std::vector<const learn::video_features*> p;
   for (const auto& x : v) p.push_back(&x);
-  learn::online_model m;
+  pipeline::online_model m;
   m.classifier = learn::bow_classifier(cp);
   m.classifier.fit(p, y, testing::synthetic_gesture_names());
   return m;
@@ -50,14 +50,14 @@ learn::online_model tiny_model() {
 
 }  // namespace
 
-TEST_CASE("window_parts clips tracks to the window and drops short or still parts", "[learn]") {
+TEST_CASE("window_parts clips tracks to the window and drops short or still parts", "[pipeline]") {
   const std::vector<trajectory> tracks{
       line_track(0, 0, 30, {0.01, 0, 0}),    // frames 0..29: straddles the start of [20, 49]
       line_track(1, 25, 10, {0.01, 0, 0}),   // 25..34: inside
       line_track(2, 45, 15, {0.01, 0, 0}),   // 45..59: only 5 points inside
       line_track(3, 20, 30, {0, 0, 0}),      // still
       line_track(4, 60, 10, {0.01, 0, 0})};  // after the window
-  const auto parts = learn::window_parts(tracks, 20, 49, 6, 0.005);
+  const auto parts = pipeline::window_parts(tracks, 20, 49, 6, 0.005);
   REQUIRE(parts.size() == 2);
   CHECK(parts[0].id == 0);
   CHECK(parts[0].start_frame == 20);
@@ -68,60 +68,30 @@ TEST_CASE("window_parts clips tracks to the window and drops short or still part
   CHECK(parts[1].id == 1);
   CHECK(parts[1].size() == 10);
   // A lower point threshold admits the 5-point tail of track 2; no spread threshold admits the still track.
-  CHECK(learn::window_parts(tracks, 20, 49, 5, 0.005).size() == 3);
-  CHECK(learn::window_parts(tracks, 20, 49, 5, 0.0).size() == 4);
+  CHECK(pipeline::window_parts(tracks, 20, 49, 5, 0.005).size() == 3);
+  CHECK(pipeline::window_parts(tracks, 20, 49, 5, 0.0).size() == 4);
 }
 
-TEST_CASE("decision segments merge runs of one label at the window centres", "[learn]") {
-  auto dec = [](int frame, int label) {
-    learn::online_decision d;
-    d.frame = frame;
-    d.first_frame = std::max(0, frame - 59);
-    d.label = label;
-    return d;
-  };
-  const std::vector<learn::online_decision> ds{dec(69, -1), dec(79, 2), dec(89, 2), dec(99, 2), dec(109, -1), dec(119, 1)};
-  const auto s = learn::decision_segments(ds, 10);
-  REQUIRE(s.size() == 2);
-  // Window [20, 79] has centre 50 and labels [45, 54]; the run ends at the centre of [40, 99].
-  CHECK(s[0].label == 2);
-  CHECK(s[0].first_frame == 45);
-  CHECK(s[0].last_frame == 74);
-  CHECK(s[1].label == 1);
-  CHECK(s[1].first_frame == 85);
-  const std::vector<learn::labelled_segment> played{{2, 40, 80}, {1, 82, 100}, {0, 200, 220}};
-  const auto m = learn::match_segments(played, s);
-  CHECK(m[0].correct());
-  CHECK(m[0].start_error == 5);
-  CHECK(m[0].end_error == 6);
-  CHECK(m[0].within(6));
-  CHECK_FALSE(m[0].within(5));
-  CHECK(m[1].correct());
-  CHECK_FALSE(m[2].correct());
-  CHECK(m[2].majority == -1);
-  CHECK_FALSE(m[2].within(1000));
-}
-
-TEST_CASE("model files keep the descriptor settings and refuse multi-channel models", "[learn]") {
-  learn::online_model m = tiny_model();
+TEST_CASE("model files keep the descriptor settings and refuse multi-channel models", "[pipeline]") {
+  pipeline::online_model m = tiny_model();
   m.descriptors.kin.fps = 25;
   m.descriptors.window = 15;
   m.descriptors.stride = 3;
   const auto path = std::filesystem::temp_directory_path() / "kintraj_online_model_test.yml";
-  learn::save_online_model(path, m);
-  const learn::online_model back = learn::load_online_model(path);
+  pipeline::save_online_model(path, m);
+  const pipeline::online_model back = pipeline::load_online_model(path);
   CHECK(back.classifier.fingerprint() == m.classifier.fingerprint());
   CHECK(back.descriptors.kin.fps == 25);
   CHECK(back.descriptors.window == 15);
   CHECK(back.descriptors.stride == 3);
   m.descriptors.channels = "0-3/4-7";
-  learn::save_online_model(path, m);
-  CHECK_THROWS_WITH(learn::load_online_model(path), Catch::Contains("one-channel"));
+  pipeline::save_online_model(path, m);
+  CHECK_THROWS_WITH(pipeline::load_online_model(path), Catch::Contains("one-channel"));
   std::filesystem::remove(path);
-  CHECK_THROWS_AS(learn::load_online_model(path), file_error);
+  CHECK_THROWS_AS(pipeline::load_online_model(path), file_error);
 }
 
-TEST_CASE("a still scene gives no gesture decisions, one every N frames", "[learn]") {
+TEST_CASE("a still scene gives no gesture decisions, one every N frames", "[pipeline]") {
   synth::sequence_spec s;
   s.width = 64;
   s.height = 48;
@@ -130,16 +100,16 @@ TEST_CASE("a still scene gives no gesture decisions, one every N frames", "[lear
   std::vector<rgbd_frame> frames(25, v.frame(0));
   for (std::size_t i = 0; i < frames.size(); ++i) frames[i].timestamp_s = static_cast<double>(i) / 30;
   io::vector_frame_source src(std::move(frames));
-  learn::online_params p;
+  pipeline::online_params p;
   p.every_frames = 5;
-  learn::online_recognizer<> r(tiny_model(), p);
-  std::vector<learn::online_decision> ds;
-  CHECK(learn::recognise(src, r, [&](const learn::online_decision& d) { ds.push_back(d); }) == 25);
+  pipeline::online_recognizer<> r(tiny_model(), p);
+  std::vector<pipeline::online_decision> ds;
+  CHECK(pipeline::recognise(src, r, [&](const pipeline::online_decision& d) { ds.push_back(d); }) == 25);
   REQUIRE(ds.size() == 5);
   for (std::size_t i = 0; i < ds.size(); ++i) {
     CHECK(ds[i].frame == static_cast<int>(5 * i + 4));
     CHECK(ds[i].label == -1);
-    CHECK(ds[i].kind == learn::decision_kind::too_little_motion);
+    CHECK(ds[i].kind == pipeline::decision_kind::too_little_motion);
     CHECK(ds[i].parts == 0);
   }
   CHECK(r.push(v.frame(0)) == std::nullopt);
@@ -150,16 +120,6 @@ TEST_CASE("a still scene gives no gesture decisions, one every N frames", "[lear
                            return t;
                          }()).frame(0)),
                   invalid_argument);
-}
-
-TEST_CASE("smoothing replaces isolated labels by the local majority", "[learn]") {
-  std::vector<learn::online_decision> ds(9);
-  const int labels[] = {-1, 1, 1, 2, 1, 0, 1, -1, 3};
-  for (std::size_t i = 0; i < ds.size(); ++i) ds[i].label = labels[i];
-  const auto s = learn::smooth_decisions(ds, 1);
-  const int expected[] = {-1, 1, 1, 1, 1, 1, 1, -1, 3};
-  for (std::size_t i = 0; i < ds.size(); ++i) CHECK(s[i].label == expected[i]);
-  CHECK(learn::smooth_decisions(ds, 0)[3].label == 2);
 }
 
 // The end-to-end test: train on the sliding windows of single-gesture synthetic videos of two
@@ -173,11 +133,11 @@ TEST_CASE("online recognition finds the gestures played one after another", "[le
   o.height = 120;
   o.seed = 5;
   o.difficulty = 0.3;
-  learn::online_params p;
+  pipeline::online_params p;
   p.tracking.sampling.stride_px = 3;
   p.min_parts = 4;
   p.min_spread_m = 0.015;
-  learn::descriptor_settings d;
+  pipeline::descriptor_settings d;
   d.kin.fps = o.fps;
   std::vector<learn::video_features> samples;
   std::vector<int> labels;
@@ -185,9 +145,9 @@ TEST_CASE("online recognition finds the gestures played one after another", "[le
   for (const auto g : o.gestures) names.emplace_back(synth::to_string(g));
   for (const auto& spec : synth::make_dataset(o)) {
     synth::video v(spec);
-    const auto tracks = track::track_video(v, p.tracking);
+    const auto tracks = pipeline::track_video(v, p.tracking);
     const int label = static_cast<int>(spec.motion.kind);
-    for (auto& w : learn::training_windows(tracks, v.size(), p, d)) {
+    for (auto& w : pipeline::training_windows(tracks, v.size(), p, d)) {
       samples.push_back(std::move(w));
       labels.push_back(label);
     }
@@ -196,7 +156,7 @@ TEST_CASE("online recognition finds the gestures played one after another", "[le
   learn::classifier_params cp;
   cp.codebook.k = 40;
   cp.codebook.restarts = 1;
-  learn::online_model m;
+  pipeline::online_model m;
   m.descriptors = d;
   m.classifier = learn::bow_classifier(cp);
   std::vector<const learn::video_features*> ptrs;
@@ -204,14 +164,14 @@ TEST_CASE("online recognition finds the gestures played one after another", "[le
   m.classifier.fit(ptrs, labels, names);
 
   synth::playlist stream(synth::gesture_sequence(o, /*subject=*/2, o.gestures, /*rep=*/0, /*idle_s=*/1.0));
-  learn::online_recognizer<> r(m, p);
-  std::vector<learn::online_decision> ds;
-  learn::recognise(stream, r, [&](const learn::online_decision& x) { ds.push_back(x); });
+  pipeline::online_recognizer<> r(m, p);
+  std::vector<pipeline::online_decision> ds;
+  pipeline::recognise(stream, r, [&](const pipeline::online_decision& x) { ds.push_back(x); });
   REQUIRE(static_cast<int>(ds.size()) == stream.size() / p.every_frames);
 
-  std::vector<learn::labelled_segment> played;
+  std::vector<pipeline::labelled_segment> played;
   for (const auto& g : stream.played()) played.push_back({static_cast<int>(g.kind), g.first_frame, g.last_frame});
-  const auto matches = learn::match_segments(played, learn::decision_segments(learn::smooth_decisions(ds, 2), p.every_frames));
+  const auto matches = pipeline::match_segments(played, pipeline::decision_segments(pipeline::smooth_decisions(ds, 2), p.every_frames));
   const int tolerance = static_cast<int>(std::lround(1.0 * o.fps));  // 1 s
   int correct = 0, within = 0;
   for (const auto& x : matches) {

@@ -1,4 +1,6 @@
-#include "kintraj/learn/descriptor_cache.hpp"
+#include "kintraj/pipeline/descriptor_cache.hpp"
+
+#include "kintraj/detail/hash.hpp"
 
 #include <cstring>
 #include <fstream>
@@ -10,8 +12,9 @@
 #include "test_support.hpp"
 
 using namespace kintraj::learn;
+using namespace kintraj::pipeline;
 
-TEST_CASE("cached descriptors round trip exactly and corrupt entries read as misses", "[learn]") {
+TEST_CASE("cached descriptors round trip exactly and corrupt entries read as misses", "[pipeline]") {
   kintraj::testing_support::temp_dir tmp;
   descriptor_cache cache(tmp / "cache");
   video_features v{{Eigen::MatrixXd::Random(7, 8), Eigen::MatrixXd(0, 8), Eigen::MatrixXd::Random(2, 3)}};
@@ -38,7 +41,7 @@ TEST_CASE("cached descriptors round trip exactly and corrupt entries read as mis
   CHECK_FALSE(cache.load("k1").has_value());
 }
 
-TEST_CASE("a cache entry truncated at any length reads as a miss", "[learn]") {
+TEST_CASE("a cache entry truncated at any length reads as a miss", "[pipeline]") {
   kintraj::testing_support::temp_dir tmp;
   descriptor_cache cache(tmp / "cache");
   const video_features v{{Eigen::MatrixXd::Constant(3, 4, 0.25), Eigen::MatrixXd::Constant(1, 2, -1.0)}};
@@ -55,13 +58,13 @@ TEST_CASE("a cache entry truncated at any length reads as a miss", "[learn]") {
   CHECK(cache.load("k").has_value());
 }
 
-TEST_CASE("a cache header claiming absurd sizes reads as a miss without allocating them", "[learn]") {
+TEST_CASE("a cache header claiming absurd sizes reads as a miss without allocating them", "[pipeline]") {
   kintraj::testing_support::temp_dir tmp;
   descriptor_cache cache(tmp / "cache");
   auto write_entry = [&](const std::string& payload, std::uint64_t claimed) {
     std::ofstream out(cache.entry("k"), std::ios::binary | std::ios::trunc);
     const std::uint32_t version = 1;
-    const std::uint64_t sum = descriptor_cache::hash(payload.data(), payload.size());
+    const std::uint64_t sum = kintraj::detail::fnv1a(payload.data(), payload.size());
     out.write("KTDC", 4);
     out.write(reinterpret_cast<const char*>(&version), 4);
     out.write(reinterpret_cast<const char*>(&claimed), 8);

@@ -1,4 +1,4 @@
-#include "kintraj/track/track_video.hpp"
+#include "kintraj/pipeline/track_video.hpp"
 
 #include <cmath>
 
@@ -38,14 +38,14 @@ std::vector<kintraj::rgbd_frame> translating_plane(int frames, const Eigen::Vect
 
 }  // namespace
 
-TEST_CASE("track_video follows a translating plane with its true motion", "[track]") {
+TEST_CASE("track_video follows a translating plane with its true motion", "[pipeline]") {
   const Eigen::Vector3d t(0.012, -0.006, 0.0);  // 13 mm per frame: moving, not static
   kintraj::io::vector_frame_source src(translating_plane(8, t));
-  kintraj::track::video_tracking_params p;
+  kintraj::pipeline::video_tracking_params p;
   p.flow_preset = kintraj::flow::preset::realtime;
   p.pruning.length = 5;
   std::size_t observed = 0, flows = 0;
-  const auto tracks = kintraj::track::track_video(src, p, [&](std::size_t i, const kintraj::rgbd_frame&, const kintraj::scene_flow_field* v) {
+  const auto tracks = kintraj::pipeline::track_video(src, p, [&](std::size_t i, const kintraj::rgbd_frame&, const kintraj::scene_flow_field* v) {
     CHECK(i == observed++);
     flows += v != nullptr;
   });
@@ -60,23 +60,23 @@ TEST_CASE("track_video follows a translating plane with its true motion", "[trac
   CHECK(worst < 2e-3);  // metres per step; the motion is 13.4 mm per frame
 }
 
-TEST_CASE("track_video rejects empty, one-frame and size-changing videos", "[track]") {
+TEST_CASE("track_video rejects empty, one-frame and size-changing videos", "[pipeline]") {
   kintraj::io::vector_frame_source none(std::vector<kintraj::rgbd_frame>{});
-  CHECK_THROWS_WITH(kintraj::track::track_video(none), Catch::Contains("no frames"));
+  CHECK_THROWS_WITH(kintraj::pipeline::track_video(none), Catch::Contains("no frames"));
   kintraj::io::vector_frame_source one(translating_plane(1, {0, 0, 0}));
-  CHECK_THROWS_WITH(kintraj::track::track_video(one), Catch::Contains("one-frame"));
+  CHECK_THROWS_WITH(kintraj::pipeline::track_video(one), Catch::Contains("one-frame"));
   auto frames = translating_plane(2, {0, 0, 0});
   frames.push_back(translating_plane(1, {0, 0, 0}, 64, 48)[0]);
   kintraj::io::vector_frame_source mixed(std::move(frames));
-  kintraj::track::video_tracking_params p;
+  kintraj::pipeline::video_tracking_params p;
   p.flow_preset = kintraj::flow::preset::realtime;
-  CHECK_THROWS_WITH(kintraj::track::track_video(mixed, p), Catch::Contains("64x48"));
+  CHECK_THROWS_WITH(kintraj::pipeline::track_video(mixed, p), Catch::Contains("64x48"));
 }
 
-TEST_CASE("track_video of a static scene accepts no tracks", "[track]") {
+TEST_CASE("track_video of a static scene accepts no tracks", "[pipeline]") {
   kintraj::io::vector_frame_source src(translating_plane(6, {0, 0, 0}));
-  kintraj::track::video_tracking_params p;
+  kintraj::pipeline::video_tracking_params p;
   p.flow_preset = kintraj::flow::preset::realtime;
   p.pruning.length = 4;
-  CHECK(kintraj::track::track_video(src, p).empty());
+  CHECK(kintraj::pipeline::track_video(src, p).empty());
 }

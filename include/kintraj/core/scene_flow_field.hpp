@@ -1,5 +1,5 @@
-#ifndef KINTRAJ_FLOW_SCENE_FLOW_FIELD_HPP
-#define KINTRAJ_FLOW_SCENE_FLOW_FIELD_HPP
+#ifndef KINTRAJ_CORE_SCENE_FLOW_FIELD_HPP
+#define KINTRAJ_CORE_SCENE_FLOW_FIELD_HPP
 
 /// \file
 /// `scene_flow_field`: a dense 3-D motion field, three float planes.
@@ -67,4 +67,4 @@ inline optical_flow_field to_optical_flow(const scene_flow_field& sf, const imag
 
 }  // namespace kintraj
 
-#endif  // KINTRAJ_FLOW_SCENE_FLOW_FIELD_HPP
+#endif  // KINTRAJ_CORE_SCENE_FLOW_FIELD_HPP

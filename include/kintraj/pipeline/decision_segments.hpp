@@ -1,5 +1,5 @@
-#ifndef KINTRAJ_LEARN_DECISION_SEGMENTS_HPP
-#define KINTRAJ_LEARN_DECISION_SEGMENTS_HPP
+#ifndef KINTRAJ_PIPELINE_DECISION_SEGMENTS_HPP
+#define KINTRAJ_PIPELINE_DECISION_SEGMENTS_HPP
 
 /// \file
 /// Online decisions -> labelled segments of the frame axis, and their agreement with
@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "kintraj/core/error.hpp"
-#include "kintraj/learn/online_recognizer.hpp"
+#include "kintraj/pipeline/online_recognizer.hpp"
 
-namespace kintraj::learn {
+namespace kintraj::pipeline {
 
 /// Frames [first_frame, last_frame] carry `label` (>= 0).
 struct labelled_segment {
@@ -111,6 +111,6 @@ inline std::vector<segment_match> match_segments(const std::vector<labelled_segm
   return out;
 }
 
-}  // namespace kintraj::learn
+}  // namespace kintraj::pipeline
 
-#endif  // KINTRAJ_LEARN_DECISION_SEGMENTS_HPP
+#endif  // KINTRAJ_PIPELINE_DECISION_SEGMENTS_HPP

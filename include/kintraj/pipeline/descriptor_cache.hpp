@@ -1,5 +1,5 @@
-#ifndef KINTRAJ_LEARN_DESCRIPTOR_CACHE_HPP
-#define KINTRAJ_LEARN_DESCRIPTOR_CACHE_HPP
+#ifndef KINTRAJ_PIPELINE_DESCRIPTOR_CACHE_HPP
+#define KINTRAJ_PIPELINE_DESCRIPTOR_CACHE_HPP
 
 /// \file
 /// `descriptor_cache`: per-video descriptors on disk, keyed by input content +
@@ -19,10 +19,11 @@
 #include <Eigen/Core>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/detail/hash.hpp"
 #include "kintraj/io/atomic_file.hpp"
 #include "kintraj/learn/bow_classifier.hpp"
 
-namespace kintraj::learn {
+namespace kintraj::pipeline {
 
 /// Entry layout (little-endian host order): "KTDC" magic, u32 version 1, u64
 /// payload bytes, u64 FNV-1a of the payload, then the payload: u32 channels, per
@@ -38,12 +39,12 @@ class descriptor_cache {
   /// The entry file of a key (the key's FNV-1a hash in hex).
   std::filesystem::path entry(const std::string& key) const {
     char b[32];
-    std::snprintf(b, sizeof b, "%016llx.ktdc", static_cast<unsigned long long>(hash(key.data(), key.size())));
+    std::snprintf(b, sizeof b, "%016llx.ktdc", static_cast<unsigned long long>(detail::fnv1a(key.data(), key.size())));
     return dir_ / b;
   }
 
   /// The cached descriptors, or nullopt on a miss or a corrupt entry.
-  std::optional<video_features> load(const std::string& key) const {
+  std::optional<learn::video_features> load(const std::string& key) const {
     std::ifstream in(entry(key), std::ios::binary);
     if (!in) return std::nullopt;
     char magic[4];
@@ -62,8 +63,8 @@ class descriptor_cache {
     std::string payload(bytes, '\0');
     in.read(payload.data(), static_cast<std::streamsize>(bytes));
     if (static_cast<std::uint64_t>(in.gcount()) != bytes || in.peek() != std::char_traits<char>::eof()) return std::nullopt;
-    if (hash(payload.data(), payload.size()) != sum) return std::nullopt;
-    video_features v;
+    if (detail::fnv1a(payload.data(), payload.size()) != sum) return std::nullopt;
+    learn::video_features v;
     std::size_t at = 0;
     auto take = [&](void* dst, std::size_t n) {
       if (at + n > payload.size()) return false;
@@ -86,7 +87,7 @@ class descriptor_cache {
   }
 
   /// Stores descriptors under `key` (atomically).
-  void store(const std::string& key, const video_features& v) const {
+  void store(const std::string& key, const learn::video_features& v) const {
     std::string payload;
     auto put = [&](const void* p, std::size_t n) {
       if (n > 0) payload.append(static_cast<const char*>(p), n);
@@ -99,7 +100,7 @@ class descriptor_cache {
       put(&k, 8);
       put(M.data(), static_cast<std::size_t>(r * k * 8));
     }
-    const std::uint64_t bytes = payload.size(), sum = hash(payload.data(), payload.size());
+    const std::uint64_t bytes = payload.size(), sum = detail::fnv1a(payload.data(), payload.size());
     const std::uint32_t version = 1;
     const auto path = entry(key);
     io::write_atomically(path, [&](const std::filesystem::path& tmp) {
@@ -114,16 +115,11 @@ class descriptor_cache {
     });
   }
 
-  static std::uint64_t hash(const void* p, std::size_t n, std::uint64_t h = 1469598103934665603ull) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-    return h;
-  }
 
  private:
   std::filesystem::path dir_;
 };
 
-}  // namespace kintraj::learn
+}  // namespace kintraj::pipeline
 
-#endif  // KINTRAJ_LEARN_DESCRIPTOR_CACHE_HPP
+#endif  // KINTRAJ_PIPELINE_DESCRIPTOR_CACHE_HPP

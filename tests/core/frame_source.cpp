@@ -1,4 +1,4 @@
-#include "kintraj/io/concepts.hpp"
+#include "kintraj/core/frame_source.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -20,16 +20,16 @@ struct not_a_source {
 };
 }  // namespace
 
-static_assert(kintraj::io::FrameSource<counting_source>);
-static_assert(!kintraj::io::SizedFrameSource<counting_source>);
-static_assert(!kintraj::io::FrameSource<not_a_source>);
-static_assert(kintraj::io::SizedFrameSource<kintraj::io::vector_frame_source>);
-static_assert(kintraj::io::SizedFrameSource<kintraj::io::rgbd_sequence>);
+static_assert(kintraj::FrameSource<counting_source>);
+static_assert(!kintraj::SizedFrameSource<counting_source>);
+static_assert(!kintraj::FrameSource<not_a_source>);
+static_assert(kintraj::SizedFrameSource<kintraj::io::vector_frame_source>);
+static_assert(kintraj::SizedFrameSource<kintraj::io::rgbd_sequence>);
 
-TEST_CASE("known_size detects the sized refinement", "[io]") {
+TEST_CASE("known_size detects the sized refinement", "[core]") {
   counting_source c;
-  CHECK_FALSE(kintraj::io::known_size(c));
+  CHECK_FALSE(kintraj::known_size(c));
   kintraj::io::vector_frame_source v(std::vector<kintraj::rgbd_frame>(3));
-  REQUIRE(kintraj::io::known_size(v));
-  CHECK(*kintraj::io::known_size(v) == 3);
+  REQUIRE(kintraj::known_size(v));
+  CHECK(*kintraj::known_size(v) == 3);
 }

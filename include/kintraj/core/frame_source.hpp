@@ -1,5 +1,5 @@
-#ifndef KINTRAJ_IO_CONCEPTS_HPP
-#define KINTRAJ_IO_CONCEPTS_HPP
+#ifndef KINTRAJ_CORE_FRAME_SOURCE_HPP
+#define KINTRAJ_CORE_FRAME_SOURCE_HPP
 
 /// \file
 /// The frame-source concept family: anything that yields registered RGB-D frames
@@ -12,7 +12,7 @@
 
 #include "kintraj/core/rgbd_frame.hpp"
 
-namespace kintraj::io {
+namespace kintraj {
 
 /// A source of `rgbd_frame`s read one at a time: `s.next()` returns the next
 /// frame, or `std::nullopt` once the source is exhausted.
@@ -45,6 +45,6 @@ std::optional<std::size_t> known_size(const S& s) {
   else return std::nullopt;
 }
 
-}  // namespace kintraj::io
+}  // namespace kintraj
 
-#endif  // KINTRAJ_IO_CONCEPTS_HPP
+#endif  // KINTRAJ_CORE_FRAME_SOURCE_HPP

@@ -1,5 +1,5 @@
-#ifndef KINTRAJ_TRACK_TRAJECTORY_HPP
-#define KINTRAJ_TRACK_TRAJECTORY_HPP
+#ifndef KINTRAJ_CORE_TRAJECTORY_HPP
+#define KINTRAJ_CORE_TRAJECTORY_HPP
 
 /// \file
 /// `trajectory`: one tracked point through consecutive frames (3D+t).
@@ -30,4 +30,4 @@ struct trajectory {
 
 }  // namespace kintraj
 
-#endif  // KINTRAJ_TRACK_TRAJECTORY_HPP
+#endif  // KINTRAJ_CORE_TRAJECTORY_HPP

@@ -1,5 +1,5 @@
-#ifndef KINTRAJ_LEARN_VIDEO_SOURCE_HPP
-#define KINTRAJ_LEARN_VIDEO_SOURCE_HPP
+#ifndef KINTRAJ_PIPELINE_VIDEO_SOURCE_HPP
+#define KINTRAJ_PIPELINE_VIDEO_SOURCE_HPP
 
 /// \file
 /// Video -> trajectories providers: how a manifest entry becomes trajectories.
@@ -15,20 +15,22 @@
 #include <vector>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/core/trajectory.hpp"
+#include "kintraj/detail/hash.hpp"
 #include "kintraj/io/manifest.hpp"
 #include "kintraj/io/trajectory_io.hpp"
-#include "kintraj/track/trajectory.hpp"
 
-namespace kintraj::learn {
+namespace kintraj::pipeline {
 
-/// FNV-1a 64 of a file's bytes (cache keys: input content, not names or dates).
-inline std::uint64_t file_hash(const std::filesystem::path& p, std::uint64_t h = 1469598103934665603ull) {
+/// FNV-1a 64 of a file's bytes, continuing from `h` (cache keys: input content, not names
+/// or dates).
+inline std::uint64_t file_hash(const std::filesystem::path& p, std::uint64_t h = detail::fnv1a_offset) {
   std::ifstream in(p, std::ios::binary);
   if (!in) throw file_error(p, "cannot open for hashing");
   char buf[1 << 16];
   while (in) {
     in.read(buf, sizeof buf);
-    for (std::streamsize i = 0; i < in.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 1099511628211ull;
+    h = detail::fnv1a(buf, static_cast<std::size_t>(in.gcount()), h);
   }
   return h;
 }
@@ -65,6 +67,6 @@ inline trajectory_provider provider_for(const io::manifest& m, const trajectory_
                          "(convert the sequences to a tracks manifest, or pass a trajectory_provider)");
 }
 
-}  // namespace kintraj::learn
+}  // namespace kintraj::pipeline
 
-#endif  // KINTRAJ_LEARN_VIDEO_SOURCE_HPP
+#endif  // KINTRAJ_PIPELINE_VIDEO_SOURCE_HPP

@@ -1,0 +1,2 @@
+// Fixture of tests/layers: a core header that includes a module above it.
+#include "kintraj/flow/field.hpp"
