@@ -1,6 +1,8 @@
 # One Catch2 executable per library area (tests/<area>/ mirrors include/kintraj/<area>/),
 # sharing one CATCH_CONFIG_MAIN object library; every TEST_CASE is its own ctest test.
 find_package(Catch2 2 REQUIRED)
+option(KINTRAJ_UNITY_TESTS "Compile each test area's files in batches (unity build)" ON)
+set(KINTRAJ_UNITY_BATCH 8 CACHE STRING "Test files per unity translation unit")
 include(Catch)
 
 add_library(kintraj_catch_main OBJECT catch_main.cpp)
@@ -13,6 +15,11 @@ foreach(area IN LISTS KINTRAJ_TEST_AREAS)
     continue()
   endif()
   add_executable(kintraj_tests_${area} ${_srcs})
+  # The test files of an area are compiled a few at a time as one translation unit: the
+  # OpenCV, Eigen and Catch2 headers are parsed and the solver's templates instantiated
+  # once per batch instead of once per file (docs/performance.md, "Build time").
+  set_target_properties(kintraj_tests_${area} PROPERTIES
+    UNITY_BUILD ${KINTRAJ_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE ${KINTRAJ_UNITY_BATCH})
   target_link_libraries(kintraj_tests_${area} PRIVATE kintraj_catch_main kintraj::kintraj)
   target_include_directories(kintraj_tests_${area} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(kintraj_tests_${area} PRIVATE

@@ -1,10 +1,12 @@
 #ifndef KINTRAJ_TESTS_TEST_SUPPORT_HPP
 #define KINTRAJ_TESTS_TEST_SUPPORT_HPP
 
-// Helpers shared by the tests: the shared data folder and temporary folders.
+// Helpers shared by the tests: the shared data folder, temporary folders, whole files.
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <optional>
 #include <random>
 #include <string>
@@ -54,6 +56,15 @@ class temp_dir {
  private:
   std::filesystem::path path_;
 };
+
+/// Writes `s` to `p` as it is (binary), replacing the file.
+inline void write_text(const std::filesystem::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
+
+/// The whole content of `p` (empty when it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 }  // namespace kintraj::testing_support
 

@@ -12,11 +12,8 @@
 using kintraj::testing_support::temp_dir;
 namespace fs = std::filesystem;
 
+using kintraj::testing_support::slurp;
 namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 std::size_t entries(const fs::path& dir) {
   std::size_t n = 0;
   for (auto it = fs::directory_iterator(dir); it != fs::directory_iterator(); ++it) ++n;

@@ -14,6 +14,7 @@
 
 using kintraj::testing_support::temp_dir;
 
+using kintraj::testing_support::slurp;
 namespace {
 constexpr float nan_f = std::numeric_limits<float>::quiet_NaN();
 bool same(float a, float b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
@@ -26,10 +27,6 @@ kintraj::scene_flow_field random_field(int w, int h, unsigned seed) {
     for (int x = 0; x < w; ++x)
       if ((x * 3 + y) % 5 != 0) f.set(x, y, {n(rng), n(rng), n(rng)});
   return f;
-}
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
 }
 }  // namespace
 

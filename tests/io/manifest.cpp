@@ -8,8 +8,8 @@
 
 using kintraj::testing_support::temp_dir;
 
+using kintraj::testing_support::write_text;
 namespace {
-void write_text(const std::filesystem::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
 }  // namespace
 
 TEST_CASE("manifests round trip and resolve sources against their folder", "[io]") {

@@ -12,8 +12,8 @@ namespace msrc12 = kintraj::io::msrc12;
 namespace fs = std::filesystem;
 using Catch::Contains;
 
+using kintraj::testing_support::write_text;
 namespace {
-void write_text(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
 
 // Joint j of row i at (0.01 i + j, -0.5 j, 2 + 0.001 j) metres: every value is recoverable.
 Eigen::Vector3d joint_at(int i, int j) { return {0.01 * i + j, -0.5 * j, 2 + 0.001 * j}; }

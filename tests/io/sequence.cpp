@@ -16,6 +16,7 @@ namespace io = kintraj::io;
 namespace fs = std::filesystem;
 using Catch::Contains;
 
+using kintraj::testing_support::write_text;
 namespace {
 // A frame built from 8-bit colour and 16-bit depth, so a PNG round trip is exact.
 kintraj::rgbd_frame random_frame(int w, int h, unsigned seed, double depth_scale = 1000) {
@@ -53,7 +54,6 @@ void require_same_pixels(const kintraj::rgbd_frame& a, const kintraj::rgbd_frame
   CHECK(bad == 0);
 }
 
-void write_text(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
 
 // A TUM layout: frame i at colour time 1000 + i/30 s, depth 4 ms later; returns the folder.
 void write_tum(const fs::path& dir, const std::vector<kintraj::rgbd_frame>& frames, bool extra_colour = false) {

@@ -9,6 +9,7 @@
 
 using kintraj::testing_support::temp_dir;
 
+using kintraj::testing_support::write_text;
 namespace {
 std::vector<kintraj::trajectory> random_tracks(unsigned seed) {
   std::mt19937 rng(seed);
@@ -28,7 +29,6 @@ std::vector<kintraj::trajectory> random_tracks(unsigned seed) {
   }
   return ts;
 }
-void write_text(const std::filesystem::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
 }  // namespace
 
 TEST_CASE("trajectory CSV round trips to sub-micrometre precision", "[io]") {

@@ -15,8 +15,8 @@ using namespace kintraj::track;
 using testing_support::layered_scene;
 using testing_support::planar_layer;
 
+using kintraj::testing_support::nan_f;
 namespace {
-constexpr float nan_f = std::numeric_limits<float>::quiet_NaN();
 
 // A textured disc of radius 0.4 m, 1.5 m away, tilted 0.5 rad about x, turning 0.03 rad per
 // frame about its normal, in front of a static wall at 2.5 m.

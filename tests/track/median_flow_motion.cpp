@@ -11,8 +11,8 @@
 using namespace kintraj;
 using namespace kintraj::track;
 
+using kintraj::testing_support::nan_f;
 namespace {
-constexpr float nan_f = std::numeric_limits<float>::quiet_NaN();
 
 scene_flow_field constant_flow(int w, int h, const Eigen::Vector3f& v) {
   scene_flow_field f(w, h);

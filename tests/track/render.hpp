@@ -15,9 +15,12 @@
 
 #include "kintraj/core/camera.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
-#include "kintraj/flow/scene_flow_field.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
 
 namespace kintraj::testing_support {
+
+/// A float NaN (no depth, no estimate).
+inline constexpr float nan_f = std::numeric_limits<float>::quiet_NaN();
 
 /// A camera for a w x h image with a Kinect-like field of view.
 inline pinhole_camera<double> test_camera(int w, int h) {
