@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
     const auto rep = msrc12::convert_dataset(data, out, opt);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (const auto& e : rep.errors) std::fprintf(stderr, "kintraj_msrc12: %s\n", e.c_str());
+    for (const auto& w : rep.warnings) std::fprintf(stderr, "kintraj_msrc12: warning: %s\n", w.c_str());
     if (!quiet)
       for (const auto& d : rep.dropped) std::fprintf(stderr, "kintraj_msrc12: warning: %s\n", d.c_str());
     if (!rep.written) {

@@ -104,6 +104,61 @@ TEST_CASE("malformed skeleton csv fails with file and line", "[io]") {
   CHECK_THROWS_WITH(msrc12::read_skeleton_csv(p), Contains("line 1") && Contains("hip_centre") && Contains("z > 0"));
 }
 
+TEST_CASE("a row with a joint at z = 0 is read as no skeleton when skipping bad rows", "[io]") {
+  temp_dir tmp;
+  const auto p = tmp / "zero.csv";
+  std::string text = csv_text(5);
+  // Row 3 (line 3): the hip centre at z = 0, the other joints tracked.
+  std::size_t at = 0;
+  for (int line = 1; line < 3; ++line) at = text.find('\n', at) + 1;
+  const std::size_t z = text.find(" 2.000000 ", at);
+  REQUIRE(z < text.find('\n', at));
+  text.replace(z, 10, " 0.000000 ");
+  write_text(p, text);
+  CHECK_THROWS_WITH(msrc12::read_skeleton_csv(p), Contains("line 3") && Contains("hip_centre"));
+  const auto r = msrc12::read_skeleton_csv(p, msrc12::bad_row::skip);
+  REQUIRE(r.frames.size() == 5);
+  CHECK(r.skipped_lines == std::vector<long>{3});
+  CHECK_FALSE(r.frames[2].tracked);
+  CHECK(r.frames[2].joints[7] == Eigen::Vector3d::Zero());
+  CHECK(r.tracked_count() == 4);
+  CHECK((r.frames[3].joints[7] - joint_at(3, 7)).norm() < 1e-6);
+}
+
+TEST_CASE("converting pairs names without regard to case and skips rows with a joint at z = 0", "[io]") {
+  temp_dir tmp;
+  const auto data = tmp / "data";
+  fs::create_directories(data);
+  // As published: the csv says P2_1_2A_p12, its tagstream p2_1_2A_p12.  Row 10 of the
+  // recording has the hip centre at z = 0, far from the action point at row 60.
+  std::string text = csv_text(120, 1000000);
+  std::size_t at = 0;
+  for (int line = 1; line < 11; ++line) at = text.find('\n', at) + 1;
+  text.replace(text.find(" 2.000000 ", at), 10, " 0.000000 ");
+  write_text(data / "P2_1_2A_p12.csv", text);
+  write_text(data / "p2_1_2A_p12.tagstream", "XQPCTick;Tag\n" + std::to_string(tick_for(1000000 + 33333 * 60)) + ";G2 Duck\n");
+  const auto out = tmp / "out";
+  const auto rep = msrc12::convert_dataset(data, out, {});
+  CHECK(rep.errors.empty());
+  REQUIRE(rep.written);
+  CHECK(rep.sequences == 1);
+  CHECK(rep.samples == 1);
+  CHECK(rep.skipped_rows == 1);
+  REQUIRE(rep.warnings.size() == 1);
+  CHECK_THAT(rep.warnings[0], Contains("P2_1_2A_p12.csv") && Contains("1 of 120 rows") && Contains("line 11"));
+  const auto m = kintraj::io::read_manifest(out / "manifest.csv");
+  REQUIRE(m.entries.size() == 1);
+  CHECK(m.entries[0].source == "P2_1_2A_p12_01.csv");
+  CHECK(m.entries[0].subject == "p12");
+  CHECK(m.entries[0].gesture == "G2");
+  // Two csv files whose names differ only by case cannot be paired: named, nothing written.
+  write_text(data / "p2_1_2a_p12.csv", text);
+  const auto clash = msrc12::convert_dataset(data, tmp / "out2", {});
+  CHECK_FALSE(clash.written);
+  REQUIRE(clash.errors.size() == 1);
+  CHECK_THAT(clash.errors[0], Contains("P2_1_2A_p12.csv") && Contains("p2_1_2a_p12.csv") && Contains("but for case"));
+}
+
 TEST_CASE("tagstreams read and reject malformed lines with line numbers", "[io]") {
   temp_dir tmp;
   const auto p = tmp / "t.tagstream";

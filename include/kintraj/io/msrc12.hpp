@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -36,9 +37,9 @@
 #include <Eigen/Core>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/core/trajectory.hpp"
 #include "kintraj/io/manifest.hpp"
 #include "kintraj/io/trajectory_io.hpp"
-#include "kintraj/core/trajectory.hpp"
 
 namespace kintraj::io::msrc12 {
 
@@ -80,6 +81,9 @@ struct skeleton_frame {
 struct recording {
   std::filesystem::path file;
   std::vector<skeleton_frame> frames;
+  /// Rows read as "no skeleton" because a tracked joint lay at z <= 0 (bad_row::skip):
+  /// their line numbers, in file order.
+  std::vector<long> skipped_lines;
 
   std::size_t tracked_count() const noexcept {
     return static_cast<std::size_t>(std::count_if(frames.begin(), frames.end(), [](const auto& f) { return f.tracked; }));
@@ -125,11 +129,18 @@ inline bool is_blank(std::string_view s) noexcept {
 }
 }  // namespace detail
 
+/// What `read_skeleton_csv` does with a row that is well formed but physically impossible
+/// (a tracked joint at z <= 0, on or behind the sensor: the published recordings have a few).
+enum class bad_row {
+  fail,  ///< throw `file_error` naming the file and line
+  skip   ///< read the row as "no skeleton" and record its line in `recording::skipped_lines`
+};
+
 /// Reads a skeleton csv.  Throws `file_error` naming the file (and line): missing or
 /// empty file, a row without 81 numbers, a non-number, a time outside 0-`max_time_us`
-/// or that does not increase,
-/// a tracked row with a joint at z <= 0 (behind the sensor).
-inline recording read_skeleton_csv(const std::filesystem::path& path) {
+/// or that does not increase; a tracked row with a joint at z <= 0 (behind the sensor)
+/// throws too with `bad_row::fail` and is read as an untracked row with `bad_row::skip`.
+inline recording read_skeleton_csv(const std::filesystem::path& path, bad_row on_bad_row = bad_row::fail) {
   const std::string text = detail::read_text(path);
   recording r;
   r.file = path;
@@ -169,9 +180,15 @@ inline recording read_skeleton_csv(const std::filesystem::path& path) {
     f.tracked = std::any_of(v, v + 4 * joint_count, [](double x) { return x != 0.0; });
     for (int j = 0; j < joint_count; ++j) {
       f.joints[j] = {v[4 * j], v[4 * j + 1], v[4 * j + 2]};
-      if (f.tracked && !(v[4 * j + 2] > 0))
-        throw file_error(path, n, "joint " + std::to_string(j) + " (" + std::string(joint_names[j]) + ") has z = " +
-                                      std::to_string(v[4 * j + 2]) + "; a tracked joint lies in front of the sensor (z > 0)");
+      if (f.tracked && !(v[4 * j + 2] > 0)) {
+        if (on_bad_row == bad_row::fail)
+          throw file_error(path, n, "joint " + std::to_string(j) + " (" + std::string(joint_names[j]) + ") has z = " +
+                                        std::to_string(v[4 * j + 2]) + "; a tracked joint lies in front of the sensor (z > 0)");
+        f.tracked = false;
+        f.joints.fill(Eigen::Vector3d::Zero());
+        r.skipped_lines.push_back(n);
+        break;
+      }
     }
     r.frames.push_back(f);
   });
@@ -361,6 +378,8 @@ struct convert_report {
   std::vector<int> sample_frames;    ///< frames of each sample
   std::vector<std::string> errors;   ///< "file, line N: problem", one per bad file
   std::vector<std::string> dropped;  ///< one line per instance without a sample
+  std::vector<std::string> warnings;  ///< one line per recording with skipped rows
+  std::size_t skipped_rows = 0;       ///< rows read as "no skeleton" (a tracked joint at z <= 0)
   bool written = false;              ///< outputs and manifest written
 };
 
@@ -370,22 +389,38 @@ struct convert_report {
 /// (track_id = joint index, frame = csv row, x y z metres, no pixels), and
 /// `out/manifest.csv` (`tracks,subject,gesture`, gesture `G<n>`).
 ///
-/// Errors of a file (malformed line, a csv without tagstream or the reverse, a bad
-/// file name, a tag whose gesture differs from the file name's, an action point
-/// outside the recording) are collected in `errors`; unless `skip_bad`, any error
-/// means nothing is written.  Throws `file_error` when `data` is not a folder or
+/// A csv and a tagstream pair when their names agree but for case (as published:
+/// `P2_1_2A_p12.csv` with `p2_1_2A_p12.tagstream`); outputs are named after the csv.  A row
+/// with a tracked joint at z <= 0 is read as "no skeleton" (bad_row::skip), counted in
+/// `skipped_rows` with one line per recording in `warnings`, and the rest converts.
+/// Errors of a file (malformed line, a csv without tagstream or the reverse, two files
+/// whose names differ only by case, a bad file name, a tag whose gesture differs from the
+/// file name's, an action point outside the recording) are collected in `errors`; unless
+/// `skip_bad`, any error means nothing is written.  Throws `file_error` when `data` is not a folder or
 /// holds no csv or tagstream at all, and when writing fails.
 inline convert_report convert_dataset(const std::filesystem::path& data, const std::filesystem::path& out,
                                       const convert_options& o) {
   namespace fs = std::filesystem;
   o.cut.validate();
   if (!fs::is_directory(data)) throw file_error(data, fs::exists(data) ? "not a folder" : "data folder not found");
-  std::map<std::string, std::pair<bool, bool>> stems;  // stem -> (has csv, has tagstream)
+  // The published files pair by name without regard to case (P2_1_2A_p12.csv goes with
+  // p2_1_2A_p12.tagstream): lower-case stem -> (csv, tagstream).
+  const auto lower = [](std::string t) {
+    for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return t;
+  };
+  std::map<std::string, std::pair<fs::path, fs::path>> stems;
+  std::vector<std::string> ambiguous;
   for (const auto& e : fs::directory_iterator(data)) {
     if (!e.is_regular_file()) continue;
-    const auto ext = e.path().extension();
-    if (ext == ".csv") stems[e.path().stem().string()].first = true;
-    else if (ext == ".tagstream") stems[e.path().stem().string()].second = true;
+    const std::string ext = lower(e.path().extension().string());
+    if (ext != ".csv" && ext != ".tagstream") continue;
+    auto& [csv, tags] = stems[lower(e.path().stem().string())];
+    fs::path& slot = ext == ".csv" ? csv : tags;
+    if (!slot.empty())
+      ambiguous.push_back((slot < e.path() ? slot : e.path()).string() + ": " +
+                          (slot < e.path() ? e.path() : slot).filename().string() + " has the same name but for case");
+    else slot = e.path();
   }
   if (stems.empty()) throw file_error(data, "no MSRC-12 .csv or .tagstream files");
 
@@ -397,19 +432,29 @@ inline convert_report convert_dataset(const std::filesystem::path& data, const s
   manifest m;
   m.kind = manifest_kind::tracks;
   convert_report rep;
-  for (const auto& [stem, has] : stems) {
-    const fs::path csv = data / (stem + ".csv"), tags = data / (stem + ".tagstream");
-    if (!has.second) {
-      rep.errors.push_back(csv.string() + ": no matching " + tags.filename().string());
+  std::sort(ambiguous.begin(), ambiguous.end());
+  rep.errors = std::move(ambiguous);
+  for (const auto& [key, pair] : stems) {
+    const auto& [csv, tags] = pair;
+    if (tags.empty()) {
+      rep.errors.push_back(csv.string() + ": no matching " + csv.stem().string() + ".tagstream");
       continue;
     }
-    if (!has.first) {
-      rep.errors.push_back(tags.string() + ": no matching " + csv.filename().string());
+    if (csv.empty()) {
+      rep.errors.push_back(tags.string() + ": no matching " + tags.stem().string() + ".csv");
       continue;
     }
+    const std::string stem = csv.stem().string();
     try {
       const file_name_info info = parse_file_name(csv);
-      const recording rec = read_skeleton_csv(csv);
+      const recording rec = read_skeleton_csv(csv, bad_row::skip);
+      if (!rec.skipped_lines.empty()) {
+        rep.skipped_rows += rec.skipped_lines.size();
+        rep.warnings.push_back(csv.string() + ": " + std::to_string(rec.skipped_lines.size()) + " of " +
+                               std::to_string(rec.frames.size()) +
+                               " rows read as no skeleton (a tracked joint at z <= 0), the first at line " +
+                               std::to_string(rec.skipped_lines.front()));
+      }
       const std::vector<action_point> points = read_tagstream(tags);
       const auto slack = static_cast<std::int64_t>(o.max_outside_s * 1e6);
       for (const auto& p : points) {
