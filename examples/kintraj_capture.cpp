@@ -153,6 +153,7 @@ int run(const options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  kintraj::io::remove_temporaries_on_signals();
   try {
     return run(parse(argc, argv));
   } catch (const std::exception& e) {

@@ -5,6 +5,8 @@
 //                [--visualize flow.png] [--timing]
 // Writes the scene flow (metres per frame) as a 3-channel PFM; optionally the implied optical
 // flow as .flo and a picture (vx, vy, vz grey maps and the colour-coded image-plane flow).
+// `--out -` / `--optical-flow -` stream the PFM / .flo to standard output (not both at once);
+// an output naming an input is refused; SIGINT / SIGTERM remove the temporaries (exit 130 / 143).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -53,6 +55,7 @@ kintraj::pinhole_camera<double> parse_intrinsics(const std::string& s, const std
 
 int main(int argc, char** argv) {
   using clock = std::chrono::steady_clock;
+  kintraj::io::remove_temporaries_on_signals();
   std::map<std::string, std::string> a;
   bool timing = false;
   for (int i = 1; i < argc; ++i) {
@@ -78,8 +81,16 @@ int main(int argc, char** argv) {
     else if (a.count("--intrinsics")) cam = parse_intrinsics(a["--intrinsics"], a.count("--depth-scale") ? a["--depth-scale"] : "");
     else throw kintraj::invalid_argument("no camera: give --camera camera.yaml or --intrinsics fx,fy,cx,cy");
     const auto preset = kintraj::flow::preset_from_string(a.count("--preset") ? a["--preset"] : "balanced");
+    using kintraj::io::standard_output;
+    kintraj::io::check_output_path(a["--out"], standard_output::allowed);
+    if (a.count("--optical-flow")) kintraj::io::check_output_path(a["--optical-flow"], standard_output::allowed);
+    if (a.count("--visualize")) kintraj::io::check_output_path(a["--visualize"], standard_output::refused);
+    std::vector<fs::path> outputs, inputs;
     for (const char* k : {"--out", "--optical-flow", "--visualize"})
-      if (a.count(k)) kintraj::io::check_output_path(a[k]);
+      if (a.count(k)) outputs.emplace_back(a[k]);
+    for (const char* k : {"--rgb1", "--depth1", "--rgb2", "--depth2", "--camera"})
+      if (a.count(k)) inputs.emplace_back(a[k]);
+    kintraj::io::refuse_output_equal_to_inputs(outputs, inputs);
     const auto f1 = kintraj::io::read_rgbd_frame(a["--rgb1"], a["--depth1"], cam);
     if (f1.width() < kintraj::flow::min_frame_side || f1.height() < kintraj::flow::min_frame_side)
       throw kintraj::file_error(a["--rgb1"], "is " + std::to_string(f1.width()) + "x" + std::to_string(f1.height()) +
@@ -104,12 +115,15 @@ int main(int argc, char** argv) {
     if (a.count("--optical-flow")) kintraj::io::write_flo(a["--optical-flow"], of);
     if (a.count("--visualize")) {
       const cv::Mat panel = kintraj::scene_flow_panel(v, of);
-      kintraj::io::write_atomically(a["--visualize"], [&](const fs::path& tmp) { kintraj::io::write_image_file(tmp, panel); });
+      kintraj::io::write_image_file(a["--visualize"], panel);
     }
     const double out_ms = std::chrono::duration<double, std::milli>(clock::now() - t_out).count();
     if (timing) {
       const auto& r = solver.report();
-      std::printf("read %.1f ms, pyramid %.1f ms, matching %.1f ms, solve %.1f ms, output %.1f ms (%s, %dx%d, %d levels)\n",
+      // Standard output may carry the flow ("--out -"): the timing line then goes to stderr.
+      const bool streamed = kintraj::io::is_standard_output(a["--out"]) ||
+                            (a.count("--optical-flow") && kintraj::io::is_standard_output(a["--optical-flow"]));
+      std::fprintf(streamed ? stderr : stdout, "read %.1f ms, pyramid %.1f ms, matching %.1f ms, solve %.1f ms, output %.1f ms (%s, %dx%d, %d levels)\n",
                   read_ms, r.pyramid_ms, r.matching_ms, r.solve_ms, out_ms, kintraj::flow::to_string(preset),
                   f1.width(), f1.height(), r.levels);
     }

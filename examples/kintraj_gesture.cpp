@@ -415,12 +415,7 @@ void report_folds(const learn::cv_outcome& r, const std::vector<learn::fold>& fo
   if (report_dir.empty()) return;
   const fs::path p = fs::path(report_dir) / "per_fold.csv";
   const std::string text = csv.str();
-  io::write_atomically(p, [&](const fs::path& tmp) {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw file_error(p, "cannot write");
-    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    if (std::fclose(f) != 0 || !ok) throw file_error(p, "write failed");
-  });
+  io::write_file(p, text);
 }
 
 int eval(const options& o) {
@@ -443,6 +438,7 @@ int eval(const options& o) {
 int train(const options& o) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
   io::check_output_path(o.model);
+  io::refuse_output_equal_to_inputs({o.model}, {o.dataset});
   const auto d = load(o);
   std::vector<const learn::video_features*> v;
   for (const auto& x : d.videos) v.push_back(&x);
@@ -665,9 +661,9 @@ int demo(int argc, char** argv) {
   flow::scene_flow_solver<flow::default_energy> solver(flow::make_default_energy(d.flow_preset), flow::parameters_for(d.flow_preset));
   const scene_flow_field sf = solver.solve(fa, fb);
   const cv::Mat panel = scene_flow_panel(sf, to_optical_flow(sf, fa.depth_m, fa.camera));
-  io::write_atomically(fs::path(d.report) / "scene_flow.png", [&](const fs::path& tmp) { io::write_image_file(tmp, panel); });
+  io::write_image_file(fs::path(d.report) / "scene_flow.png", panel);
   const cv::Mat fig = opencv::track_figure(colour_to_mat_bgr(fa), figure_tracks);
-  io::write_atomically(fs::path(d.report) / "trajectories.png", [&](const fs::path& tmp) { io::write_image_file(tmp, fig); });
+  io::write_image_file(fs::path(d.report) / "trajectories.png", fig);
   const double total = std::chrono::duration<double>(clock::now() - t0).count();
   std::printf("\nreport, confusion.png, scene_flow.png and trajectories.png written to %s\n", d.report.c_str());
   if (per_fold) {
@@ -686,6 +682,7 @@ int demo(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  kintraj::io::remove_temporaries_on_signals();
   try {
     if (argc >= 2 && std::string(argv[1]) == "demo") return demo(argc, argv);
     const auto o = parse(argc, argv);

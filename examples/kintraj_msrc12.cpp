@@ -36,6 +36,7 @@ int to_int(const std::string& s, const char* what) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  kintraj::io::remove_temporaries_on_signals();
   namespace msrc12 = kintraj::io::msrc12;
   try {
     std::filesystem::path data, out;

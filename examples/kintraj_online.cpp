@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -62,9 +63,18 @@ options parse(int argc, char** argv) {
 }
 
 int run(const options& o) {
+  if (!o.out.empty()) io::check_output_path(o.out, io::standard_output::allowed);
+  // With "--out -" standard output carries the CSV: the decision lines go to stderr.
+  std::FILE* human = io::is_standard_output(o.out) ? stderr : stdout;
   learn::online_recognizer<> r(learn::load_online_model(o.model), o.online);
   io::rgbd_sequence seq(o.sequence);
   seq.require_frames(2, "online recognition");
+  std::vector<std::filesystem::path> inputs = {o.model};
+  for (std::size_t i = 0; i < seq.size(); ++i) {
+    inputs.push_back(seq.files(i).colour);
+    inputs.push_back(seq.files(i).depth);
+  }
+  io::refuse_output_equal_to_inputs({o.out}, inputs);
   const auto& names = r.class_names();
   std::vector<learn::online_decision> decisions;
   std::vector<double> ms;
@@ -77,25 +87,23 @@ int run(const options& o) {
     ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - t0).count());
     if (!d) continue;
     decisions.push_back(*d);
-    std::printf("frame %6d  t %8.3f s  %-12s %8.4f  (%zu parts, %s)\n", d->frame, d->time_s, d->name(names).c_str(), d->score,
+    std::fprintf(human, "frame %6d  t %8.3f s  %-12s %8.4f  (%zu parts, %s)\n", d->frame, d->time_s, d->name(names).c_str(), d->score,
                 d->parts, learn::to_string(d->kind));
   }
-  std::printf("segments:\n");
+  std::fprintf(human, "segments:\n");
   for (const auto& s : learn::decision_segments(learn::smooth_decisions(decisions, o.smooth), o.online.every_frames))
-    std::printf("  frames %6d - %6d  %s\n", s.first_frame, s.last_frame, names[static_cast<std::size_t>(s.label)].c_str());
+    std::fprintf(human, "  frames %6d - %6d  %s\n", s.first_frame, s.last_frame, names[static_cast<std::size_t>(s.label)].c_str());
   std::vector<double> sorted = ms;
   std::sort(sorted.begin(), sorted.end());
-  std::printf("decisions: %zu over %zu frames; time per frame: median %.1f ms, max %.1f ms\n", decisions.size(), ms.size(),
+  std::fprintf(human, "decisions: %zu over %zu frames; time per frame: median %.1f ms, max %.1f ms\n", decisions.size(), ms.size(),
               sorted[sorted.size() / 2], sorted.back());
   if (!o.out.empty()) {
-    io::write_atomically(o.out, [&](const std::filesystem::path& tmp) {
-      std::ofstream out(tmp);
-      out << "frame,first_frame,time_s,label,score,parts,kind\n";
-      for (const auto& d : decisions)
-        out << d.frame << ',' << d.first_frame << ',' << d.time_s << ',' << d.name(names) << ',' << d.score << ',' << d.parts
-            << ',' << learn::to_string(d.kind) << '\n';
-      if (!out) throw file_error(o.out, "cannot write");
-    });
+    std::ostringstream out;
+    out << "frame,first_frame,time_s,label,score,parts,kind\n";
+    for (const auto& d : decisions)
+      out << d.frame << ',' << d.first_frame << ',' << d.time_s << ',' << d.name(names) << ',' << d.score << ',' << d.parts
+          << ',' << learn::to_string(d.kind) << '\n';
+    io::write_file(o.out, out.str());
   }
   return 0;
 }
@@ -103,6 +111,7 @@ int run(const options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  kintraj::io::remove_temporaries_on_signals();
   try {
     return run(parse(argc, argv));
   } catch (const std::exception& e) {

@@ -102,9 +102,7 @@ void write_sequence(const fs::path& dir, const kintraj::synth::video& v, bool gr
   for (int i = 0; i < v.size(); ++i) {
     const kintraj::rgbd_frame f = v.frame(i, clean);
     const fs::path rgb = dir / "rgb" / frame_name(i, "png"), depth = dir / "depth" / frame_name(i, "png");
-    kintraj::io::write_atomically(rgb, [&](const fs::path& tmp_rgb) {
-      kintraj::io::write_atomically(depth, [&](const fs::path& tmp_depth) { kintraj::io::write_rgbd_frame(tmp_rgb, tmp_depth, f); });
-    });
+    kintraj::io::write_rgbd_frame(rgb, depth, f);
     if (ground_truth && i + 1 < v.size()) kintraj::io::write_pfm(dir / "flow" / frame_name(i, "pfm"), v.scene_flow(i, clean, f));
   }
   if (ground_truth) kintraj::io::write_trajectories(dir / "hands.csv", v.hand_paths());
@@ -113,6 +111,7 @@ void write_sequence(const fs::path& dir, const kintraj::synth::video& v, bool gr
 }  // namespace
 
 int main(int argc, char** argv) {
+  kintraj::io::remove_temporaries_on_signals();
   try {
     const options o = parse(argc, argv);
     if (fs::exists(o.out) && !fs::is_directory(o.out)) throw kintraj::file_error(o.out, "exists and is not a folder");

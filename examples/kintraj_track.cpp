@@ -107,16 +107,24 @@ int run(const arguments& a) {
   io::rgbd_sequence sequence(a.sequence, options);
   const std::size_t n = sequence.size();
   sequence.require_frames(2, "tracking");
-  for (const fs::path& p : {a.out, a.visualize, a.video})
+  io::check_output_path(a.out, io::standard_output::allowed);
+  for (const fs::path& p : {a.visualize, a.video})
     if (!p.empty()) io::check_output_path(p);
+  std::vector<fs::path> inputs = {a.camera};
+  for (std::size_t i = 0; i < n; ++i) {
+    inputs.push_back(sequence.files(i).colour);
+    inputs.push_back(sequence.files(i).depth);
+  }
 
   std::vector<fs::path> flow_files;
   if (!a.flows.empty()) {
     flow_files = list_flows(a.flows);
+    inputs.insert(inputs.end(), flow_files.begin(), flow_files.end());
     if (flow_files.size() + 1 < n)
       throw file_error(a.flows, std::to_string(n) + " frames need " + std::to_string(n - 1) + " .pfm flows, found " +
                                     std::to_string(flow_files.size()));
   }
+  io::refuse_output_equal_to_inputs({a.out, a.visualize, a.video}, inputs);
   const flow::preset preset = flow::preset_from_string(a.preset);
 
   track::grid_sampling sampling;
@@ -184,7 +192,7 @@ int run(const arguments& a) {
       for (const auto& t : tracks)
         if (t.end_frame() - 1 >= last - window) recent.push_back(t);
       const cv::Mat figure = opencv::track_figure(colour_to_mat_bgr(frame), recent, drawing);
-      io::write_atomically(a.visualize, [&](const fs::path& tmp) { io::write_image_file(tmp, figure); });
+      io::write_image_file(a.visualize, figure);
     }
     io::write_trajectories(a.out, tracks);
   };
@@ -192,13 +200,15 @@ int run(const arguments& a) {
   else io::write_atomically(a.video, process);
 
   const auto& st = tracker.statistics();
-  std::printf("%zu frames, %zu tracks started, %zu trajectories written to %s\n", n, st.seeded, tracks.size(),
-              a.out.c_str());
+  // With "--out -" standard output carries the CSV: the summary goes to stderr.
+  std::fprintf(io::is_standard_output(a.out) ? stderr : stdout, "%zu frames, %zu tracks started, %zu trajectories written to %s\n",
+               n, st.seeded, tracks.size(), a.out.c_str());
   return 0;
 }
 }  // namespace
 
 int main(int argc, char** argv) {
+  kintraj::io::remove_temporaries_on_signals();
   try {
     return run(parse(argc, argv));
   } catch (const std::exception& e) {

@@ -168,3 +168,14 @@ TEST_CASE("only the image formats kintraj names reach the decoders; others fail 
   CHECK(kintraj::io::detail::sniff_image_format({'P', '7', '\n'}) == nullptr);
   CHECK(kintraj::io::detail::sniff_image_format({}) == nullptr);
 }
+
+TEST_CASE("write_image_file refuses standard output and encodes by the extension", "[io]") {
+  temp_dir tmp;
+  const cv::Mat m(5, 6, CV_16UC1, cv::Scalar(1234));
+  CHECK_THROWS_WITH(kintraj::io::write_image_file("-", m), Catch::Contains("standard output is not available"));
+  CHECK_THROWS_WITH(kintraj::io::write_image_file(tmp / "noext", m), Catch::Contains("noext") && Catch::Contains("cannot write image"));
+  kintraj::io::write_image_file(tmp / "d.png", m);
+  const cv::Mat r = kintraj::io::read_image_file(tmp / "d.png");
+  CHECK(r.type() == CV_16UC1);
+  CHECK(r.at<std::uint16_t>(4, 5) == 1234);
+}

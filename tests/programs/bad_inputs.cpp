@@ -34,6 +34,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "kintraj/io/atomic_file.hpp"
 #include "kintraj/io/flow_io.hpp"
 #include "kintraj/io/manifest.hpp"
 #include "kintraj/io/trajectory_io.hpp"
@@ -60,10 +61,10 @@ std::string slurp(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-/// Starts `argv` with stdout/stderr to files; `kill_after` > 0 sends SIGKILL after that
+/// Starts `argv` with stdout/stderr to files; `kill_after` > 0 sends `signal` after that
 /// many seconds, otherwise a SIGKILL after `timeout_s` counts as a hang.
 run_result run(const std::vector<std::string>& args, const fs::path& work, double timeout_s = 30,
-               double kill_after = 0) {
+               double kill_after = 0, int signal = SIGKILL) {
   const fs::path out_file = work / ".stdout", err_file = work / ".stderr";
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
@@ -87,7 +88,7 @@ run_result run(const std::vector<std::string>& args, const fs::path& work, doubl
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (w == pid) break;
     if (r.seconds > limit) {
-      kill(pid, SIGKILL);
+      kill(pid, kill_after > 0 ? signal : SIGKILL);
       waitpid(pid, &st, 0);
       r.timed_out = kill_after <= 0;
       break;
@@ -593,13 +594,49 @@ int atomic_test(const fs::path& work, const std::string& prog) {
           ++failures;
         }
   }
-  // Temporaries of killed runs are hidden dot files beside the outputs (the sequence
-  // readers skip them); count them for the record, then clean up.
+  // Temporaries of SIGKILLed runs stay (nothing can remove them), under names no reader takes
+  // for a result (io::is_temporary_name); count them for the record, then clean up.
   int temporaries = 0;
-  for (const auto& e : fs::directory_iterator(out))
-    if (e.path().filename().string().front() == '.') ++temporaries;
-  std::printf("%s atomic output: %d runs killed, %d completed, %d leftover temporaries, %d broken outputs\n",
-              failures ? "FAIL" : "ok  ", killed, completed, temporaries, failures);
+  for (const auto& e : fs::directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    if (name.front() != '.') continue;
+    ++temporaries;
+    if (!kintraj::io::is_temporary_name(name)) {
+      std::printf("FAIL leftover %s is not named as a kintraj temporary\n", name.c_str());
+      ++failures;
+    }
+    fs::remove_all(e.path());
+  }
+  // SIGINT and SIGTERM: the run exits 130 / 143 (or 0 if it had finished) and leaves no temporary.
+  int interrupted = 0;
+  for (int k = 0; k < 8; ++k) {
+    const int sig = k % 2 ? SIGTERM : SIGINT;
+    for (const auto& p : outputs) fs::remove(p);
+    const double f = k < 2 ? U(rng) : 0.85 + 0.2 * U(rng);
+    const run_result r = run(args, work, 300, std::max(0.01, f * full.seconds), sig);
+    if (r.signalled || (r.status != 0 && r.status != 128 + sig)) {
+      std::printf("FAIL %s at %.3f s: %s %d, expected exit %d or 0\n", strsignal(sig), r.seconds,
+                  r.signalled ? "killed by signal" : "exit", r.status, 128 + sig);
+      ++failures;
+    }
+    interrupted += r.status == 128 + sig;
+    for (const auto& e : fs::directory_iterator(out))
+      if (kintraj::io::is_temporary_name(e.path().filename().string())) {
+        std::printf("FAIL %s at %.3f s left the temporary %s\n", strsignal(sig), r.seconds, e.path().c_str());
+        ++failures;
+        fs::remove_all(e.path());
+      }
+    for (const auto& p : outputs) {
+      std::string why;
+      if (!absent_or_complete(p, why)) {
+        std::printf("FAIL %s at %.3f s: %s is broken: %s\n", strsignal(sig), r.seconds, p.c_str(), why.c_str());
+        ++failures;
+      }
+    }
+  }
+  std::printf("%s atomic output: %d runs killed, %d completed, %d leftover temporaries after SIGKILL, "
+              "%d of 8 runs stopped by SIGINT/SIGTERM (exit 130/143, no temporary left), %d failures\n",
+              failures ? "FAIL" : "ok  ", killed, completed, temporaries, interrupted, failures);
   return failures;
 }
 

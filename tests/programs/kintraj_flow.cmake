@@ -38,6 +38,18 @@ if(TARGET kintraj_flow)
   kintraj_flow_test(bad_preset FAIL REGEX "unknown preset 'fastest'"
                     ARGS ${_tiny} --depth1 ${_kf_data}/tiny_depth.png --depth2 ${_kf_data}/tiny_depth.png
                     --preset fastest --out ${_kf_dir}/bad.pfm)
+  # Safe outputs (issue 20, docs/reliability.md): '-' streams the PFM, an image cannot stream,
+  # an output naming an input (a copy of the test image) is refused before the work.
+  configure_file(${_kf_data}/tiny_rgb.png ${_kf_dir}/input_rgb.png COPYONLY)
+  set(_tiny_depths --depth1 ${_kf_data}/tiny_depth.png --depth2 ${_kf_data}/tiny_depth.png)
+  kintraj_flow_test(out_dash ARGS ${_tiny} ${_tiny_depths} --out - STDOUT "^PF\n[0-9]+ [0-9]+\n-1\n")
+  kintraj_flow_test(visualize_dash FAIL REGEX "^kintraj_flow: -: standard output is not available"
+                    ARGS ${_tiny} ${_tiny_depths} --out ${_kf_dir}/bad.pfm --visualize -)
+  kintraj_flow_test(two_outputs_dash FAIL REGEX "-: is the same file as the output '-'"
+                    ARGS ${_tiny} ${_tiny_depths} --out - --optical-flow -)
+  kintraj_flow_test(out_is_input FAIL REGEX "input_rgb.png: is the same file as the input"
+                    ARGS --rgb1 ${_kf_dir}/input_rgb.png --rgb2 ${_kf_data}/tiny_rgb.png --intrinsics 40,40,15.5,11.5
+                    ${_tiny_depths} --out ${_kf_dir}/input_rgb.png)
   if(EXISTS "${_teddy}/rgb1.png")
     kintraj_flow_test(teddy ARGS --rgb1 ${_teddy}/rgb1.png --depth1 ${_teddy}/depth1.png --rgb2 ${_teddy}/rgb2.png
                       --depth2 ${_teddy}/depth2.png --camera ${_teddy}/camera.yaml --out ${_kf_dir}/teddy.pfm

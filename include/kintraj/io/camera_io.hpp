@@ -45,12 +45,13 @@ inline pinhole_camera<double> read_camera(const std::filesystem::path& path) {
   return cam;
 }
 
-/// Writes `cam` as camera.yaml (the format `read_camera` reads).
+/// Writes `cam` as camera.yaml (the format `read_camera` reads) through `write_file_storage`
+/// (atomically).
 inline void write_camera(const std::filesystem::path& path, const pinhole_camera<double>& cam) {
   cam.validate();
-  cv::FileStorage fs(path.string(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
-  if (!fs.isOpened()) throw file_error(path, "cannot open for writing");
-  fs << "fx" << cam.fx << "fy" << cam.fy << "cx" << cam.cx << "cy" << cam.cy << "depth_scale" << cam.depth_scale;
+  write_file_storage(path, [&](cv::FileStorage& fs) {
+    fs << "fx" << cam.fx << "fy" << cam.fy << "cx" << cam.cx << "cy" << cam.cy << "depth_scale" << cam.depth_scale;
+  });
 }
 
 /// The camera.yaml that belongs to a sequence folder: `dir/camera.yaml`, else

@@ -13,9 +13,11 @@
 /// before OpenCV sees the text.  XML and JSON go to OpenCV unchanged.
 
 #include <algorithm>
+#include <cctype>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iterator>
 #include <optional>
@@ -25,6 +27,7 @@
 #include <opencv2/core.hpp>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/io/atomic_file.hpp"
 
 namespace kintraj::io {
 
@@ -131,6 +134,33 @@ inline cv::FileStorage open_file_storage(const std::filesystem::path& path, cons
     throw file_error(path, "cannot parse " + what + ": " + e.err);
   }
   return fs;
+}
+
+/// Writes a cv::FileStorage file through `output_file` (atomically): `fill` writes the keys
+/// into a FileStorage held in memory (`WRITE | MEMORY`), whose text is then written through
+/// the descriptor.  The format comes from the extension, as `cv::FileStorage(path, WRITE)`
+/// chooses it: `.xml` XML, `.json` JSON, anything else YAML.  Refuses `-` (the format is
+/// named by the extension) and compressed names (`.gz`), which the memory writer cannot make.
+inline void write_file_storage(const std::filesystem::path& path, const std::function<void(cv::FileStorage&)>& fill) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".gz") throw file_error(path, "compressed FileStorage files are not written; drop the .gz");
+  const int format = ext == ".xml" ? cv::FileStorage::FORMAT_XML
+                     : ext == ".json" ? cv::FileStorage::FORMAT_JSON
+                                      : cv::FileStorage::FORMAT_YAML;
+  output_file out(path, standard_output::refused);
+  std::string text;
+  try {
+    const char* name = format == cv::FileStorage::FORMAT_XML ? ".xml" : format == cv::FileStorage::FORMAT_JSON ? ".json" : ".yml";
+    cv::FileStorage fs(name, cv::FileStorage::WRITE | cv::FileStorage::MEMORY | format);
+    if (!fs.isOpened()) throw file_error(path, "cannot open an in-memory FileStorage");
+    fill(fs);
+    text = fs.releaseAndGetString();
+  } catch (const cv::Exception& e) {
+    throw file_error(path, std::string("cannot write: ") + e.err);
+  }
+  out.write(text);
+  out.commit();
 }
 
 }  // namespace kintraj::io

@@ -94,26 +94,23 @@ inline scene_flow_field read_pfm(const std::filesystem::path& path) {
   return f;
 }
 
-/// Writes a scene flow field as a little-endian 3-channel PFM (atomically).
+/// Writes a scene flow field as a little-endian 3-channel PFM through `output_file`
+/// (atomically; `-` is standard output).
 inline void write_pfm(const std::filesystem::path& path, const scene_flow_field& f) {
   if (f.empty()) throw invalid_argument("write_pfm: empty flow field for " + path.string());
   static_assert(std::endian::native == std::endian::little, "write_pfm assumes a little-endian host");
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw file_error(path, "cannot open for writing");
-    out << "PF\n" << f.width() << " " << f.height() << "\n-1\n";
-    std::vector<float> row(static_cast<std::size_t>(f.width()) * 3);
-    for (int y = f.height() - 1; y >= 0; --y) {
-      for (int x = 0; x < f.width(); ++x) {
-        row[3 * x] = f.vx(x, y);
-        row[3 * x + 1] = f.vy(x, y);
-        row[3 * x + 2] = f.vz(x, y);
-      }
-      out.write(reinterpret_cast<const char*>(row.data()), static_cast<std::streamsize>(row.size() * 4));
+  output_file out(path);
+  out.write("PF\n" + std::to_string(f.width()) + " " + std::to_string(f.height()) + "\n-1\n");
+  std::vector<float> row(static_cast<std::size_t>(f.width()) * 3);
+  for (int y = f.height() - 1; y >= 0; --y) {
+    for (int x = 0; x < f.width(); ++x) {
+      row[3 * x] = f.vx(x, y);
+      row[3 * x + 1] = f.vy(x, y);
+      row[3 * x + 2] = f.vz(x, y);
     }
-    out.close();
-    if (!out) throw file_error(path, "write failed (disk full?)");
-  });
+    out.write(row.data(), row.size() * 4);
+  }
+  out.commit();
 }
 
 /// Reads a Middlebury .flo file.  Values with |value| >= 1e9 become NaN (unknown).
@@ -142,26 +139,24 @@ inline optical_flow_field read_flo(const std::filesystem::path& path) {
   return of;
 }
 
-/// Writes a Middlebury .flo file (atomically); NaN is written as 1e10 (unknown).
+/// Writes a Middlebury .flo file through `output_file` (atomically; `-` is standard output);
+/// NaN is written as 1e10 (unknown).
 inline void write_flo(const std::filesystem::path& path, const optical_flow_field& of) {
   if (of.u.empty() || !of.u.same_size(of.v)) throw invalid_argument("write_flo: empty or mismatched planes for " + path.string());
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw file_error(path, "cannot open for writing");
-    const float magic = 202021.25f;
-    const std::int32_t w = of.u.width(), h = of.u.height();
-    out.write(reinterpret_cast<const char*>(&magic), 4);
-    out.write(reinterpret_cast<const char*>(&w), 4);
-    out.write(reinterpret_cast<const char*>(&h), 4);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        float uv[2] = {of.u(x, y), of.v(x, y)};
-        if (std::isnan(uv[0]) || std::isnan(uv[1])) uv[0] = uv[1] = 1e10f;
-        out.write(reinterpret_cast<const char*>(uv), 8);
-      }
-    out.close();
-    if (!out) throw file_error(path, "write failed (disk full?)");
-  });
+  const float magic = 202021.25f;
+  const std::int32_t w = of.u.width(), h = of.u.height();
+  std::string bytes(12 + static_cast<std::size_t>(w) * h * 8, '\0');
+  std::memcpy(bytes.data(), &magic, 4);
+  std::memcpy(bytes.data() + 4, &w, 4);
+  std::memcpy(bytes.data() + 8, &h, 4);
+  char* p = bytes.data() + 12;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x, p += 8) {
+      float uv[2] = {of.u(x, y), of.v(x, y)};
+      if (std::isnan(uv[0]) || std::isnan(uv[1])) uv[0] = uv[1] = 1e10f;
+      std::memcpy(p, uv, 8);
+    }
+  write_file(path, bytes);
 }
 
 }  // namespace kintraj::io

@@ -20,6 +20,7 @@
 
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/io/atomic_file.hpp"
 #include "kintraj/opencv/convert.hpp"
 
 namespace kintraj::io {
@@ -116,18 +117,26 @@ inline rgbd_frame read_rgbd_frame(const std::filesystem::path& colour_path, cons
   return make_rgbd_frame(colour, depth, camera, colour_path.string(), depth_path.string());
 }
 
-/// Writes `path` with `cv::imwrite`, throwing `file_error` when it fails.
+/// Writes `m` to `path`: encoded in memory with `cv::imencode` (the format chosen by the
+/// extension, as cv::imwrite does) and written through `output_file` (atomically).  Throws
+/// `file_error` when the encoder fails; refuses `-`: without a file name there is no
+/// extension to choose the format, and an image is never the text a pipe expects.
 inline void write_image_file(const std::filesystem::path& path, const cv::Mat& m) {
+  output_file out(path, standard_output::refused);
+  std::vector<unsigned char> bytes;
   bool ok = false;
   try {
-    ok = cv::imwrite(path.string(), m);
+    ok = cv::imencode(out.target().extension().string(), m, bytes);
   } catch (const cv::Exception& e) {
     throw file_error(path, std::string("cannot write image: ") + e.err);
   }
   if (!ok) throw file_error(path, "cannot write image");
+  out.write(bytes.data(), bytes.size());
+  out.commit();
 }
 
-/// Writes a frame as an 8-bit colour PNG and a 16-bit depth PNG (camera.depth_scale units).
+/// Writes a frame as an 8-bit colour PNG and a 16-bit depth PNG (camera.depth_scale units),
+/// each atomically (`write_image_file`).
 inline void write_rgbd_frame(const std::filesystem::path& colour_path, const std::filesystem::path& depth_path,
                              const rgbd_frame& f) {
   write_image_file(colour_path, colour_to_mat_bgr(f));

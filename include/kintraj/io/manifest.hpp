@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -89,20 +90,16 @@ inline manifest read_manifest(const std::filesystem::path& path, bool check_sour
   return m;
 }
 
-/// Writes a manifest (atomically).  Fields must not contain commas or newlines.
+/// Writes a manifest through `output_file` (atomically; `-` is standard output).  Fields must not contain commas or newlines.
 inline void write_manifest(const std::filesystem::path& path, const manifest& m) {
   for (const auto& e : m.entries)
     for (const std::string& s : {e.source.string(), e.subject, e.gesture})
       if (s.empty() || s.find_first_of(",\r\n") != std::string::npos)
         throw invalid_argument("write_manifest: field '" + s + "' is empty or holds a comma or newline");
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw file_error(path, "cannot open for writing");
-    out << (m.kind == manifest_kind::sequences ? "sequence" : "tracks") << ",subject,gesture\n";
-    for (const auto& e : m.entries) out << e.source.generic_string() << ',' << e.subject << ',' << e.gesture << '\n';
-    out.close();
-    if (!out) throw file_error(path, "write failed (disk full?)");
-  });
+  std::ostringstream out;
+  out << (m.kind == manifest_kind::sequences ? "sequence" : "tracks") << ",subject,gesture\n";
+  for (const auto& e : m.entries) out << e.source.generic_string() << ',' << e.subject << ',' << e.gesture << '\n';
+  write_file(path, out.str());
 }
 
 }  // namespace kintraj::io

@@ -429,7 +429,7 @@ class sequence_writer {
       if (!detail::list_pngs(folder_ / sub).empty())
         throw file_error(folder_ / sub, "already holds frames; refusing to mix two sequences");
     }
-    write_atomically(folder_ / "camera.yaml", [&](const fs::path& tmp) { write_camera(tmp, camera_); });
+    write_camera(folder_ / "camera.yaml", camera_);
   }
 
   /// Writes `f` as the next frame.
@@ -446,8 +446,8 @@ class sequence_writer {
     char name[32];
     std::snprintf(name, sizeof name, "%06zu.png", count_);
     const cv::Mat colour = colour_to_mat_bgr(f), depth = depth_to_mat16(f.depth_m, camera_.depth_scale);
-    write_atomically(folder_ / "rgb" / name, [&](const std::filesystem::path& tmp) { write_image_file(tmp, colour); });
-    write_atomically(folder_ / "depth" / name, [&](const std::filesystem::path& tmp) { write_image_file(tmp, depth); });
+    write_image_file(folder_ / "rgb" / name, colour);
+    write_image_file(folder_ / "depth" / name, depth);
     ++count_;
   }
 

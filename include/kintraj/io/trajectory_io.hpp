@@ -25,31 +25,26 @@ namespace kintraj::io {
 
 inline constexpr const char* trajectory_csv_header = "track_id,frame,x,y,z,u,v";
 
-/// Writes trajectories as CSV (atomically).  Positions with 9 significant digits
+/// Writes trajectories as CSV through `output_file` (atomically; `-` is standard output).  Positions with 9 significant digits
 /// (sub-micrometre), pixels with 7.
 inline void write_trajectories(const std::filesystem::path& path, const std::vector<trajectory>& tracks) {
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw file_error(path, "cannot open for writing");
-    std::fprintf(f, "%s\n", trajectory_csv_header);
-    for (const auto& t : tracks) {
-      if (!t.pixels.empty() && t.pixels.size() != t.points.size()) {
-        std::fclose(f);
-        throw invalid_argument("write_trajectories: track " + std::to_string(t.id) + " has " +
-                               std::to_string(t.points.size()) + " points but " + std::to_string(t.pixels.size()) + " pixels");
-      }
-      for (std::size_t i = 0; i < t.points.size(); ++i) {
-        const auto& p = t.points[i];
-        std::fprintf(f, "%lld,%d,%.9g,%.9g,%.9g", static_cast<long long>(t.id), t.start_frame + static_cast<int>(i),
-                     p.x(), p.y(), p.z());
-        if (t.pixels.empty()) std::fprintf(f, ",,\n");
-        else std::fprintf(f, ",%.7g,%.7g\n", static_cast<double>(t.pixels[i].x()), static_cast<double>(t.pixels[i].y()));
-      }
+  std::string text = std::string(trajectory_csv_header) + "\n";
+  char line[160];
+  for (const auto& t : tracks) {
+    if (!t.pixels.empty() && t.pixels.size() != t.points.size())
+      throw invalid_argument("write_trajectories: track " + std::to_string(t.id) + " has " +
+                             std::to_string(t.points.size()) + " points but " + std::to_string(t.pixels.size()) + " pixels");
+    for (std::size_t i = 0; i < t.points.size(); ++i) {
+      const auto& p = t.points[i];
+      int n = std::snprintf(line, sizeof line, "%lld,%d,%.9g,%.9g,%.9g", static_cast<long long>(t.id),
+                            t.start_frame + static_cast<int>(i), p.x(), p.y(), p.z());
+      text.append(line, static_cast<std::size_t>(n));
+      if (t.pixels.empty()) n = std::snprintf(line, sizeof line, ",,\n");
+      else n = std::snprintf(line, sizeof line, ",%.7g,%.7g\n", static_cast<double>(t.pixels[i].x()), static_cast<double>(t.pixels[i].y()));
+      text.append(line, static_cast<std::size_t>(n));
     }
-    const bool ok = std::fflush(f) == 0 && !std::ferror(f);
-    std::fclose(f);
-    if (!ok) throw file_error(path, "write failed (disk full?)");
-  });
+  }
+  write_file(path, text);
 }
 
 /// Reads a trajectory CSV.  Tracks come out sorted by id; rows of one track may be

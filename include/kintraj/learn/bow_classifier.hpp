@@ -201,17 +201,14 @@ class bow_classifier {
     if (svm_.classes() != static_cast<int>(classes_.size())) throw error("model: class count and SVM count differ");
   }
 
-  /// Saves to a cv::FileStorage file (atomically); `extra` may add more keys at top level.
+  /// Saves to a cv::FileStorage file (`io::write_file_storage`: atomically, format by extension); `extra` may add more keys at top level.
   void save(const std::filesystem::path& path, const std::function<void(cv::FileStorage&)>& extra = {}) const {
-    io::write_atomically(path, [&](const std::filesystem::path& tmp) {
-      cv::FileStorage fs(tmp.string(), cv::FileStorage::WRITE);
-      if (!fs.isOpened()) throw file_error(path, "cannot open for writing");
+    io::write_file_storage(path, [&](cv::FileStorage& fs) {
       fs << "kintraj_model" << 1;
       fs << "classifier" << "{";
       write(fs);
       fs << "}";
       if (extra) extra(fs);
-      fs.release();
     });
   }
   /// Loads a model saved by `save`; `extra` may read the keys it added.

@@ -102,16 +102,13 @@ class descriptor_cache {
     const std::uint64_t bytes = payload.size(), sum = hash(payload.data(), payload.size());
     const std::uint32_t version = 1;
     const auto path = entry(key);
-    io::write_atomically(path, [&](const std::filesystem::path& tmp) {
-      std::ofstream out(tmp, std::ios::binary);
-      out.write("KTDC", 4);
-      out.write(reinterpret_cast<const char*>(&version), 4);
-      out.write(reinterpret_cast<const char*>(&bytes), 8);
-      out.write(reinterpret_cast<const char*>(&sum), 8);
-      out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
-      out.close();
-      if (!out) throw file_error(path, "cache write failed (disk full?)");
-    });
+    io::output_file out(path, io::standard_output::refused);
+    out.write("KTDC", 4);
+    out.write(&version, 4);
+    out.write(&bytes, 8);
+    out.write(&sum, 8);
+    out.write(payload.data(), payload.size());
+    out.commit();
   }
 
   static std::uint64_t hash(const void* p, std::size_t n, std::uint64_t h = 1469598103934665603ull) {

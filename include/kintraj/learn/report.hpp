@@ -24,6 +24,7 @@
 
 #include "kintraj/core/error.hpp"
 #include "kintraj/io/atomic_file.hpp"
+#include "kintraj/io/frame_io.hpp"
 
 namespace kintraj::learn {
 
@@ -225,24 +226,14 @@ inline void write_report(const std::filesystem::path& dir, const classification_
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (!std::filesystem::is_directory(dir)) throw file_error(dir, "cannot create the report folder");
-  auto text = [](const std::filesystem::path& p, const std::string& s) {
-    io::write_atomically(p, [&](const std::filesystem::path& tmp) {
-      std::ofstream o(tmp, std::ios::binary);
-      o << s;
-      o.close();
-      if (!o) throw file_error(p, "write failed");
-    });
-  };
+  auto text = [](const std::filesystem::path& p, const std::string& s) { io::write_file(p, s); };
   text(dir / "report.json", to_json(r));
   std::ostringstream csv;
   csv << "subject,videos,accuracy\n";
   for (std::size_t i = 0; i < r.per_subject.size(); ++i)
     csv << r.per_subject[i].first << ',' << r.subject_videos[i].second << ',' << detail_report::num(r.per_subject[i].second) << '\n';
   text(dir / "per_subject.csv", csv.str());
-  const cv::Mat img = render_confusion(r);
-  io::write_atomically(dir / "confusion.png", [&](const std::filesystem::path& tmp) {
-    if (!cv::imwrite(tmp.string(), img)) throw file_error(dir / "confusion.png", "cannot write image");
-  });
+  io::write_image_file(dir / "confusion.png", render_confusion(r));
 }
 
 }  // namespace kintraj::learn

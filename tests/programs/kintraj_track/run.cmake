@@ -99,3 +99,24 @@ expect_failure("too few flows" "noflows.*need 1 .pfm flows, found 0" --sequence 
 if(EXISTS "${WORK_DIR}/x.csv")
   message(FATAL_ERROR "a failed run left an output file")
 endif()
+
+# Safe outputs (issue 20): "--out -" streams the CSV to stdout (the summary line goes to
+# stderr); an output naming an input frame is refused before the work; an image cannot stream.
+execute_process(
+  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --flows "${WORK_DIR}/flows" --out - --length 1
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "^track_id,frame,x,y,z,u,v\n[0-9]+,0," OR NOT err MATCHES "trajectories written to -")
+  message(FATAL_ERROR "--out - (${rc}): stdout does not start with the CSV or the summary is not on stderr: ${err}")
+endif()
+if(EXISTS "${WORK_DIR}/-" OR EXISTS "${CMAKE_CURRENT_BINARY_DIR}/-")
+  message(FATAL_ERROR "--out - wrote a file named '-'")
+endif()
+file(SHA256 "${seq}/rgb/0.png" before)
+expect_failure("output is an input" "0.png: is the same file as the input" --sequence "${seq}" --flows "${WORK_DIR}/flows"
+               --out "${seq}/rgb/0.png")
+file(SHA256 "${seq}/rgb/0.png" after)
+if(NOT before STREQUAL after)
+  message(FATAL_ERROR "the input frame was changed")
+endif()
+expect_failure("image to stdout" "-: standard output is not available" --sequence "${seq}" --flows "${WORK_DIR}/flows"
+               --out "${WORK_DIR}/x.csv" --visualize -)
