@@ -35,6 +35,7 @@
 #include "kintraj/flow/solver_parameters.hpp"
 #include "kintraj/flow/sparse_matching.hpp"
 #include "kintraj/io/atomic_file.hpp"
+#include "kintraj/io/input_limits.hpp"
 #include "kintraj/io/camera_io.hpp"
 #include "kintraj/io/concepts.hpp"
 #include "kintraj/io/csv.hpp"

@@ -148,3 +148,24 @@ TEST_CASE("a PFM header whose size overflows is rejected before any arithmetic w
   std::ofstream(tmp / "g.pfm", std::ios::binary) << "PF\n9223372036854775807 9223372036854775807\n-1\n";
   CHECK_THROWS_AS(kintraj::io::read_pfm(tmp / "g.pfm"), kintraj::file_error);
 }
+
+TEST_CASE("PFM and .flo headers announcing more than the pixel limit are refused before reading the data", "[io]") {
+  temp_dir tmp;
+  std::ofstream(tmp / "big.pfm", std::ios::binary) << "PF\n100000 100000\n-1\n0000";
+  CHECK_THROWS_WITH(kintraj::io::read_pfm(tmp / "big.pfm"),
+                    Catch::Contains("big.pfm") && Catch::Contains("100000x100000") && Catch::Contains("more than the limit"));
+  kintraj::io::write_pfm(tmp / "ok.pfm", random_field(8, 6, 3));
+  CHECK_THROWS_WITH(kintraj::io::read_pfm(tmp / "ok.pfm", 47), Catch::Contains("8x6"));
+  CHECK(kintraj::io::read_pfm(tmp / "ok.pfm", 48).width() == 8);
+  const float magic = 202021.25f;
+  const std::int32_t wh[2] = {100000, 100000};
+  {
+    std::ofstream out(tmp / "big.flo", std::ios::binary);
+    out.write(reinterpret_cast<const char*>(&magic), 4);
+    out.write(reinterpret_cast<const char*>(wh), 8);
+  }
+  CHECK_THROWS_WITH(kintraj::io::read_flo(tmp / "big.flo"), Catch::Contains("big.flo") && Catch::Contains("100000x100000"));
+  kintraj::io::write_flo(tmp / "ok.flo", kintraj::optical_flow_field{kintraj::image<float>(5, 4, 1.f), kintraj::image<float>(5, 4, 2.f)});
+  CHECK_THROWS_WITH(kintraj::io::read_flo(tmp / "ok.flo", 19), Catch::Contains("5x4"));
+  CHECK(kintraj::io::read_flo(tmp / "ok.flo", 20).u.width() == 5);
+}

@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -167,6 +168,73 @@ TEST_CASE("only the image formats kintraj names reach the decoders; others fail 
   CHECK(kintraj::io::detail::sniff_image_format({'P', '5', '\n'}) != nullptr);
   CHECK(kintraj::io::detail::sniff_image_format({'P', '7', '\n'}) == nullptr);
   CHECK(kintraj::io::detail::sniff_image_format({}) == nullptr);
+}
+
+namespace {
+/// A PNG chunk: length, type, data, CRC.
+std::string png_chunk(const std::string& type, const std::string& data) {
+  std::string c;
+  for (int s = 24; s >= 0; s -= 8) c.push_back(static_cast<char>((data.size() >> s) & 0xff));
+  const std::string body = type + data;
+  c += body;
+  const std::uint32_t crc =
+      kintraj::io::detail::png_crc32(reinterpret_cast<const unsigned char*>(body.data()), body.size()) ^ 0xFFFFFFFFu;
+  for (int s = 24; s >= 0; s -= 8) c.push_back(static_cast<char>((crc >> s) & 0xff));
+  return c;
+}
+/// A structurally valid PNG whose IHDR announces w x h RGB pixels and whose IDAT holds one
+/// zlib-compressed zero byte: a few dozen bytes that would decode to w * h * 3 bytes.
+std::string png_bomb(std::uint32_t w, std::uint32_t h) {
+  std::string ihdr;
+  for (std::uint32_t v : {w, h})
+    for (int s = 24; s >= 0; s -= 8) ihdr.push_back(static_cast<char>((v >> s) & 0xff));
+  ihdr += std::string("\x08\x02\x00\x00\x00", 5);  // 8-bit RGB, deflate, no filter, no interlace
+  return std::string(reinterpret_cast<const char*>(kintraj::io::detail::png_signature), 8) + png_chunk("IHDR", ihdr) +
+         png_chunk("IDAT", std::string("\x78\x9c\x63\x00\x00\x00\x01\x00\x01", 9)) + png_chunk("IEND", "");
+}
+}  // namespace
+
+TEST_CASE("a PNG decompression bomb is refused from its header, naming the file and the size", "[io]") {
+  temp_dir tmp;
+  for (const auto& [w, h] : {std::pair<std::uint32_t, std::uint32_t>{100000, 100000}, {9000, 9000}, {2000000000, 1}}) {
+    const auto p = tmp / ("bomb_" + std::to_string(w) + ".png");
+    std::ofstream(p, std::ios::binary) << png_bomb(w, h);
+    CHECK(std::filesystem::file_size(p) < 100);
+    CHECK_THROWS_WITH(kintraj::io::read_image_file(p),
+                      Catch::StartsWith(p.string()) && Catch::Contains(std::to_string(w) + "x" + std::to_string(h)) &&
+                          Catch::Contains("more than the limit"));
+  }
+  // The limit is a parameter: the same bytes, announced 40 x 30, pass the size check.
+  const auto small = tmp / "small.png";
+  std::ofstream(small, std::ios::binary) << png_bomb(40, 30);
+  CHECK_THROWS_WITH(kintraj::io::read_image_file(small, 40 * 30 - 1), Catch::Contains("40x30"));
+  CHECK_THROWS_WITH(kintraj::io::read_image_file(small, 40 * 30), !Catch::Contains("more than the limit"));
+}
+
+TEST_CASE("the size is read from the header of every format kintraj decodes", "[io]") {
+  // Files made by OpenCV's own encoders; the limit one pixel below their size refuses them
+  // naming their size, the limit at their size reads them.
+  temp_dir tmp;
+  cv::Mat img(30, 41, CV_8UC3, cv::Scalar(10, 120, 200));
+  for (const char* ext : {".png", ".jpg", ".tif", ".bmp", ".ppm", ".pgm", ".webp"}) {
+    const cv::Mat m = std::string(ext) == ".pgm" ? cv::Mat(30, 41, CV_8UC1, cv::Scalar(9)) : img;
+    std::vector<unsigned char> bytes;
+    if (!cv::imencode(ext, m, bytes)) {
+      WARN("SKIPPED: OpenCV has no encoder for " << ext);
+      continue;
+    }
+    INFO(ext);
+    const auto p = tmp / (std::string("img") + ext);
+    std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    const auto format = kintraj::io::detail::sniff_image_format(bytes);
+    REQUIRE(format != nullptr);
+    const auto size = kintraj::io::detail::announced_image_size(bytes, format);
+    REQUIRE(size.has_value());
+    CHECK(size->first == 41);
+    CHECK(size->second == 30);
+    CHECK_THROWS_WITH(kintraj::io::read_image_file(p, 41 * 30 - 1), Catch::Contains("41x30"));
+    CHECK(kintraj::io::read_image_file(p, 41 * 30).cols == 41);
+  }
 }
 
 TEST_CASE("write_image_file refuses standard output and encodes by the extension", "[io]") {

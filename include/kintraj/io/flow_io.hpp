@@ -11,7 +11,9 @@
 /// float pairs row by row, top to bottom, little-endian; unknown flow is NaN on
 /// write (readers also treat |value| >= 1e9 as unknown, as Middlebury does).
 
+#include <algorithm>
 #include <bit>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -25,6 +27,7 @@
 #include "kintraj/core/error.hpp"
 #include "kintraj/flow/scene_flow_field.hpp"
 #include "kintraj/io/atomic_file.hpp"
+#include "kintraj/io/input_limits.hpp"
 
 namespace kintraj::io {
 
@@ -40,18 +43,30 @@ inline float float_from_bytes(const char* p, bool little) noexcept {
   std::memcpy(&f, &u, 4);
   return f;
 }
-inline std::vector<char> read_all(const std::filesystem::path& path) {
+/// At most `max_bytes` bytes from the start of `path` (so a header is checked before a large
+/// body is read).
+inline std::vector<char> read_prefix(const std::filesystem::path& path, std::size_t max_bytes) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw file_error(path, std::filesystem::exists(path, ec) ? "not a regular file" : "file not found");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw file_error(path, std::filesystem::exists(path) ? "cannot open" : "file not found");
-  return std::vector<char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (!in) throw file_error(path, "cannot open");
+  std::vector<char> bytes;
+  char buf[1 << 16];
+  while (bytes.size() < max_bytes && in) {
+    in.read(buf, static_cast<std::streamsize>(std::min(sizeof buf, max_bytes - bytes.size())));
+    bytes.insert(bytes.end(), buf, buf + in.gcount());
+  }
+  return bytes;
 }
-constexpr long max_flow_pixels = 1L << 28;  // rejects absurd headers before allocating
 }  // namespace detail
 
 /// Reads a 3-channel PFM as a scene flow field (file channels -> vx, vy, vz).
-/// Throws `file_error` on a missing file, a bad header, a 1-channel PFM, or truncated data.
-inline scene_flow_field read_pfm(const std::filesystem::path& path) {
-  const std::vector<char> bytes = detail::read_all(path);
+/// Throws `file_error` on a missing file, a bad header, a 1-channel PFM, a header announcing
+/// more than `max_pixels` pixels (`check_announced_size`, before reading the data), or
+/// truncated data.
+inline scene_flow_field read_pfm(const std::filesystem::path& path, long long max_pixels = default_max_pixels) {
+  std::vector<char> bytes = detail::read_prefix(path, 512);
   // Header: three whitespace-separated tokens after the magic, then one whitespace byte.
   std::size_t pos = 0;
   auto token = [&]() -> std::string {
@@ -73,10 +88,12 @@ inline scene_flow_field read_pfm(const std::filesystem::path& path) {
   } catch (const std::exception&) {
     throw file_error(path, "malformed PFM header");
   }
-  if (w <= 0 || h <= 0 || w > detail::max_flow_pixels / h || scale == 0 || !std::isfinite(scale))
+  if (w <= 0 || h <= 0 || w > INT_MAX || h > INT_MAX || scale == 0 || !std::isfinite(scale))
     throw file_error(path, "malformed PFM header (size " + std::to_string(w) + "x" + std::to_string(h) + ")");
+  check_announced_size(path, "PFM", w, h, max_pixels);
   ++pos;  // the single whitespace byte ending the header
   const std::size_t need = static_cast<std::size_t>(w) * h * 3 * 4;
+  bytes = detail::read_prefix(path, pos + need);
   if (pos > bytes.size() || bytes.size() - pos < need)
     throw file_error(path, "truncated PFM: " + std::to_string(bytes.size() - std::min(pos, bytes.size())) +
                                " data bytes, " + std::to_string(need) + " needed");
@@ -113,17 +130,20 @@ inline void write_pfm(const std::filesystem::path& path, const scene_flow_field&
   out.commit();
 }
 
-/// Reads a Middlebury .flo file.  Values with |value| >= 1e9 become NaN (unknown).
-inline optical_flow_field read_flo(const std::filesystem::path& path) {
-  const std::vector<char> bytes = detail::read_all(path);
+/// Reads a Middlebury .flo file.  Values with |value| >= 1e9 become NaN (unknown).  A header
+/// announcing more than `max_pixels` pixels is refused before the data is read.
+inline optical_flow_field read_flo(const std::filesystem::path& path, long long max_pixels = default_max_pixels) {
+  std::vector<char> bytes = detail::read_prefix(path, 12);
   if (bytes.size() < 12) throw file_error(path, "truncated .flo header");
   if (detail::float_from_bytes(bytes.data(), true) != 202021.25f) throw file_error(path, "not a .flo file (bad magic)");
   std::int32_t w, h;
   std::memcpy(&w, bytes.data() + 4, 4);
   std::memcpy(&h, bytes.data() + 8, 4);
-  if (w <= 0 || h <= 0 || static_cast<long>(w) * h > detail::max_flow_pixels)
+  if (w <= 0 || h <= 0)
     throw file_error(path, "malformed .flo header (size " + std::to_string(w) + "x" + std::to_string(h) + ")");
+  check_announced_size(path, ".flo", w, h, max_pixels);
   const std::size_t need = static_cast<std::size_t>(w) * h * 8;
+  bytes = detail::read_prefix(path, 12 + need);
   if (bytes.size() - 12 < need)
     throw file_error(path, "truncated .flo: " + std::to_string(bytes.size() - 12) + " data bytes, " +
                                std::to_string(need) + " needed");
