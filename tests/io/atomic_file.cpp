@@ -197,7 +197,7 @@ TEST_CASE("links planted at the temporary names of a sticky folder are never fol
   CHECK(entries(shared) == victims.size() + 7);  // the planted links and the outputs, nothing else
 }
 
-TEST_CASE("a link another user planted at the output name of a sticky folder is refused", "[io]") {
+TEST_CASE("a link or file another user planted at the output name of a sticky folder is refused", "[io]") {
   if (::geteuid() != 0) {
     WARN("SKIPPED: needs root to give a link another owner");
     return;
@@ -212,6 +212,19 @@ TEST_CASE("a link another user planted at the output name of a sticky folder is 
   CHECK_THROWS_WITH(io::check_output_path(shared / "flow.pfm"), Catch::Contains("protected_symlinks"));
   CHECK_THROWS_WITH(io::write_pfm(shared / "flow.pfm", field(3, 3, 1)), Catch::Contains("owned by another user"));
   CHECK(slurp(tmp / "victim") == "precious");
+  // A file or FIFO another user put at the output name is refused too (it would receive, or
+  // keep the ownership of, our output).
+  spit(shared / "tracks.csv", "theirs");
+  REQUIRE(::chown((shared / "tracks.csv").c_str(), 12345, 12345) == 0);
+  REQUIRE(::mkfifo((shared / "flow.flo").c_str(), 0666) == 0);
+  REQUIRE(::chown((shared / "flow.flo").c_str(), 12345, 12345) == 0);
+  CHECK_THROWS_WITH(io::write_file(shared / "tracks.csv", "ours"), Catch::Contains("belongs to another user"));
+  CHECK_THROWS_WITH(io::check_output_path(shared / "flow.flo"), Catch::Contains("protected_fifos"));
+  CHECK(slurp(shared / "tracks.csv") == "theirs");
+  // Our own files there are rewritten as usual.
+  spit(shared / "mine.csv", "old");
+  CHECK_NOTHROW(io::write_file(shared / "mine.csv", "new"));
+  CHECK(slurp(shared / "mine.csv") == "new");
 }
 
 TEST_CASE("a character device target is written in place and its errors are reported", "[io]") {

@@ -14,8 +14,9 @@
 ///    `fsync`ed, renamed onto the target, and the folder is `fsync`ed: after a crash or a
 ///    SIGKILL the target is the old complete file or the new complete file.
 ///  - A target that is a symbolic link is resolved (the whole chain) and the real file is
-///    replaced in its own folder; the link stays.  A link owned by another user in a
-///    world-writable sticky folder is refused, as Linux's fs.protected_symlinks does.
+///    replaced in its own folder; the link stays.  In a world-writable sticky folder, a link,
+///    file, FIFO or device owned by another user (neither us nor the folder's owner) is
+///    refused, as Linux's fs.protected_symlinks, protected_regular and protected_fifos do.
 ///  - A target that exists and is a character device, a FIFO or a socket is written in place
 ///    (opened without O_CREAT or O_TRUNC, no temporary), and every write error is reported
 ///    with the path and strerror (so `/dev/full` fails with "No space left on device").
@@ -169,8 +170,8 @@ struct output_target {
 };
 
 /// Resolves `path` as an output.  Throws `file_error` naming `path` for: a folder, a block
-/// device, a link loop, a link owned by another user in a world-writable sticky folder, a
-/// missing or unwritable folder; `-` is refused unless `dash` allows it.
+/// device, a link loop, a link or an existing file owned by another user in a world-writable
+/// sticky folder, a missing or unwritable folder; `-` is refused unless `dash` allows it.
 inline output_target resolve_output(const std::filesystem::path& path, standard_output dash) {
   namespace fs = std::filesystem;
   output_target t;
@@ -205,6 +206,14 @@ inline output_target resolve_output(const std::filesystem::path& path, standard_
       continue;
     }
     if (S_ISDIR(st.st_mode)) throw file_error(path, "is a folder, expected a file name");
+    {
+      const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+      struct stat ds{};
+      if (::stat(dir.c_str(), &ds) == 0 && (ds.st_mode & S_ISVTX) && (ds.st_mode & S_IWOTH) &&
+          st.st_uid != ::geteuid() && st.st_uid != ds.st_uid)
+        throw file_error(path, "'" + p.string() + "' belongs to another user in a world-writable sticky folder; "
+                               "refusing to write it (as Linux's fs.protected_regular and protected_fifos do)");
+    }
     if (S_ISBLK(st.st_mode))
       throw file_error(path, "is a block device; kintraj writes regular files, character devices, FIFOs and standard output");
     if (!S_ISREG(st.st_mode)) {
