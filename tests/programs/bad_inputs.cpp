@@ -75,7 +75,19 @@ run_result run(const std::vector<std::string>& args, const fs::path& work, doubl
   argv.push_back(nullptr);
   const auto t0 = std::chrono::steady_clock::now();
   pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) {
+  // SIGINT and SIGTERM at their default disposition in the child, even when this driver was
+  // started with them ignored (a background job), so the signal runs test the programs' handlers.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t defaults;
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
+  const int spawned = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  if (spawned != 0) {
     std::fprintf(stderr, "cannot start %s\n", argv[0]);
     std::exit(2);
   }
