@@ -84,3 +84,37 @@ TEST_CASE("solving in the motion region agrees with the full solve on the moving
   const auto full = solver.solve(t, t1);
   CHECK(std::abs(part.vx(cx, cy) - full.vx(cx, cy)) < 2e-3);
 }
+
+TEST_CASE("motion_region with a sensor model ignores depth noise that the absolute threshold takes for motion", "[flow]") {
+  // A static wall at 3.5 m under twice the Kinect v1 noise (sigma_z = 4.0 cm, so frame
+  // differences of sigma 5.7 cm): the absolute 3 cm threshold fires almost everywhere, the
+  // noise-relative one (3.09 sqrt 2 sigma_z) on about 1e-3 of the pixels, which the opening removes.
+  const int w = 160, h = 120;
+  const auto cam = kintraj::kinect_v1_camera<double>().scaled(w / 640.0);
+  kintraj::sensor_noise noise;
+  noise.scale = 2;
+  std::mt19937 rng(21);
+  std::normal_distribution<float> g(0.f, 1.f);
+  auto frame = [&] {
+    kintraj::rgbd_frame f;
+    f.camera = cam;
+    f.intensity = kintraj::image<float>(w, h, 0.5f);
+    f.depth_m = kintraj::image<float>(w, h);
+    for (float& z : f.depth_m.pixels()) z = 3.5f + static_cast<float>(noise.sigma_m(3.5)) * g(rng);
+    return f;
+  };
+  const auto a = frame(), b = frame();
+  kintraj::flow::motion_region_params p;
+  CHECK(kintraj::flow::motion_region(a, b, p).width == w);
+  p.noise = noise;
+  CHECK(kintraj::flow::motion_region(a, b, p).empty());
+  // A patch that moves 30 cm toward the camera is still found.
+  auto c = b;
+  for (int y = 40; y < 70; ++y)
+    for (int x = 60; x < 100; ++x) c.depth_m(x, y) -= 0.3f;
+  const auto r = kintraj::flow::motion_region(a, c, p);
+  CHECK(r.x <= 60);
+  CHECK(r.x + r.width >= 100);
+  p.noise_z_score = 0;
+  CHECK_THROWS_AS(p.validate(), kintraj::invalid_argument);
+}

@@ -22,6 +22,7 @@
 
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/core/sensor_noise.hpp"
 #include "kintraj/flow/scene_flow_field.hpp"
 
 namespace kintraj::flow {
@@ -33,9 +34,16 @@ struct motion_region_params {
   int opening_radius_px = 1;       ///< opening of the change mask, pixels (drops single-pixel noise)
   int margin_px = 24;              ///< growth of the bounding box, pixels (largest motion + solver support)
   int min_size_px = 48;            ///< smallest solved region side, pixels (pyramid depth)
+  /// With a sensor model, depth moved where |Z_t1 - Z_t| > noise_z_score * sqrt 2 * sigma_z(Z_t)
+  /// (the difference of two independent readings has deviation sqrt 2 sigma_z), in place of
+  /// the absolute `depth_change_m`: the threshold grows with depth as the noise does.
+  std::optional<sensor_noise> noise;
+  float noise_z_score = 3.09f;     ///< one-sided normal quantile: 1e-3 of static pixels fire (the opening removes them)
   void validate() const {
-    if (!(intensity_change > 0) || !(depth_change_m > 0) || opening_radius_px < 0 || margin_px < 0 || min_size_px < 8)
+    if (!(intensity_change > 0) || !(depth_change_m > 0) || opening_radius_px < 0 || margin_px < 0 || min_size_px < 8 ||
+        !(noise_z_score > 0))
       throw invalid_argument("motion_region_params: thresholds must be > 0, radius and margin >= 0, min_size >= 8");
+    if (noise) noise->validate();
   }
 };
 
@@ -57,7 +65,8 @@ inline pixel_rect motion_region(const rgbd_frame& t, const rgbd_frame& t1, const
     std::uint8_t* m = mask.ptr<std::uint8_t>(y);
     for (int x = 0; x < w; ++x) {
       const float z0 = t.depth_m(x, y), z1 = t1.depth_m(x, y);
-      const bool depth_moved = std::isnan(z0) != std::isnan(z1) ? false : std::abs(z1 - z0) > p.depth_change_m;
+      const float limit = p.noise ? p.noise_z_score * 1.41421356f * static_cast<float>(p.noise->sigma_m(z0)) : p.depth_change_m;
+      const bool depth_moved = std::isnan(z0) != std::isnan(z1) ? false : std::abs(z1 - z0) > limit;
       m[x] = (depth_moved || std::abs(t1.intensity(x, y) - t.intensity(x, y)) > p.intensity_change) ? 255 : 0;
     }
   }

@@ -24,6 +24,8 @@
 #include "kintraj/io/concepts.hpp"
 #include "kintraj/track/dense_tracker.hpp"
 #include "kintraj/track/grid_sampling.hpp"
+#include "kintraj/track/noise_aware_pruning.hpp"
+#include "kintraj/core/sensor_noise.hpp"
 #include "kintraj/track/trajectory.hpp"
 #include "kintraj/track/trajectory_pruning.hpp"
 
@@ -40,6 +42,13 @@ struct video_tracking_params {
   std::optional<flow::motion_region_params> static_camera;
   grid_sampling sampling{};
   trajectory_pruning pruning{};
+  /// The noise-aware static test (track/noise_aware_pruning.hpp) in place of
+  /// `pruning.min_spread_m` (then unused); nullopt = the absolute threshold.
+  std::optional<noise_static_test> noise_aware;
+  /// Multiply the noise models of `noise_aware` and of `static_camera->noise` by the scale
+  /// `estimate_noise_scale` measures on the first two frames (a sensor noisier or quieter than
+  /// the model; the frames must show a mostly static scene, as a fixed camera does).
+  bool calibrate_noise = true;
   dense_tracker_options tracker{};
 
   /// A compact, stable text of the parameters (part of cache keys).  The preset enters with
@@ -60,7 +69,19 @@ struct video_tracking_params {
                   pruning.length, pruning.min_length, pruning.max_depth_jump_m, pruning.max_depth_jump_ratio,
                   pruning.max_fb_error_m, pruning.min_spread_m, pruning.max_step_m, pruning.max_step_fraction,
                   int(tracker.rule), tracker.min_separation_px);
-    return b;
+    std::string k = b;
+    if (m && m->noise) {
+      std::snprintf(b, sizeof b, "|region_noise=%.6g/%.6g/%.6g/%.6g:%.6g", m->noise->sigma_0_m, m->noise->sigma_2_per_m,
+                    m->noise->z0_m, m->noise->scale, static_cast<double>(m->noise_z_score));
+      k += b;
+    }
+    if (const auto& n = noise_aware) {
+      std::snprintf(b, sizeof b, "|noise=%.6g/%.6g/%.6g/%.6g:%.6g:%.6g:%.6g:cal%d", n->noise.sigma_0_m, n->noise.sigma_2_per_m,
+                    n->noise.z0_m, n->noise.scale, n->z_score, n->smoothing_sigma_frames, n->min_pixel_variance_px2,
+                    int(calibrate_noise));
+      k += b;
+    }
+    return k;
   }
 };
 
@@ -77,31 +98,49 @@ template <io::FrameSource Source, class Energy>
 std::vector<trajectory> track_video(Source& source, Energy energy, const video_tracking_params& p = {},
                                     const video_observer& observe = {}) {
   flow::scene_flow_solver<Energy> solver(std::move(energy), flow::parameters_for(p.flow_preset));
-  dense_tracker<> tracker(p.sampling, {}, p.pruning, p.tracker);
   std::vector<trajectory> out;
-  auto sink = [&](trajectory&& t) { out.push_back(std::move(t)); };
   std::optional<rgbd_frame> previous = source.next();
   if (!previous) throw invalid_argument("track_video: the video has no frames");
-  tracker.push(*previous, sink);
-  if (observe) observe(0, *previous, nullptr);
-  std::size_t i = 1;
-  std::optional<scene_flow_field> last_flow;
-  while (std::optional<rgbd_frame> frame = source.next()) {
-    if (frame->width() != previous->width() || frame->height() != previous->height())
-      throw invalid_argument("track_video: frame " + std::to_string(i) + " is " + std::to_string(frame->width()) + "x" +
-                             std::to_string(frame->height()) + ", frame 0 was " + std::to_string(previous->width()) +
-                             "x" + std::to_string(previous->height()));
-    scene_flow_field v = p.static_camera ? flow::solve_in_motion_region(solver, *previous, *frame, *p.static_camera)
-                         : p.warm_start && last_flow ? solver.solve(*previous, *frame, *last_flow)
-                                                     : solver.solve(*previous, *frame);
-    tracker.push(*frame, v, nullptr, sink);
-    if (observe) observe(i, *frame, &v);
-    if (p.warm_start) last_flow = std::move(v);
-    previous = std::move(frame);
-    ++i;
+  std::optional<rgbd_frame> frame = source.next();
+  std::optional<flow::motion_region_params> region = p.static_camera;
+  std::optional<noise_static_test> noise_test = p.noise_aware;
+  if (p.calibrate_noise && (noise_test || (region && region->noise)) && frame && frame->width() == previous->width() &&
+      frame->height() == previous->height())
+    if (const double s = estimate_noise_scale(*previous, *frame, noise_test ? noise_test->noise : *region->noise); s > 0) {
+      if (noise_test) noise_test->noise.scale *= s;
+      if (region && region->noise) region->noise->scale *= s;
+    }
+  auto run = [&](auto& tracker) {
+    auto sink = [&](trajectory&& t) { out.push_back(std::move(t)); };
+    tracker.push(*previous, sink);
+    if (observe) observe(0, *previous, nullptr);
+    std::size_t i = 1;
+    std::optional<scene_flow_field> last_flow;
+    for (; frame; frame = source.next()) {
+      if (frame->width() != previous->width() || frame->height() != previous->height())
+        throw invalid_argument("track_video: frame " + std::to_string(i) + " is " + std::to_string(frame->width()) + "x" +
+                               std::to_string(frame->height()) + ", frame 0 was " + std::to_string(previous->width()) +
+                               "x" + std::to_string(previous->height()));
+      scene_flow_field v = region ? flow::solve_in_motion_region(solver, *previous, *frame, *region)
+                           : p.warm_start && last_flow ? solver.solve(*previous, *frame, *last_flow)
+                                                       : solver.solve(*previous, *frame);
+      tracker.push(*frame, v, nullptr, sink);
+      if (observe) observe(i, *frame, &v);
+      if (p.warm_start) last_flow = std::move(v);
+      previous = std::move(frame);
+      ++i;
+    }
+    if (i < 2) throw invalid_argument("track_video: a one-frame video has no motion to track");
+    tracker.finish(sink);
+  };
+  if (!noise_test) {
+    dense_tracker<> tracker(p.sampling, {}, p.pruning, p.tracker);
+    run(tracker);
+    return out;
   }
-  if (i < 2) throw invalid_argument("track_video: a one-frame video has no motion to track");
-  tracker.finish(sink);
+  const noise_aware_pruning pruning{p.pruning, *noise_test};
+  dense_tracker<grid_sampling, median_flow_motion, noise_aware_pruning> tracker(p.sampling, {}, pruning, p.tracker);
+  run(tracker);
   return out;
 }
 
