@@ -1,10 +1,15 @@
 #include "kintraj/track/track_video.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
 #include "kintraj/io/vector_frame_source.hpp"
+#include "kintraj/synth/video.hpp"
+#include "kintraj/synth/variation.hpp"
 
 namespace {
 
@@ -79,4 +84,122 @@ TEST_CASE("track_video of a static scene accepts no tracks", "[track]") {
   p.flow_preset = kintraj::flow::preset::realtime;
   p.pruning.length = 4;
   CHECK(kintraj::track::track_video(src, p).empty());
+}
+
+namespace {
+
+// A rendered gesture (kintraj/synth, the demo's renderer) as a frame source over frames [first, last).
+struct rendered_frames {
+  const kintraj::synth::video* v;
+  int i, last;
+  std::optional<kintraj::rgbd_frame> next() {
+    if (i >= last) return std::nullopt;
+    return v->frame(i++);
+  }
+};
+
+// Accepted tracks of a rendered video, split by the surface their first pixel sees in the
+// noise-free render: static (wall, floor) or the body; body tracks count as moving when the
+// true path of their material point has an RMS spread of at least 1 cm (the old static threshold).
+struct surface_counts {
+  std::size_t total = 0, on_static = 0, moving = 0;
+};
+
+surface_counts count_surfaces(const kintraj::synth::video& v, int first, int last, const kintraj::track::video_tracking_params& p) {
+  using kintraj::synth::video;
+  rendered_frames src{&v, first, last};
+  const auto tracks = kintraj::track::track_video(src, p);
+  surface_counts c;
+  c.total = tracks.size();
+  kintraj::synth::render_buffers clean;
+  for (const auto& t : tracks) {
+    v.render_clean(first + t.start_frame, clean);
+    const int x = static_cast<int>(std::lround(t.pixels.front().x())), y = static_cast<int>(std::lround(t.pixels.front().y()));
+    const int part = clean.part(x, y);
+    if (part < 0 || part == video::wall_part || part == video::floor_part) {
+      ++c.on_static;
+      continue;
+    }
+    const Eigen::Vector3d local = clean.local(x, y).cast<double>();
+    std::vector<Eigen::Vector3d> truth;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < t.points.size(); ++i) {
+      truth.push_back(v.scene_at(first + t.start_frame + static_cast<int>(i)).parts[static_cast<std::size_t>(part)].to_camera(local));
+      mean += truth.back();
+    }
+    mean /= static_cast<double>(truth.size());
+    double ss = 0;
+    for (const auto& q : truth) ss += (q - mean).squaredNorm();
+    c.moving += std::sqrt(ss / static_cast<double>(truth.size())) >= 0.01;
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("track_video with the noise-aware test keeps static surfaces out under Kinect v1 noise", "[track][slow]") {
+  // A person drawing a ring in front of a wall at 2 m (person at 1.2 m) and at 4 m (person at
+  // 2.5 m), the demo's static-camera motion region, the Kinect v1 model at 1 and 2 times its
+  // noise; "moving" tracks are those on the body whose material point truly moves >= 1 cm RMS.
+  // Measured (docs/trajectories.md): at x1 the noise-aware test keeps 1.6 % and 2.6 % of its
+  // tracks on the wall and floor (the absolute 1 cm: 4.6 % and 96 %) and all moving ones; at x2
+  // 28 % and 80 % (absolute: 94 % and 88 %), the rest being wall points the flow drags along
+  // beside the moving arm, which no static test on the track can tell from lateral motion.
+  for (const double wall : {2.0, 4.0})
+    for (const double scale : {1.0, 2.0}) {
+      kintraj::synth::sequence_spec s;
+      s.motion.kind = kintraj::synth::gesture::ring;
+      s.stage.distance_m = wall == 2.0 ? 1.2 : 2.5;
+      s.wall_distance_m = wall;
+      s.sensor = kintraj::synth::sensor_at(s.sensor, scale);
+      const kintraj::synth::video v(s);
+      const int first = 10, last = std::min(v.size(), 70);
+      kintraj::track::video_tracking_params absolute;
+      absolute.flow_preset = kintraj::flow::preset::fast;
+      absolute.static_camera = kintraj::flow::motion_region_params{};
+      kintraj::track::video_tracking_params aware = absolute;
+      aware.noise_aware = kintraj::track::noise_static_test{};
+      const auto before = count_surfaces(v, first, last, absolute), after = count_surfaces(v, first, last, aware);
+      INFO("wall " << wall << " m, noise x" << scale << ": absolute 1 cm " << before.total << " tracks, " << before.on_static
+                   << " static, " << before.moving << " moving; noise-aware " << after.total << ", " << after.on_static << ", "
+                   << after.moving);
+      const double static_before = static_cast<double>(before.on_static) / static_cast<double>(before.total);
+      const double static_after = static_cast<double>(after.on_static) / static_cast<double>(after.total);
+      if (scale == 1.0) {
+        CHECK(static_after <= 0.05);
+        CHECK(after.moving >= 0.9 * static_cast<double>(before.moving));
+      } else {
+        CHECK(static_after <= 0.95 * static_before);
+        CHECK(after.on_static * 10 <= before.on_static);
+        CHECK(after.moving >= 0.8 * static_cast<double>(before.moving));
+      }
+    }
+}
+
+TEST_CASE("track_video with the noise-aware test finds tracks in every gesture at its smallest amplitude under x2 noise", "[track][slow]") {
+  // No gesture may be recognised by the absence of tracks: each of the renderer's five gestures,
+  // at its smallest documented amplitude (person 0.8 x repetition 0.9, docs/synth.md), slow
+  // (speed 0.8), the person at the far end of the range (2.5 m, wall at 4 m), twice the Kinect v1 noise.
+  for (const auto g : kintraj::synth::all_gestures) {
+    kintraj::synth::sequence_spec s;
+    s.motion.kind = g;
+    s.motion.amplitude = 0.72;
+    s.motion.speed = 0.8;
+    s.stage.distance_m = 2.5;
+    s.wall_distance_m = 4.0;
+    s.sensor = kintraj::synth::sensor_at(s.sensor, 2.0);
+    const kintraj::synth::video v(s);
+    double hand_moves = 0;
+    for (const auto& h : v.hand_paths())
+      for (const auto& p : h.points) hand_moves = std::max(hand_moves, (p - h.points.front()).norm());
+    kintraj::track::video_tracking_params p;
+    p.flow_preset = kintraj::flow::preset::fast;
+    p.static_camera = kintraj::flow::motion_region_params{};
+    p.noise_aware = kintraj::track::noise_static_test{};
+    rendered_frames src{&v, 0, v.size()};
+    const auto tracks = kintraj::track::track_video(src, p);
+    INFO(kintraj::synth::to_string(g) << ": the hand moves " << hand_moves << " m, " << tracks.size() << " tracks");
+    REQUIRE(hand_moves >= 0.05);
+    CHECK(tracks.size() >= 3);
+  }
 }

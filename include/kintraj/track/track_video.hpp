@@ -93,6 +93,9 @@ using video_observer = std::function<void(std::size_t, const rgbd_frame&, const 
 /// the scene flow of `energy` (any `scene_flow_energy<Terms...>`) and the solver of the preset.
 /// Frames must share one size (a change throws `invalid_argument`); a source with fewer
 /// than two frames throws `invalid_argument` (no motion can be seen in it).
+/// With `p.noise_aware` the tracker prunes with `noise_aware_pruning` (p.pruning's stop rules and
+/// erratic test, the noise-relative static test), and with `p.calibrate_noise` its noise model
+/// and the motion region's (when it has one) are scaled by `estimate_noise_scale` of frames 0 and 1.
 template <io::FrameSource Source, class Energy>
   requires(!std::same_as<std::remove_cvref_t<Energy>, video_tracking_params>)
 std::vector<trajectory> track_video(Source& source, Energy energy, const video_tracking_params& p = {},
