@@ -4,9 +4,13 @@
 //   kintraj_gesture predict --model model.yml --tracks tracks.csv | --sequence DIR
 // Sequence manifests and --sequence run scene flow + the dense tracker: --flow-preset P
 //   --static-camera on|off  --track-stride W  --track-length L  --min-spread M
+//   --static-test noise|spread (noise: relative to the Kinect v1 noise at the track's depth,
+//   calibrated per video; spread: the absolute --min-spread)  --region-noise on|off
+//   eval: videos with no descriptors are named in a warning; --strict on makes it an error (exit 1).
 //   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
 //                           [--difficulty X] [--noise X] [--variation X] [--protocol loso|train:K|...]
 //                           [--flow-preset fast|realtime|balanced|accurate] [--roi on|off]
+//                           [--static-test noise|spread] [--region-noise on|off] [--normalise on|off] [--strict on|off]
 // Protocols: loso (leave one subject out), kfold:K, subjects:a+b (test on those), train:K (every
 //   K-subject training set, testing on the other subjects: the paper's Table 4 is train:3 of 4);
 //   when folds test a video more than once, a per-fold table (training subjects -> accuracy)
@@ -15,7 +19,7 @@
 //   --noise X and --variation X set either scale alone (docs/synth.md).
 // Common options: --codebook K  --gestures a,b,c  --cache DIR  --preset paper|skeleton
 //   --kernel chi2|rbf|linear  --encoding hard|soft  --window L[:stride]  --channels all|0-3/4-7/...
-//   --features kin|bkin,pos,disp,shape  --pyramid LEVELS
+//   --features kin|bkin,pos,disp,shape  --pyramid LEVELS  --normalise on|off (kin: per-video scale and tempo)
 //   --step METRES  --sigma FRAMES  --fps F  --seed N  --C c1,c2,...
 // docs/learning.md describes the pipeline, the cache and the report.
 #include <unistd.h>
@@ -50,6 +54,10 @@ struct options {
   std::string features = "kin";
   int codebook = 250, window = 0, stride = 5, pyramid = 1;
   unsigned seed = 1;
+  bool strict = false;  ///< eval: videos without descriptors are an error, not a warning
+  /// `kin` features: rescale each video's tracks to a nominal size and tempo first
+  /// (kinematics/motion_normalisation.hpp).
+  bool normalise = false;
   kinematics::kinematic_params kin{};
   /// RGB-D sequences (sequence manifests, predict --sequence): scene flow + dense tracker.
   track::video_tracking_params tracking{};
@@ -61,6 +69,26 @@ track::video_tracking_params default_tracking() {
   t.flow_preset = flow::preset::fast;
   t.pruning.min_spread_m = 0.03;
   return t;
+}
+
+bool on_off(const std::string& flag, const std::string& v) {
+  if (v != "on" && v != "off") throw invalid_argument(flag + ": expected on or off, got '" + v + "'");
+  return v == "on";
+}
+
+/// --static-test noise|spread: the noise-aware static test (track/noise_aware_pruning.hpp,
+/// Kinect v1 noise calibrated on the first two frames) or the absolute --min-spread.
+void set_static_test(track::video_tracking_params& t, const std::string& v) {
+  if (v != "noise" && v != "spread") throw invalid_argument("--static-test: expected noise or spread, got '" + v + "'");
+  t.noise_aware = v == "noise" ? std::optional<track::noise_static_test>(track::noise_static_test{}) : std::nullopt;
+}
+
+/// --region-noise on|off: the static-camera motion region's depth threshold relative to the
+/// sensor noise (flow/motion_region.hpp) or the absolute 3 cm; needs the static camera.
+void set_region_noise(track::video_tracking_params& t, const std::string& v) {
+  const bool on = on_off("--region-noise", v);
+  if (on && !t.static_camera) throw invalid_argument("--region-noise on needs --static-camera on (or --roi on)");
+  if (t.static_camera) t.static_camera->noise = on ? std::optional<sensor_noise>(sensor_noise{}) : std::nullopt;
 }
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -134,6 +162,10 @@ options parse(int argc, char** argv) {
     } else if (k == "--track-stride") o.tracking.sampling.stride_px = static_cast<int>(integer(k, v, 1, 1000000));
     else if (k == "--track-length") o.tracking.pruning.length = static_cast<int>(integer(k, v, 0, 1000000));
     else if (k == "--min-spread") o.tracking.pruning.min_spread_m = number(k, v);
+    else if (k == "--static-test") set_static_test(o.tracking, v);
+    else if (k == "--region-noise") continue;
+    else if (k == "--strict") o.strict = on_off(k, v);
+    else if (k == "--normalise") o.normalise = on_off(k, v);
     else if (k == "--channels") o.channels = v;
     else if (k == "--features") o.features = v;
     else if (k == "--pyramid") {
@@ -157,6 +189,7 @@ options parse(int argc, char** argv) {
       if (p.size() > 1) o.stride = static_cast<int>(integer(k, p[1], 1, 1000000));
     } else throw invalid_argument("unknown option '" + k + "'");
   }
+  if (kv.count("--region-noise")) set_region_noise(o.tracking, kv["--region-noise"]);
   if (o.codebook < 1) throw invalid_argument("--codebook must be at least 1");
   if (o.window < 0 || o.stride < 1) throw invalid_argument("--window: need L >= 0 and stride >= 1");
   if (!(o.kin.step_m > 0) || !(o.kin.fps > 0) || !(o.kin.smoothing_sigma_frames >= 0)) throw invalid_argument("--step and --fps must be > 0, --sigma >= 0");
@@ -197,6 +230,7 @@ std::string descriptor_key(const options& o) {
                 o.window, o.stride, o.channels.c_str());
   std::string key = b;
   if (o.features != "kin" || o.pyramid != 1) key += "|feat=" + o.features + "|pyr=" + std::to_string(o.pyramid);
+  if (o.normalise) key += "|norm=extent,speed";
   return key;
 }
 
@@ -209,7 +243,12 @@ std::vector<Eigen::MatrixXd> group_matrices(const std::vector<trajectory>& raw, 
     parts.push_back(kinematics::pyramid_descriptor_matrices(f, ts, o.window, o.stride, o.pyramid));
   };
   for (const auto& name : split(o.features, ',')) {
-    if (name == "kin") add(kinematics::make_paper_descriptor(o.kin), raw);
+    if (name == "kin" && o.normalise) {
+      const auto m = kinematics::estimate_motion_normaliser(raw, o.kin.fps, o.kin.smoothing_sigma_frames);
+      kinematics::kinematic_params k = o.kin;
+      k.fps = m.fps_for(o.kin.fps);
+      add(kinematics::make_paper_descriptor(k), m.apply(raw));
+    } else if (name == "kin") add(kinematics::make_paper_descriptor(o.kin), raw);
     else if (name == "bkin") add(kinematics::make_paper_descriptor(o.kin), body);
     else if (name == "pos") add(kinematics::centroid{}, body);
     else if (name == "disp") add(kinematics::displacement{}, body);
@@ -249,6 +288,28 @@ learn::video_features describe(const std::vector<trajectory>& tracks, const opti
   return v;
 }
 
+/// True when a video gave no descriptor in any channel.
+bool no_descriptors(const learn::video_features& v) {
+  for (const auto& c : v.channels)
+    if (c.rows() > 0) return false;
+  return true;
+}
+
+/// Warns on stderr, naming them, about the videos that gave no descriptors (a class whose
+/// videos all give none would be "recognised" by that absence); with `strict` it is an error.
+void check_descriptors(const std::vector<learn::video_features>& videos, const std::vector<std::string>& names, bool strict) {
+  std::vector<std::string> empty;
+  for (std::size_t i = 0; i < videos.size(); ++i)
+    if (no_descriptors(videos[i])) empty.push_back(names[i]);
+  if (empty.empty()) return;
+  std::string list;
+  for (std::size_t i = 0; i < empty.size(); ++i) list += (i ? ", " : "") + empty[i];
+  const std::string msg = std::to_string(empty.size()) + " of " + std::to_string(videos.size()) +
+                          " videos gave no descriptors (no accepted tracks): " + list;
+  if (strict) throw error(msg + " (--strict on)");
+  std::fprintf(stderr, "kintraj_gesture: warning: %s\n", msg.c_str());
+}
+
 /// Progress over videos with ETA, on stderr, only when stderr is a terminal.
 class progress_bar {
  public:
@@ -276,6 +337,7 @@ struct dataset {
   std::vector<learn::video_features> videos;
   std::vector<int> labels;
   std::vector<std::string> subjects, classes;
+  std::vector<std::string> names;  ///< the video paths, for messages
 };
 
 dataset load(const options& o) {
@@ -322,6 +384,7 @@ dataset load(const options& o) {
     d.videos.push_back(std::move(*v));
     d.labels.push_back(static_cast<int>(std::lower_bound(d.classes.begin(), d.classes.end(), entries[i].gesture) - d.classes.begin()));
     d.subjects.push_back(entries[i].subject);
+    d.names.push_back(path.string());
     bar.update(i + 1);
   }
   if (cache) std::fprintf(stderr, "cache: %zu of %zu videos reused\n", hits, entries.size());
@@ -427,6 +490,7 @@ int eval(const options& o) {
   if (!o.report.empty() && fs::exists(o.report) && !fs::is_directory(o.report))
     throw file_error(o.report, "report folder: exists and is not a folder");
   const auto d = load(o);
+  check_descriptors(d.videos, d.names, o.strict);
   const auto proto = learn::protocol::parse(o.protocol);
   const auto folds = learn::make_folds(proto, d.subjects, d.labels, o.seed);
   progress_bar bar("folds", folds.size());
@@ -452,10 +516,12 @@ int train(const options& o) {
     fs << "descriptor" << "{" << "fps" << o.kin.fps << "sigma_frames" << o.kin.smoothing_sigma_frames << "step_m" << o.kin.step_m
        << "min_speed_mps" << o.kin.min_speed_mps << "min_height_m" << o.kin.min_height_m << "compress_tails" << int(o.kin.compress_tails)
        << "window" << o.window << "stride" << o.stride << "channels" << o.channels << "features" << o.features
-       << "pyramid" << o.pyramid << "}";
+       << "pyramid" << o.pyramid << "normalise" << int(o.normalise) << "}";
     fs << "tracking" << "{" << "flow_preset" << flow::to_string(o.tracking.flow_preset)
        << "static_camera" << int(o.tracking.static_camera.has_value()) << "stride_px" << o.tracking.sampling.stride_px
-       << "length" << o.tracking.pruning.length << "min_spread_m" << o.tracking.pruning.min_spread_m << "}";
+       << "length" << o.tracking.pruning.length << "min_spread_m" << o.tracking.pruning.min_spread_m
+       << "noise_aware" << int(o.tracking.noise_aware.has_value())
+       << "region_noise" << int(o.tracking.static_camera && o.tracking.static_camera->noise) << "}";
   });
   std::printf("trained on %zu videos, %zu classes (C = %g); model written to %s\n", d.videos.size(), d.classes.size(), m.chosen_c(), o.model.c_str());
   return 0;
@@ -478,12 +544,17 @@ int predict(options o) {
     o.channels = static_cast<std::string>(n["channels"]);
     if (!n["features"].empty()) o.features = static_cast<std::string>(n["features"]);  // older models: the paper's scalars
     if (!n["pyramid"].empty()) o.pyramid = static_cast<int>(n["pyramid"]);
+    o.normalise = !n["normalise"].empty() && static_cast<int>(n["normalise"]) != 0;  // older models: off
     if (const auto t = fs["tracking"]; !t.empty()) {  // the tracker the model was trained with
       o.tracking.flow_preset = flow::preset_from_string(static_cast<std::string>(t["flow_preset"]));
       o.tracking.static_camera = static_cast<int>(t["static_camera"]) ? std::optional<flow::motion_region_params>(flow::motion_region_params{}) : std::nullopt;
       o.tracking.sampling.stride_px = static_cast<int>(t["stride_px"]);
       o.tracking.pruning.length = static_cast<int>(t["length"]);
       o.tracking.pruning.min_spread_m = static_cast<double>(t["min_spread_m"]);
+      // Older models: the absolute static threshold, no noise-aware region.
+      set_static_test(o.tracking, !t["noise_aware"].empty() && static_cast<int>(t["noise_aware"]) ? "noise" : "spread");
+      if (o.tracking.static_camera)
+        set_region_noise(o.tracking, !t["region_noise"].empty() && static_cast<int>(t["region_noise"]) ? "on" : "off");
     }
   });
   const auto tracks = o.tracks.empty() ? learn::rgbd_sequence_provider(o.tracking).tracks(o.sequence) : io::read_trajectories(o.tracks);
@@ -509,6 +580,9 @@ struct demo_options {
   /// Static-track threshold, metres: above the Kinect's axial noise at the wall (about
   /// 1.6 cm at 3.2 m), so sensor jitter on the static background is not taken for motion.
   double min_spread_m = 0.03;
+  std::string static_test = "spread";  ///< noise | spread (see set_static_test)
+  bool region_noise = false;
+  bool strict = false;
   bool roi = true;
   std::string protocol = "loso";
   options learning{};
@@ -540,6 +614,10 @@ demo_options parse_demo(int argc, char** argv) {
     else if (k == "--length") d.length = static_cast<int>(integer(k, v, 0, 1000000));
     else if (k == "--roi") d.roi = v != "off";
     else if (k == "--min-spread") d.min_spread_m = number(k, v);
+    else if (k == "--static-test") d.static_test = v;
+    else if (k == "--region-noise") d.region_noise = on_off(k, v);
+    else if (k == "--strict") d.strict = on_off(k, v);
+    else if (k == "--normalise") d.learning.normalise = on_off(k, v);
     else if (k == "--encoding") d.learning.encoding = v;
     else if (k == "--step") d.learning.kin.step_m = number(k, v);
     else if (k == "--sigma") d.learning.kin.smoothing_sigma_frames = number(k, v);
@@ -596,9 +674,9 @@ int demo(int argc, char** argv) {
   std::printf("kintraj demo: %zu synthetic RGB-D videos (%d subjects x %zu gestures x %d repetitions), %dx%d at %g fps, %zu frames\n",
               specs.size(), d.data.subjects, d.data.gestures.size(), d.data.repetitions, d.data.width, d.data.height,
               d.data.fps, total_frames);
-  std::printf("pipeline: scene flow (%s preset%s) -> dense trajectories (W = %d px, L = %d) -> kinematic words (k = %d) -> %s SVM\n",
-              flow::to_string(d.flow_preset), d.roi ? ", static-camera motion region" : "", d.stride, d.length,
-              d.learning.codebook, d.learning.kernel.c_str());
+  std::printf("pipeline: scene flow (%s preset%s) -> dense trajectories (W = %d px, L = %d, static test %s) -> kinematic words (k = %d) -> %s SVM\n",
+              flow::to_string(d.flow_preset), d.roi ? (d.region_noise ? ", noise-aware static-camera motion region" : ", static-camera motion region") : "",
+              d.stride, d.length, d.static_test == "noise" ? "noise-aware" : "3 cm spread", d.learning.codebook, d.learning.kernel.c_str());
   std::fflush(stdout);
 
   track::video_tracking_params tp;
@@ -607,6 +685,8 @@ int demo(int argc, char** argv) {
   tp.pruning.length = d.length;
   tp.pruning.min_spread_m = d.min_spread_m;
   if (d.roi) tp.static_camera = flow::motion_region_params{};
+  set_static_test(tp, d.static_test);
+  if (d.roi) set_region_noise(tp, d.region_noise ? "on" : "off");
 
   std::vector<learn::video_features> videos(specs.size());
   std::vector<std::size_t> track_counts(specs.size());
@@ -640,6 +720,11 @@ int demo(int argc, char** argv) {
   for (auto n : track_counts) all_tracks += n;
   std::printf("trajectories: %zu accepted (%.0f per video) in %.1f s (%.0f frames/s)\n", all_tracks,
               double(all_tracks) / double(specs.size()), t_tracks, double(total_frames) / t_tracks);
+  {
+    std::vector<std::string> names;
+    for (const auto& s : specs) names.push_back(s.name);
+    check_descriptors(videos, names, d.strict);
+  }
 
   const auto r = learn::cross_validate(videos, labels, sorted, folds, classifier(d.learning));
   auto params = params_json(d.learning);
@@ -650,6 +735,9 @@ int demo(int argc, char** argv) {
   params.emplace_back("size", "\"" + std::to_string(d.data.width) + "x" + std::to_string(d.data.height) + "\"");
   params.emplace_back("tracker_stride", std::to_string(d.stride));
   params.emplace_back("tracker_length", std::to_string(d.length));
+  params.emplace_back("static_test", "\"" + d.static_test + "\"");
+  params.emplace_back("region_noise", d.region_noise ? "true" : "false");
+  params.emplace_back("normalise", d.learning.normalise ? "true" : "false");
   const auto rep = fold_report(r, folds, per_fold, labels, subjects, sorted, d.protocol, params);
   std::printf("\n");
   learn::print_report(stdout, rep);
