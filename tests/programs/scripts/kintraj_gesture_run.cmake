@@ -102,3 +102,17 @@ run_fails("rgb" eval --dataset "${WORK}/bad/seq.csv")
 if(EXISTS "${WORK}/bad/report")
   message(FATAL_ERROR "a failed run left a report behind")
 endif()
+
+# a video without tracks is named in a warning (a class must not be recognised by absence);
+# --strict on makes it an error
+file(COPY "${WORK}/data/" DESTINATION "${WORK}/empty")
+file(WRITE "${WORK}/empty/tracks/p1_wave2.csv" "track_id,frame,x,y,z,u,v\n")
+run_ok(eval --dataset "${WORK}/empty/manifest.csv" --protocol loso --codebook 8 --C 10)
+if(NOT ERR MATCHES "1 of 48 videos gave no descriptors.*p1_wave2.csv")
+  message(FATAL_ERROR "no warning naming the video without tracks:\n${ERR}")
+endif()
+run_fails("gave no descriptors.*p1_wave2.csv.*--strict" eval --dataset "${WORK}/empty/manifest.csv" --protocol loso --codebook 8 --C 10 --strict on)
+run_ok(eval --dataset "${WORK}/data/manifest.csv" --protocol loso --codebook 8 --C 10 --strict on)
+if(ERR MATCHES "no descriptors")
+  message(FATAL_ERROR "a warning although every video has tracks:\n${ERR}")
+endif()
