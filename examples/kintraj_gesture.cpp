@@ -4,7 +4,7 @@
 //   kintraj_gesture predict --model model.yml --tracks tracks.csv | --sequence DIR
 // Sequence manifests and --sequence run scene flow + the dense tracker: --flow-preset P
 //   --static-camera on|off  --track-stride W  --track-length L  --min-spread M
-//   --static-test noise|spread (noise: relative to the Kinect v1 noise at the track's depth,
+//   --static-test noise|spread (default noise: relative to the Kinect v1 noise at the track's depth,
 //   calibrated per video; spread: the absolute --min-spread)  --region-noise on|off
 //   eval: videos with no descriptors are named in a warning; --strict on makes it an error (exit 1).
 //   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
@@ -63,11 +63,14 @@ struct options {
   track::video_tracking_params tracking{};
 };
 
-/// The tracker defaults of sequence inputs: Kinect-noise-aware static threshold (docs/learning.md).
+/// The tracker defaults of sequence inputs: the `fast` flow and the noise-aware static test
+/// (track/noise_aware_pruning.hpp, Kinect v1 noise calibrated on each video's first two frames;
+/// docs/trajectories.md, docs/results.md); 3 cm is the absolute threshold of --static-test spread.
 track::video_tracking_params default_tracking() {
   track::video_tracking_params t;
   t.flow_preset = flow::preset::fast;
   t.pruning.min_spread_m = 0.03;
+  t.noise_aware = track::noise_static_test{};
   return t;
 }
 
@@ -580,7 +583,7 @@ struct demo_options {
   /// Static-track threshold, metres: above the Kinect's axial noise at the wall (about
   /// 1.6 cm at 3.2 m), so sensor jitter on the static background is not taken for motion.
   double min_spread_m = 0.03;
-  std::string static_test = "spread";  ///< noise | spread (see set_static_test)
+  std::string static_test = "noise";  ///< noise | spread (see set_static_test; docs/results.md measures both)
   bool region_noise = false;
   bool strict = false;
   bool roi = true;
@@ -676,7 +679,7 @@ int demo(int argc, char** argv) {
               d.data.fps, total_frames);
   std::printf("pipeline: scene flow (%s preset%s) -> dense trajectories (W = %d px, L = %d, static test %s) -> kinematic words (k = %d) -> %s SVM\n",
               flow::to_string(d.flow_preset), d.roi ? (d.region_noise ? ", noise-aware static-camera motion region" : ", static-camera motion region") : "",
-              d.stride, d.length, d.static_test == "noise" ? "noise-aware" : "3 cm spread", d.learning.codebook, d.learning.kernel.c_str());
+              d.stride, d.length, d.static_test == "noise" ? "noise-aware" : "absolute spread", d.learning.codebook, d.learning.kernel.c_str());
   std::fflush(stdout);
 
   track::video_tracking_params tp;
