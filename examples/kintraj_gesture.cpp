@@ -579,7 +579,7 @@ struct demo_options {
   /// Static-track threshold, metres: above the Kinect's axial noise at the wall (about
   /// 1.6 cm at 3.2 m), so sensor jitter on the static background is not taken for motion.
   double min_spread_m = 0.03;
-  std::string static_test = "noise";  ///< noise | spread (see set_static_test; docs/results.md measures both)
+  std::string static_test = "spread";  ///< noise | spread (see set_static_test; docs/results.md measures both: spread is the better at the default difficulty, noise under more sensor noise)
   bool region_noise = false;
   bool strict = false;
   bool roi = true;
