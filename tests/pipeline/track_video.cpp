@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -111,9 +112,13 @@ surface_counts count_surfaces(const kintraj::synth::video& v, int first, int las
   const auto tracks = kintraj::pipeline::track_video(src, p);
   surface_counts c;
   c.total = tracks.size();
-  kintraj::synth::render_buffers clean;
+  // One clean render per start frame, not per track: at x2 noise the absolute test keeps
+  // thousands of tracks, and rendering for each one made this test take minutes.
+  std::map<int, kintraj::synth::render_buffers> renders;
   for (const auto& t : tracks) {
-    v.render_clean(first + t.start_frame, clean);
+    auto [it, fresh] = renders.try_emplace(first + t.start_frame);
+    if (fresh) v.render_clean(it->first, it->second);
+    const auto& clean = it->second;
     const int x = static_cast<int>(std::lround(t.pixels.front().x())), y = static_cast<int>(std::lround(t.pixels.front().y()));
     const int part = clean.part(x, y);
     if (part < 0 || part == video::wall_part || part == video::floor_part) {
