@@ -122,7 +122,7 @@ int run(const options& o) {
     if (!f) break;
     ++n;
     if (!o.record.empty()) {
-      if (!writer) writer.emplace(o.record, f->camera);
+      if (!writer) writer.emplace(o.record, f->camera, 30.0);  // OpenNI2 streams at 30 fps (io/openni2.hpp)
       writer->append(*f);
     }
     cv::Mat bgr;

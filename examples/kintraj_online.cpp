@@ -66,9 +66,12 @@ int run(const options& o) {
   if (!o.out.empty()) io::check_output_path(o.out, io::standard_output::allowed);
   // With "--out -" standard output carries the CSV: the decision lines go to stderr.
   std::FILE* human = io::is_standard_output(o.out) ? stderr : stdout;
-  pipeline::online_recognizer<> r(pipeline::load_online_model(o.model), o.online);
+  const pipeline::online_model model = pipeline::load_online_model(o.model);
+  pipeline::online_recognizer<> r(model, o.online);
   io::rgbd_sequence seq(o.sequence);
   seq.require_frames(2, "online recognition");
+  std::fprintf(stderr, "kintraj_online: %s: %s\n", o.sequence.c_str(), seq.setup().c_str());
+  pipeline::check_sequence_fps(seq, model.descriptors.kin.fps);  // windows and speeds are per second
   std::vector<std::filesystem::path> inputs = {o.model};
   for (std::size_t i = 0; i < seq.size(); ++i) {
     inputs.push_back(seq.files(i).colour);

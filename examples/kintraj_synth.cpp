@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
     if (fs::exists(o.out) && !fs::is_directory(o.out)) throw kintraj::file_error(o.out, "exists and is not a folder");
     make_dir(o.out);
     const std::vector<kintraj::synth::sequence_spec> specs = kintraj::synth::make_dataset(o.data);
-    kintraj::io::write_camera(o.out / "camera.yaml", specs.front().camera());
+    kintraj::io::write_camera(o.out / "camera.yaml", specs.front().camera(), specs.front().fps);
 
     const bool tty = ::isatty(2) != 0;
     std::atomic<int> done{0};

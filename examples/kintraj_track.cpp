@@ -105,6 +105,7 @@ int run(const arguments& a) {
   io::sequence_options options;
   if (!a.camera.empty()) options.camera = io::read_camera(a.camera);
   io::rgbd_sequence sequence(a.sequence, options);
+  std::fprintf(stderr, "kintraj_track: %s: %s\n", a.sequence.string().c_str(), sequence.setup().c_str());
   const std::size_t n = sequence.size();
   sequence.require_frames(2, "tracking");
   io::check_output_path(a.out, io::standard_output::allowed);

@@ -102,7 +102,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ++files;
   }
   return fuzz::expect_only_kintraj_errors([&] {
-    io::rgbd_sequence s(r);
+    io::sequence_options o;
+    o.sensor = "kinect-v1";  // no camera.yaml in the scratch folder: name the sensor
+    io::rgbd_sequence s(r, o);
     exercise(s);
   });
 }

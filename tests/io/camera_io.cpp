@@ -15,14 +15,53 @@ TEST_CASE("camera.yaml round trips", "[io]") {
   CHECK(kintraj::io::read_camera(tmp / "camera.yaml") == cam);
 }
 
-TEST_CASE("camera.yaml is found in the sequence folder, then its parent", "[io]") {
+TEST_CASE("camera.yaml is the nearest one in the sequence folder or above it", "[io]") {
   temp_dir tmp;
-  std::filesystem::create_directories(tmp / "seq");
-  CHECK_FALSE(kintraj::io::find_camera_file(tmp / "seq").has_value());
-  kintraj::io::write_camera(tmp / "camera.yaml", {});
-  CHECK(kintraj::io::find_camera_file(tmp / "seq") == tmp / "camera.yaml");
-  kintraj::io::write_camera(tmp / "seq" / "camera.yaml", {});
-  CHECK(kintraj::io::find_camera_file(tmp / "seq") == tmp / "seq" / "camera.yaml");
+  // A dataset with one camera.yaml at its root over subject/gesture/repetition folders.
+  const auto rep = tmp / "data" / "s1" / "wave" / "r0";
+  std::filesystem::create_directories(rep);
+  const auto nearest = kintraj::io::find_camera_file(rep);
+  CHECK((!nearest || !nearest->string().starts_with(tmp.path().string())));  // none inside the dataset yet
+  kintraj::io::write_camera(tmp / "data" / "camera.yaml", {});
+  CHECK(kintraj::io::find_camera_file(rep) == tmp / "data" / "camera.yaml");
+  CHECK(kintraj::io::find_camera_file(rep / "") == tmp / "data" / "camera.yaml");  // trailing separator
+  kintraj::io::write_camera(tmp / "data" / "s1" / "camera.yaml", {});
+  CHECK(kintraj::io::find_camera_file(rep) == tmp / "data" / "s1" / "camera.yaml");
+  kintraj::io::write_camera(rep / "camera.yaml", {});
+  CHECK(kintraj::io::find_camera_file(rep) == rep / "camera.yaml");
+}
+
+TEST_CASE("camera.yaml keeps the frame rate, and files without one read as unknown", "[io]") {
+  temp_dir tmp;
+  const kintraj::pinhole_camera<double> cam{262.5, 262.5, 159.5, 119.5, 1000};
+  kintraj::io::write_camera(tmp / "a.yaml", cam, 10.0);
+  const auto a = kintraj::io::read_camera_file(tmp / "a.yaml");
+  CHECK(a.camera == cam);
+  REQUIRE(a.fps);
+  CHECK(*a.fps == 10.0);
+  kintraj::io::write_camera(tmp / "b.yaml", cam);
+  CHECK_FALSE(kintraj::io::read_camera_file(tmp / "b.yaml").fps);
+  CHECK_THROWS_AS(kintraj::io::write_camera(tmp / "c.yaml", cam, 0.0), kintraj::invalid_argument);
+  std::ofstream(tmp / "d.yaml") << "%YAML:1.0\nfx: 1\nfy: 1\ncx: 0\ncy: 0\ndepth_scale: 1000\nfps: -5\n";
+  CHECK_THROWS_WITH(kintraj::io::read_camera_file(tmp / "d.yaml"), Catch::Contains("d.yaml") && Catch::Contains("fps"));
+}
+
+TEST_CASE("named sensors scale their intrinsics to the frame size and refuse other aspect ratios", "[io]") {
+  using kintraj::io::sensor_model_named;
+  const auto& v1 = sensor_model_named("kinect-v1");
+  CHECK(v1.camera_for(640, 480) == kintraj::kinect_v1_camera<double>());
+  const auto half = v1.camera_for(320, 240);
+  CHECK(half == kintraj::kinect_v1_camera<double>().scaled(0.5));
+  // The law of a rescaled camera: a 3-D point lands on the same place of the picture, pixel
+  // centres mapped by x' = (x + 0.5) s - 0.5.
+  const Eigen::Vector3d P(0.31, -0.22, 1.7);
+  const auto full_px = v1.camera.project(P), half_px = half.project(P);
+  CHECK(half_px.x() == Approx((full_px.x() + 0.5) * 0.5 - 0.5));
+  CHECK(half_px.y() == Approx((full_px.y() + 0.5) * 0.5 - 0.5));
+  CHECK(sensor_model_named("tum").camera_for(640, 480).depth_scale == 5000);
+  CHECK(sensor_model_named("kinect-v2").camera_for(512, 424).cx == Approx(255.5));
+  CHECK_THROWS_WITH(v1.camera_for(320, 200), Catch::Contains("320x200") && Catch::Contains("640x480"));
+  CHECK_THROWS_WITH(sensor_model_named("kinect-v3"), Catch::Contains("kinect-v3") && Catch::Contains("kinect-v1, tum, kinect-v2"));
 }
 
 TEST_CASE("the shared Teddy camera reads as documented", "[io]") {

@@ -30,7 +30,7 @@ kintraj::rgbd_frame random_frame(int w, int h, unsigned seed, double depth_scale
       depth.at<std::uint16_t>(y, x) =
           (x * 3 + y + seed) % 5 == 0 ? 0 : static_cast<std::uint16_t>(std::lround(z(rng) * depth_scale / 8));
     }
-  auto cam = kintraj::kinect_v1_camera<double>();
+  auto cam = kintraj::kinect_v1_camera<double>().scaled(w / 640.0);  // principal point inside the frame
   cam.depth_scale = depth_scale;
   return kintraj::make_rgbd_frame(bgr, depth, cam);
 }
@@ -129,7 +129,7 @@ TEST_CASE("sequence readers satisfy the frame-source laws", "[io]") {
   INFO(r1.message());
   CHECK(r1.ok());
   CHECK(r1.frames == 4);
-  write_tum(tmp / "b", random_frames(3, 10, 8, 5000));
+  write_tum(tmp / "b", random_frames(3, 12, 9, 5000));
   io::rgbd_sequence tum(tmp / "b");
   const auto r2 = kintraj::testing::check_frame_source_laws(tum);
   INFO(r2.message());
@@ -147,22 +147,23 @@ TEST_CASE("the folder layout orders names naturally and matches stems", "[io]") 
     io::write_rgbd_frame(tmp / "rgb" / (std::string(names[i]) + ".png"), tmp / "depth" / (std::string(names[i]) + ".png"),
                          frames[i]);
   write_text(tmp / "rgb" / "notes.txt", "not an image");
-  io::rgbd_sequence s(tmp.path());
+  io::rgbd_sequence s(tmp.path(), {.sensor = "kinect-v1"});
   REQUIRE(s.size() == 3);
   CHECK(s.files(0).colour.stem() == "f1");
   CHECK(s.files(1).colour.stem() == "f2");
   CHECK(s.files(2).colour.stem() == "f10");
   require_same_pixels(s.frame(2), frames[1]);
-  CHECK_FALSE(s.camera_file());  // no camera.yaml: Kinect v1 defaults, depth scale 1000
-  CHECK(s.camera() == kintraj::kinect_v1_camera<double>());
+  CHECK_FALSE(s.camera_file());  // no camera.yaml: the named sensor, scaled to the frames
+  CHECK(s.camera() == kintraj::kinect_v1_camera<double>().scaled(8 / 640.0));
+  CHECK(s.camera_source() == "sensor kinect-v1");
 
   SECTION("a colour image without depth is named") {
     io::write_image_file(tmp / "rgb" / "f5.png", kintraj::colour_to_mat_bgr(frames[0]));
-    CHECK_THROWS_WITH(io::rgbd_sequence(tmp.path()), Contains("f5.png") && Contains("no depth image"));
+    CHECK_THROWS_WITH(io::rgbd_sequence(tmp.path(), {.sensor = "kinect-v1"}), Contains("f5.png") && Contains("no depth image"));
   }
   SECTION("a depth image without colour is named") {
     io::write_image_file(tmp / "depth" / "f0.png", kintraj::depth_to_mat16(frames[0].depth_m, 1000));
-    CHECK_THROWS_WITH(io::rgbd_sequence(tmp.path()), Contains("f0.png") && Contains("no colour image"));
+    CHECK_THROWS_WITH(io::rgbd_sequence(tmp.path(), {.sensor = "kinect-v1"}), Contains("f0.png") && Contains("no colour image"));
   }
 }
 
@@ -174,20 +175,24 @@ TEST_CASE("the TUM layout round trips and associates by nearest time", "[io]") {
   CHECK(s.layout() == io::sequence_layout::tum);
   REQUIRE(s.size() == 4);
   CHECK(s.camera().depth_scale == 5000);  // TUM default without camera.yaml
+  CHECK(s.camera() == io::sensor_model_named("tum").camera_for(12, 9));
+  CHECK(s.camera_source() == "TUM defaults");
+  CHECK(s.fps() == Approx(30).epsilon(1e-4));  // from the lists' timestamps, 1/30 s apart
+  CHECK(s.fps_source() == "timestamps");
   REQUIRE(s.unmatched_colour().size() == 1);
   for (std::size_t i = 0; i < 4; ++i) {
     CHECK(s.timestamp(i) == Approx(1000 + i / 30.0).epsilon(0).margin(1e-6));  // 6 decimals in rgb.txt
     require_same_pixels(s.frame(i), frames[i]);
   }
   SECTION("a caller camera overrides the default") {
-    auto cam = kintraj::kinect_v1_camera<double>();
+    auto cam = kintraj::kinect_v1_camera<double>().scaled(12 / 640.0);
     cam.fx = 600;
     cam.depth_scale = 5000;
     io::rgbd_sequence o(tmp.path(), {.camera = cam});
     CHECK(o.camera().fx == 600);
   }
   SECTION("camera.yaml of the parent folder is used") {
-    auto cam = kintraj::kinect_v1_camera<double>();
+    auto cam = kintraj::kinect_v1_camera<double>().scaled(12 / 640.0);
     cam.cx = 5;
     cam.depth_scale = 5000;
     fs::create_directories(tmp / "sub");
@@ -366,7 +371,9 @@ TEST_CASE("the sequence writer refuses to mix sequences and enforces the laws", 
   io::sequence_writer w(tmp / "s", frames[0].camera);
   w.append(frames[0]);
   CHECK_THROWS_WITH(io::sequence_writer(tmp / "s", frames[0].camera), Contains("rgb") && Contains("already holds"));
-  CHECK_THROWS_WITH(w.append(random_frame(4, 6, 3)), Contains("4x6"));
+  auto narrow = random_frame(4, 6, 3);
+  narrow.camera = frames[0].camera;
+  CHECK_THROWS_WITH(w.append(narrow), Contains("4x6"));
   auto other = frames[1];
   other.camera.fx = 1;
   CHECK_THROWS_WITH(w.append(other), Contains("camera"));
@@ -390,4 +397,58 @@ TEST_CASE("the shared TUM pair opens as a two-frame file list", "[io]") {
   INFO(r.message());
   CHECK(r.ok());
   CHECK(r.frames == 2);
+}
+
+TEST_CASE("a folder without camera.yaml is refused unless a camera or sensor is named", "[io]") {
+  temp_dir tmp;
+  // TUM frames (depth in 1/5000 m) in the folder layout, with no camera.yaml anywhere above.
+  const auto frames = random_frames(3, 16, 12, 5000);
+  fs::create_directories(tmp / "seq" / "rgb");
+  fs::create_directories(tmp / "seq" / "depth");
+  for (int i = 0; i < 3; ++i)
+    io::write_rgbd_frame(tmp / "seq" / "rgb" / (std::to_string(i) + ".png"), tmp / "seq" / "depth" / (std::to_string(i) + ".png"),
+                         frames[static_cast<std::size_t>(i)]);
+  if (io::find_camera_file(tmp / "seq")) {
+    WARN("a camera.yaml above the temporary folder (" << io::find_camera_file(tmp / "seq")->string() << "): check skipped");
+  } else {
+    CHECK_THROWS_WITH(io::rgbd_sequence(tmp / "seq"), Contains("seq") && Contains("no camera.yaml") && Contains("kinect-v1"));
+  }
+  CHECK_THROWS_WITH(io::rgbd_sequence(tmp / "seq", {.sensor = "kinect"}), Contains("unknown sensor 'kinect'"));
+  // Named as TUM, the depth reads back in metres as written (a 1000 scale would put it 5x too far).
+  io::rgbd_sequence s(tmp / "seq", {.sensor = "tum"});
+  CHECK(s.camera().depth_scale == 5000);
+  CHECK(s.camera() == io::sensor_model_named("tum").camera_for(16, 12));
+  CHECK(s.fps_source() == "sensor tum");
+  CHECK(s.setup().find("16x12") != std::string::npos);
+  require_same_pixels(s.frame(1), frames[1]);
+}
+
+TEST_CASE("the frame rate comes from camera.yaml, and a caller's overrides it", "[io]") {
+  temp_dir tmp;
+  const auto frames = random_frames(4, 16, 12);
+  io::write_sequence(tmp / "seq", frames, 10.0);
+  io::rgbd_sequence s(tmp / "seq");
+  CHECK(s.fps() == 10.0);
+  CHECK(s.fps_source() == "camera.yaml");
+  CHECK(s.timestamp(3) == Approx(0.3));
+  CHECK(s.frame(2).timestamp_s == Approx(0.2));
+  io::rgbd_sequence o(tmp / "seq", {.fps = 15.0});
+  CHECK(o.fps_source() == "given");
+  CHECK(o.timestamp(3) == Approx(0.2));
+  // A camera.yaml written without a frame rate: 30 is assumed, and said so.
+  io::write_camera(tmp / "seq" / "camera.yaml", frames[0].camera);
+  io::rgbd_sequence old(tmp / "seq");
+  CHECK(old.fps() == 30.0);
+  CHECK(old.fps_source().find("assumed") == 0);
+}
+
+TEST_CASE("intrinsics for another image size are refused when the sequence is opened", "[io]") {
+  temp_dir tmp;
+  auto frames = random_frames(2, 32, 24);
+  io::write_sequence(tmp / "seq", frames);
+  // The 640x480 Kinect v1 camera for 32x24 frames: the principal point (319.5, 239.5) is outside.
+  io::write_camera(tmp / "seq" / "camera.yaml", kintraj::kinect_v1_camera<double>());
+  CHECK_THROWS_WITH(io::rgbd_sequence(tmp / "seq"), Contains("000000.png") && Contains("principal point") && Contains("32x24"));
+  CHECK_THROWS_WITH(io::rgbd_sequence(tmp / "seq", {.camera = kintraj::kinect_v1_camera<double>()}), Contains("outside"));
+  CHECK_NOTHROW(io::rgbd_sequence(tmp / "seq", {.camera = kintraj::kinect_v1_camera<double>().scaled(32 / 640.0)}));
 }

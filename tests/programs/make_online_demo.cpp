@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
     m.classifier.fit(ptrs, labels, {"ring", "push"});
     pipeline::save_online_model(dir / "model.yml", m);
     synth::playlist stream(synth::gesture_sequence(o, 1, o.gestures, 0, 0.5));
-    const std::size_t n = io::write_sequence(dir / "sequence", stream);
+    const std::size_t n = io::write_sequence(dir / "sequence", stream, o.fps);
     std::ofstream played(dir / "played.csv");
     played << "gesture,first_frame,last_frame\n";
     for (const auto& g : stream.played()) played << synth::to_string(g.kind) << ',' << g.first_frame << ',' << g.last_frame << '\n';

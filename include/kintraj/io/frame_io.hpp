@@ -173,6 +173,28 @@ inline std::optional<std::pair<long long, long long>> announced_image_size(const
   return std::nullopt;
 }
 
+/// The width and height of an image file from its header, without decoding it (e.g.
+/// to size a camera before any frame is read).  Throws `file_error` naming the file when it
+/// is missing, not an image format of `sniff_image_format`, or its header holds no size.
+inline std::pair<long long, long long> image_file_size(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw file_error(path, std::filesystem::exists(path) ? "cannot open" : "file not found");
+  // The sizes of PNG, BMP, PNM, TIFF's usual first IFD and WebP are in the first bytes; a
+  // JPEG's frame header follows its EXIF/ICC segments, so it gets the whole file.
+  std::vector<unsigned char> bytes(64 * 1024);
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  const char* format = sniff_image_format(bytes);
+  if (!format) throw file_error(path, "not an image kintraj reads (PNG, JPEG, TIFF, BMP, PNM or WebP by its first bytes)");
+  auto size = announced_image_size(bytes, format);
+  if (!size && in) {
+    bytes.insert(bytes.end(), std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    size = announced_image_size(bytes, format);
+  }
+  if (!size) throw file_error(path, std::string("no image size in the ") + format + " header");
+  return *size;
+}
+
 }  // namespace detail
 
 /// Reads an image with `cv::imdecode(IMREAD_UNCHANGED)`; throws `file_error` when

@@ -7,7 +7,7 @@
 ///
 ///  - folders:   `<dir>/rgb/*.png` and `<dir>/depth/*.png` with the same stems,
 ///               ordered naturally (digit runs by value, so 2.png < 10.png);
-///               timestamps i / fps.
+///               timestamps i / fps (fps from camera.yaml).
 ///  - tum:       the TUM RGB-D benchmark layout: `<dir>/rgb.txt`, `<dir>/depth.txt`
 ///               with `timestamp filename` lines and `#` comments; colour and depth
 ///               associated by nearest timestamp (see `associate_by_time`).
@@ -62,13 +62,18 @@ struct frame_files {
   double timestamp_s = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// How to open a sequence.
+/// How to open a sequence.  Camera and frame rate are never guessed silently: see
+/// `rgbd_sequence` for the order in which they are looked for.
 struct sequence_options {
   sequence_layout layout = sequence_layout::automatic;
-  /// Overrides the camera.yaml of the sequence (and the defaults when there is none).
-  std::optional<pinhole_camera<double>> camera;
-  /// Frames per second of the folder and file-list layouts: timestamp of frame i = i / fps.
-  double fps = 30;
+  /// Overrides the camera.yaml of the sequence.
+  std::optional<pinhole_camera<double>> camera = std::nullopt;
+  /// A named sensor (`sensor_model_named`: kinect-v1, kinect-v2, tum) whose defaults,
+  /// scaled to the frame size, serve when no camera.yaml is found.
+  std::optional<std::string> sensor = std::nullopt;
+  /// Overrides the frame rate (frames per second) of camera.yaml or the sensor; the
+  /// folder and file-list layouts put frame i at i / fps.
+  std::optional<double> fps = std::nullopt;
   /// TUM association tolerance, seconds (TUM's associate.py uses 0.02).
   double max_time_difference_s = 0.02;
 };
@@ -210,10 +215,17 @@ inline std::vector<frame_files> frame_files_from_pairs(const std::vector<std::fi
 /// frames are decoded only by `frame(i)` / `next()`, so long sequences never sit
 /// in memory.  Models `SizedFrameSource`.
 ///
-/// Camera: `options.camera` if given, else `<folder>/camera.yaml`, else
-/// `<folder>/../camera.yaml` (`find_camera_file`), else the Kinect v1 defaults with
-/// depth_scale 1000 (5000 for the TUM layout).  The folder of a file list is the
-/// folder of its first colour file.
+/// Camera: `options.camera` if given, else the nearest camera.yaml in the folder or
+/// any folder above it (`find_camera_file`), else the named `options.sensor` scaled to
+/// the frame size, else, for the TUM layout only, TUM's documented defaults (depth in
+/// 1/5000 m); anything else is a `file_error` asking for one of them (a folder of PNGs
+/// says nothing about its depth units, and a wrong guess puts the scene 5 times too far).
+/// The camera's principal point must lie inside the first frame (intrinsics for another
+/// image size are refused).  The folder of a file list is the folder of its first colour file.
+///
+/// Frame rate: `options.fps`, else camera.yaml's `fps`, else the TUM lists' timestamps
+/// (frames / duration), else the sensor's, else 30 (`fps_source()` then says it was assumed).
+/// `setup()` describes both in one line for programs to print.
 ///
 /// Errors are `file_error`s naming the file: a missing folder or file, a folder that
 /// is no known layout, no frames, a colour image without a depth image of the same
@@ -234,7 +246,7 @@ class rgbd_sequence {
     if (layout_ == sequence_layout::folders) open_folders();
     else if (layout_ == sequence_layout::tum) open_tum();
     else throw invalid_argument("rgbd_sequence: the file_list layout is opened from a list of frame_files");
-    set_camera(layout_ == sequence_layout::tum ? 5000.0 : 1000.0);
+    set_camera();
   }
 
   /// An explicit list of frames (layout file_list).  Timestamps are the given ones,
@@ -251,11 +263,11 @@ class rgbd_sequence {
         if (!std::filesystem::is_regular_file(*p)) throw file_error(*p, "file not found");
       if (std::isnan(files_[i].timestamp_s) == timed)
         throw invalid_argument("rgbd_sequence: timestamps given for some frames of the list but not others");
-      if (!timed) files_[i].timestamp_s = static_cast<double>(i) / options_.fps;
-      else if (i > 0 && files_[i].timestamp_s < files_[i - 1].timestamp_s)
+      if (timed && i > 0 && files_[i].timestamp_s < files_[i - 1].timestamp_s)
         throw file_error(files_[i].colour, "timestamp decreases on the previous frame's");
     }
-    set_camera(1000.0);
+    timed_ = timed;
+    set_camera();
   }
 
   /// Number of frames.
@@ -263,8 +275,25 @@ class rgbd_sequence {
   sequence_layout layout() const noexcept { return layout_; }
   const std::filesystem::path& folder() const noexcept { return folder_; }
   const pinhole_camera<double>& camera() const noexcept { return camera_; }
-  /// The camera.yaml used, or nullopt when the camera came from the caller or the defaults.
+  /// The camera.yaml used, or nullopt when the camera came from the caller or a sensor model.
   const std::optional<std::filesystem::path>& camera_file() const noexcept { return camera_file_; }
+  /// Frames per second (see the class comment for where it comes from).
+  double fps() const noexcept { return fps_; }
+  /// Where the camera came from: "given", "camera.yaml <path>", "sensor <name>" or
+  /// "TUM defaults".
+  const std::string& camera_source() const noexcept { return camera_source_; }
+  /// Where the frame rate came from: "given", "camera.yaml", "timestamps", "sensor <name>"
+  /// or "assumed (camera.yaml has no fps)".
+  const std::string& fps_source() const noexcept { return fps_source_; }
+  /// One line for programs to print: frames, size, intrinsics, depth scale, frame rate and
+  /// where each came from.
+  std::string setup() const {
+    char b[320];
+    std::snprintf(b, sizeof b, "%zu frames of %dx%d; camera fx %.6g fy %.6g cx %.6g cy %.6g, depth %.6g units/m (%s); %.6g fps (%s)",
+                  files_.size(), size_.first, size_.second, camera_.fx, camera_.fy, camera_.cx, camera_.cy,
+                  camera_.depth_scale, camera_source_.c_str(), fps_, fps_source_.c_str());
+    return b;
+  }
   /// The files and time of frame i (throws `invalid_argument` when i >= size()).
   const frame_files& files(std::size_t i) const {
     check_index(i);
@@ -313,8 +342,9 @@ class rgbd_sequence {
 
  private:
   void check_options() const {
-    if (!(options_.fps > 0 && std::isfinite(options_.fps)))
+    if (options_.fps && !(*options_.fps > 0 && std::isfinite(*options_.fps)))
       throw invalid_argument("rgbd_sequence: fps must be finite and > 0");
+    if (options_.sensor) (void)sensor_model_named(*options_.sensor);
     if (!(options_.max_time_difference_s > 0 && std::isfinite(options_.max_time_difference_s)))
       throw invalid_argument("rgbd_sequence: max_time_difference_s must be finite and > 0");
   }
@@ -342,7 +372,7 @@ class rgbd_sequence {
       const std::string ci = i < cs.size() ? cs[i].stem().string() : std::string();
       const std::string dj = j < ds.size() ? ds[j].stem().string() : std::string();
       if (i < cs.size() && j < ds.size() && ci == dj) {
-        files_.push_back({cs[i], ds[j], static_cast<double>(files_.size()) / options_.fps});
+        files_.push_back({cs[i], ds[j]});
         ++i;
         ++j;
       } else if (j >= ds.size() || (i < cs.size() && detail::natural_less(ci, dj))) {
@@ -370,29 +400,66 @@ class rgbd_sequence {
       files_.push_back({cs[i].file, ds[j].file, cs[i].t});
       matched[i] = 1;
     }
+    timed_ = true;
     for (std::size_t i = 0; i < cs.size(); ++i)
       if (!matched[i]) unmatched_.push_back(cs[i].file);
   }
 
-  // The folder made absolute, without "." / ".." or a trailing separator, so its
-  // parent is the real parent folder.
-  std::filesystem::path canonical_folder() const {
-    std::filesystem::path p = std::filesystem::absolute(folder_).lexically_normal();
-    if (!p.has_filename() && p.has_parent_path()) p = p.parent_path();
-    return p;
-  }
-
-  void set_camera(double default_depth_scale) {
+  // Camera and frame rate, in the order of the class comment; then the untimed layouts'
+  // timestamps i / fps.
+  void set_camera() {
+    namespace fs = std::filesystem;
+    const fs::path first = files_.front().colour;
+    const auto announced = detail::image_file_size(first);
+    size_ = {static_cast<int>(announced.first), static_cast<int>(announced.second)};
+    std::optional<double> file_fps;
+    const sensor_model* sensor = options_.sensor ? &sensor_model_named(*options_.sensor) : nullptr;
     if (options_.camera) {
       options_.camera->validate();
       camera_ = *options_.camera;
-    } else if (const auto p = find_camera_file(canonical_folder())) {
-      camera_ = read_camera(*p);
+      camera_source_ = "given";
+    } else if (const auto p = find_camera_file(folder_)) {
+      const auto c = read_camera_file(*p);
+      camera_ = c.camera;
+      file_fps = c.fps;
       camera_file_ = *p;
+      camera_source_ = "camera.yaml " + p->string();
+    } else if (sensor) {
+      camera_ = sensor->camera_for(size_.first, size_.second);
+      camera_source_ = "sensor " + std::string(sensor->name);
+    } else if (layout_ == sequence_layout::tum) {
+      sensor = &sensor_model_named("tum");
+      camera_ = sensor->camera_for(size_.first, size_.second);
+      camera_source_ = "TUM defaults";
     } else {
-      camera_ = kinect_v1_camera<double>();
-      camera_.depth_scale = default_depth_scale;
+      throw file_error(folder_, "no camera.yaml in this folder or any folder above it, so the depth units and intrinsics "
+                                "are unknown; give a camera file or intrinsics and depth scale, or name the sensor (" +
+                                    sensor_model_names() + ")");
     }
+    if (!(camera_.cx >= -0.5 && camera_.cx <= size_.first - 0.5 && camera_.cy >= -0.5 && camera_.cy <= size_.second - 0.5)) {
+      char b[200];
+      std::snprintf(b, sizeof b, "the camera's principal point (%.6g, %.6g) lies outside the %dx%d frames: intrinsics for another image size? (%s)",
+                    camera_.cx, camera_.cy, size_.first, size_.second, camera_source_.c_str());
+      throw file_error(first, b);
+    }
+    if (options_.fps) {
+      fps_ = *options_.fps;
+      fps_source_ = "given";
+    } else if (file_fps) {
+      fps_ = *file_fps;
+      fps_source_ = "camera.yaml";
+    } else if (timed_ && files_.size() >= 2 && files_.back().timestamp_s > files_.front().timestamp_s) {
+      fps_ = static_cast<double>(files_.size() - 1) / (files_.back().timestamp_s - files_.front().timestamp_s);
+      fps_source_ = "timestamps";
+    } else if (sensor) {
+      fps_ = sensor->fps;
+      fps_source_ = "sensor " + std::string(sensor->name);
+    } else {
+      fps_ = 30;
+      fps_source_ = camera_file_ ? "assumed: camera.yaml has no fps" : "assumed";
+    }
+    if (!timed_)
+      for (std::size_t i = 0; i < files_.size(); ++i) files_[i].timestamp_s = static_cast<double>(i) / fps_;
   }
 
   std::filesystem::path folder_;
@@ -402,6 +469,10 @@ class rgbd_sequence {
   std::vector<std::filesystem::path> unmatched_;
   pinhole_camera<double> camera_;
   std::optional<std::filesystem::path> camera_file_;
+  std::string camera_source_, fps_source_;
+  double fps_ = 30;
+  bool timed_ = false;
+  std::pair<int, int> size_{0, 0};
   std::size_t cursor_ = 0;
   mutable std::optional<std::tuple<int, int, std::filesystem::path>> first_size_;
 };
@@ -410,15 +481,15 @@ static_assert(SizedFrameSource<rgbd_sequence>);
 
 /// Writes frames one at a time in the folder layout: `<folder>/rgb/NNNNNN.png`
 /// (8-bit colour), `<folder>/depth/NNNNNN.png` (16-bit, camera.depth_scale units,
-/// 0 = missing), `<folder>/camera.yaml`; every file written atomically.  Timestamps
-/// are not stored (the folder layout reads them back as i / fps).
+/// 0 = missing), `<folder>/camera.yaml` with the frame rate; every file written
+/// atomically.  Timestamps are not stored (the folder layout reads them back as i / fps).
 ///
 /// Refuses a folder whose rgb/ or depth/ already holds PNGs (never mixes two
 /// recordings); `append` rejects a frame that breaks the frame-source laws
 /// (invalid, another size than the first frame, another camera than the writer's).
 class sequence_writer {
  public:
-  sequence_writer(const std::filesystem::path& folder, const pinhole_camera<double>& camera)
+  sequence_writer(const std::filesystem::path& folder, const pinhole_camera<double>& camera, double fps = 30)
       : folder_(folder), camera_(camera) {
     namespace fs = std::filesystem;
     camera_.validate();
@@ -429,7 +500,7 @@ class sequence_writer {
       if (!detail::list_pngs(folder_ / sub).empty())
         throw file_error(folder_ / sub, "already holds frames; refusing to mix two sequences");
     }
-    write_camera(folder_ / "camera.yaml", camera_);
+    write_camera(folder_ / "camera.yaml", camera_, fps);
   }
 
   /// Writes `f` as the next frame.
@@ -462,22 +533,22 @@ class sequence_writer {
   int width_ = 0, height_ = 0;
 };
 
-/// Drains `source` into a new folder-layout sequence (camera of the first frame);
-/// returns the number of frames written.  Throws `invalid_argument` when the source
-/// yields no frame.
+/// Drains `source` into a new folder-layout sequence (camera of the first frame, `fps`
+/// frames per second); returns the number of frames written.  Throws `invalid_argument`
+/// when the source yields no frame.
 template <FrameSource S>
-std::size_t write_sequence(const std::filesystem::path& folder, S& source) {
+std::size_t write_sequence(const std::filesystem::path& folder, S& source, double fps = 30) {
   std::optional<rgbd_frame> f = source.next();
   if (!f) throw invalid_argument("write_sequence: the source yielded no frames for " + folder.string());
-  sequence_writer w(folder, f->camera);
+  sequence_writer w(folder, f->camera, fps);
   for (; f; f = source.next()) w.append(*f);
   return w.size();
 }
 
-/// Writes `frames` as a new folder-layout sequence; returns the number written.
-inline std::size_t write_sequence(const std::filesystem::path& folder, const std::vector<rgbd_frame>& frames) {
+/// Writes `frames` as a new folder-layout sequence at `fps`; returns the number written.
+inline std::size_t write_sequence(const std::filesystem::path& folder, const std::vector<rgbd_frame>& frames, double fps = 30) {
   if (frames.empty()) throw invalid_argument("write_sequence: no frames for " + folder.string());
-  sequence_writer w(folder, frames.front().camera);
+  sequence_writer w(folder, frames.front().camera, fps);
   for (const auto& f : frames) w.append(f);
   return w.size();
 }

@@ -5,7 +5,9 @@
 /// The trajectory provider of `sequence,subject,gesture` manifests: scene flow +
 /// dense tracking over each RGB-D sequence folder (track_video).
 
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -33,14 +35,30 @@ inline std::string rgbd_sequence_key(const io::rgbd_sequence& seq, const video_t
   return b + p.key();
 }
 
+/// Throws `file_error` naming the sequence when its frame rate is known (camera.yaml, the
+/// caller, a sensor or timestamps; not assumed) and differs from `expected_fps` by more than
+/// 1 %: speeds and windows computed at the wrong rate would be silently wrong.
+inline void check_sequence_fps(const io::rgbd_sequence& seq, double expected_fps) {
+  if (seq.fps_source().rfind("assumed", 0) == 0) return;
+  if (std::abs(seq.fps() - expected_fps) <= 0.01 * expected_fps) return;
+  char b[240];
+  std::snprintf(b, sizeof b, "is recorded at %.6g fps (%s) but the descriptors are computed at %.6g fps; "
+                "set the descriptors' frame rate to the recording's (--fps)", seq.fps(), seq.fps_source().c_str(), expected_fps);
+  throw file_error(seq.folder(), b);
+}
+
 /// Sequence folders -> trajectories through scene flow and the dense tracker with `p`.
-/// `options` chooses the layout and may override the camera (else camera.yaml of the
-/// folder or its parent).  A sequence with fewer than two frames is an error naming it.
-inline trajectory_provider rgbd_sequence_provider(video_tracking_params p = {}, io::sequence_options options = {}) {
+/// `options` chooses the layout and may override the camera (else the nearest camera.yaml)
+/// and the frame rate.  A sequence with fewer than two frames is an error naming it, and so
+/// is one recorded at another rate than `expected_fps` when that is given
+/// (`check_sequence_fps`).
+inline trajectory_provider rgbd_sequence_provider(video_tracking_params p = {}, io::sequence_options options = {},
+                                                  std::optional<double> expected_fps = std::nullopt) {
   return {"rgbd-sequence",
-          [p, options](const std::filesystem::path& dir) {
+          [p, options, expected_fps](const std::filesystem::path& dir) {
             io::rgbd_sequence seq(dir, options);
             seq.require_frames(2, "tracking");
+            if (expected_fps) check_sequence_fps(seq, *expected_fps);
             return track_video(seq, p);
           },
           [p, options](const std::filesystem::path& dir) { return rgbd_sequence_key(io::rgbd_sequence(dir, options), p); }};
