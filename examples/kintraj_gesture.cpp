@@ -7,6 +7,8 @@
 //   --static-test noise|spread (default noise: relative to the Kinect v1 noise at the track's depth,
 //   calibrated per video; spread: the absolute --min-spread)  --region-noise on|off
 //   eval: videos with no descriptors are named in a warning; --strict on makes it an error (exit 1).
+//   A video that cannot be processed (unreadable, wrong frame rate, ...) is named in a warning, left
+//   out of the folds and listed in the report ("failed"); with --strict on eval then exits 1.
 //   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
 //                           [--difficulty X] [--noise X] [--variation X] [--protocol loso|train:K|...]
 //                           [--flow-preset fast|realtime|balanced|accurate] [--roi on|off]
@@ -341,12 +343,13 @@ struct dataset {
   std::vector<int> labels;
   std::vector<std::string> subjects, classes;
   std::vector<std::string> names;  ///< the video paths, for messages
+  std::vector<std::pair<std::string, std::string>> failed;  ///< videos left out: (path, error)
 };
 
 dataset load(const options& o) {
   if (o.dataset.empty()) throw invalid_argument("--dataset manifest.csv is required");
   const auto m = io::read_manifest(o.dataset);
-  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking);
+  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps);
   const auto provider = pipeline::provider_for(m, &sequences);
   std::set<std::string> wanted;
   for (const auto& g : split(o.gestures, ',')) wanted.insert(g);
@@ -375,14 +378,25 @@ dataset load(const options& o) {
     const auto path = m.resolve(entries[i]);
     std::optional<learn::video_features> v;
     std::string key;
-    if (cache) {
-      key = provider.content_key(path) + "|" + params;
-      v = cache->load(key);
-      hits += v.has_value();
-    }
-    if (!v) {
-      v = describe(provider.tracks(path), o);
-      if (cache) cache->store(key, *v);
+    try {
+      if (cache) {
+        key = provider.content_key(path) + "|" + params;
+        v = cache->load(key);
+        hits += v.has_value();
+      }
+      if (!v) {
+        v = describe(provider.tracks(path), o);
+        if (cache) cache->store(key, *v);
+      }
+    } catch (const kintraj::error& e) {
+      // One bad video (unreadable frames, a wrong frame rate, ...) is reported, not the end
+      // of the run: it is left out of the folds and listed in the report.
+      std::string why = e.what();
+      std::replace(why.begin(), why.end(), '\n', ' ');
+      std::fprintf(stderr, "kintraj_gesture: warning: %s: left out: %s\n", path.string().c_str(), why.c_str());
+      d.failed.emplace_back(path.string(), why);
+      bar.update(i + 1);
+      continue;
     }
     d.videos.push_back(std::move(*v));
     d.labels.push_back(static_cast<int>(std::lower_bound(d.classes.begin(), d.classes.end(), entries[i].gesture) - d.classes.begin()));
@@ -391,6 +405,14 @@ dataset load(const options& o) {
     bar.update(i + 1);
   }
   if (cache) std::fprintf(stderr, "cache: %zu of %zu videos reused\n", hits, entries.size());
+  if (!d.failed.empty()) {
+    std::vector<int> left(d.classes.size(), 0);
+    for (const int l : d.labels) ++left[static_cast<std::size_t>(l)];
+    for (std::size_t c = 0; c < d.classes.size(); ++c)
+      if (left[c] < (o.command == "eval" ? 2 : 1))
+        throw file_error(o.dataset, std::to_string(d.failed.size()) + " videos failed; gesture '" + d.classes[c] + "' has " +
+                                        std::to_string(left[c]) + " left, too few to " + (o.command == "eval" ? "train and test" : "train"));
+  }
   return d;
 }
 
@@ -494,11 +516,16 @@ int eval(const options& o) {
   progress_bar bar("folds", folds.size());
   const auto r = learn::cross_validate(d.videos, d.labels, d.classes, folds, classifier(o), [&](std::size_t a, std::size_t) { bar.update(a); });
   const bool per_fold = by_fold(proto, folds);
-  const auto rep = fold_report(r, folds, per_fold, d.labels, d.subjects, d.classes, o.protocol, params_json(o));
+  auto rep = fold_report(r, folds, per_fold, d.labels, d.subjects, d.classes, o.protocol, params_json(o));
+  rep.failed = d.failed;
   learn::print_report(stdout, rep);
   if (!o.report.empty()) learn::write_report(o.report, rep);
   if (per_fold) report_folds(r, folds, d.subjects, d.videos.size(), o.report);
   if (!o.report.empty()) std::printf("\nreport written to %s\n", o.report.c_str());
+  if (o.strict && !d.failed.empty()) {
+    std::fprintf(stderr, "kintraj_gesture: %zu video%s failed (--strict on)\n", d.failed.size(), d.failed.size() == 1 ? "" : "s");
+    return 1;
+  }
   return 0;
 }
 
@@ -556,7 +583,7 @@ int predict(options o) {
         set_region_noise(o.tracking, !t["region_noise"].empty() && static_cast<int>(t["region_noise"]) ? "on" : "off");
     }
   });
-  const auto tracks = o.tracks.empty() ? pipeline::rgbd_sequence_provider(o.tracking).tracks(o.sequence) : io::read_trajectories(o.tracks);
+  const auto tracks = o.tracks.empty() ? pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps).tracks(o.sequence) : io::read_trajectories(o.tracks);
   const auto p = m.predict(describe(tracks, o));
   std::printf("%s\n", m.class_names()[static_cast<std::size_t>(p.label)].c_str());
   for (std::size_t c = 0; c < m.class_names().size(); ++c)

@@ -1,6 +1,7 @@
 #include "kintraj/flow/motion_region.hpp"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <catch2/catch.hpp>
@@ -115,4 +116,25 @@ TEST_CASE("motion_region with a sensor model ignores depth noise that the absolu
   CHECK(r.x + r.width >= 100);
   p.noise_z_score = 0;
   CHECK_THROWS_AS(p.validate(), kintraj::invalid_argument);
+}
+
+TEST_CASE("colour changes where the depth sensor sees nothing make no motion region and no error", "[flow]") {
+  // A near-range camera: the moving patch has no depth reading (too close), the wall has.
+  auto [t, t1] = patch_scene(0.02);
+  for (auto* f : {&t, &t1})
+    for (int y = 0; y < f->height(); ++y)
+      for (int x = 0; x < f->width(); ++x)
+        if (f->depth_m(x, y) < 1.8f) f->depth_m(x, y) = std::numeric_limits<float>::quiet_NaN();
+  CHECK(kintraj::flow::motion_region(t, t1).empty());
+  auto solver = kintraj::flow::make_solver(kintraj::flow::preset::realtime);
+  kintraj::scene_flow_field v;
+  REQUIRE_NOTHROW(v = kintraj::flow::solve_in_motion_region(solver, t, t1));
+  CHECK(v.vx(0, 0) == 0.f);  // the wall: static, with depth
+  const auto centre = t.camera.project({0.05, -0.02, 1.7});
+  CHECK_FALSE(v.valid(static_cast<int>(centre.x()), static_cast<int>(centre.y())));  // the patch: no depth, no estimate
+  // A frame t without depth anywhere: nothing to solve, no error.
+  for (int y = 0; y < t.height(); ++y)
+    for (int x = 0; x < t.width(); ++x) t.depth_m(x, y) = std::numeric_limits<float>::quiet_NaN();
+  REQUIRE_NOTHROW(v = kintraj::flow::solve_in_motion_region(solver, t, t1));
+  CHECK_FALSE(v.valid(0, 0));
 }

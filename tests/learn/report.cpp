@@ -57,6 +57,23 @@ TEST_CASE("reports are written as JSON, CSV and a heat map", "[learn]") {
   CHECK(render_confusion(r).size() == img.size());
 }
 
+TEST_CASE("reports list the videos that failed, escaped, in JSON and in print", "[learn]") {
+  auto r = example();
+  CHECK(to_json(r).find("\"failed\": []") != std::string::npos);
+  r.failed = {{"data/s1/\"ring\"/r0", "scene flow: no depth"}, {"data/s2/push/r1", "cannot decode"}};
+  const std::string j = to_json(r);
+  CHECK(j.find("\"failed\": [{\"video\": \"data/s1/\\\"ring\\\"/r0\", \"error\": \"scene flow: no depth\"}, {\"video\": \"data/s2/push/r1\"") !=
+        std::string::npos);
+  char buf[4096] = {};
+  std::FILE* f = fmemopen(buf, sizeof buf - 1, "w");
+  REQUIRE(f);
+  print_report(f, r);
+  std::fclose(f);
+  const std::string printed(buf);
+  CHECK(printed.find("2 videos failed and were left out") != std::string::npos);
+  CHECK(printed.find("data/s2/push/r1: cannot decode") != std::string::npos);
+}
+
 TEST_CASE("reports reject inconsistent inputs", "[learn]") {
   CHECK_THROWS_AS(make_report({0}, {0, 1}, {"a"}, {"x"}, "loso"), kintraj::invalid_argument);
   CHECK_THROWS_AS(make_report({0}, {3}, {"a"}, {"x"}, "loso"), kintraj::invalid_argument);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -76,6 +77,37 @@ TEST_CASE("track_video rejects empty, one-frame and size-changing videos", "[pip
   kintraj::pipeline::video_tracking_params p;
   p.flow_preset = kintraj::flow::preset::realtime;
   CHECK_THROWS_WITH(kintraj::pipeline::track_video(mixed, p), Catch::Contains("64x48"));
+}
+
+TEST_CASE("track_video goes on past frames without depth: no flow there, tracks resume after", "[pipeline]") {
+  // A clip whose first frame comes before the depth stream, and a dropout at frame 4.
+  const Eigen::Vector3d t(0.012, -0.006, 0.0);
+  auto frames = translating_plane(9, t);
+  for (const int k : {0, 4})
+    for (int y = 0; y < frames[static_cast<std::size_t>(k)].height(); ++y)
+      for (int x = 0; x < frames[static_cast<std::size_t>(k)].width(); ++x)
+        frames[static_cast<std::size_t>(k)].depth_m(x, y) = std::numeric_limits<float>::quiet_NaN();
+  kintraj::io::vector_frame_source src(std::move(frames));
+  kintraj::pipeline::video_tracking_params p;
+  p.flow_preset = kintraj::flow::preset::realtime;
+  p.pruning.length = 3;
+  std::vector<bool> flowed;
+  std::vector<kintraj::trajectory> tracks;
+  REQUIRE_NOTHROW(tracks = kintraj::pipeline::track_video(src, p, [&](std::size_t i, const kintraj::rgbd_frame&, const kintraj::scene_flow_field* v) {
+    if (i > 0) flowed.push_back(v->valid(48, 36));
+  }));
+  REQUIRE(flowed.size() == 8);
+  CHECK_FALSE(flowed[0]);  // 0 -> 1: frame 0 has no depth
+  CHECK(flowed[1]);
+  CHECK_FALSE(flowed[4]);  // 4 -> 5
+  CHECK(flowed[5]);
+  REQUIRE_FALSE(tracks.empty());
+  for (const auto& tr : tracks) {
+    // No track holds a depthless frame, none crosses the dropout, and each moves truly.
+    CHECK(tr.start_frame >= 1);
+    CHECK((tr.end_frame() <= 4 || tr.start_frame >= 5));
+    for (std::size_t i = 1; i < tr.size(); ++i) CHECK((tr.points[i] - tr.points[i - 1] - t).norm() < 2e-3);
+  }
 }
 
 TEST_CASE("track_video of a static scene accepts no tracks", "[pipeline]") {

@@ -65,6 +65,10 @@ inline pixel_rect motion_region(const rgbd_frame& t, const rgbd_frame& t1, const
     std::uint8_t* m = mask.ptr<std::uint8_t>(y);
     for (int x = 0; x < w; ++x) {
       const float z0 = t.depth_m(x, y), z1 = t1.depth_m(x, y);
+      if (std::isnan(z0)) {  // no depth in frame t: no scene flow to find here, whatever the colour does
+        m[x] = 0;
+        continue;
+      }
       const float limit = p.noise ? p.noise_z_score * 1.41421356f * static_cast<float>(p.noise->sigma_m(z0)) : p.depth_change_m;
       const bool depth_moved = std::isnan(z0) != std::isnan(z1) ? false : std::abs(z1 - z0) > limit;
       m[x] = (depth_moved || std::abs(t1.intensity(x, y) - t.intensity(x, y)) > p.intensity_change) ? 255 : 0;
@@ -128,7 +132,9 @@ scene_flow_field solve_in_motion_region(Solver& solver, const rgbd_frame& t, con
     for (int x = 0; x < t.width(); ++x)
       if (!std::isnan(t.depth_m(x, y))) out.set(x, y, Eigen::Vector3f::Zero());
   if (r.empty()) return out;
-  const scene_flow_field inner = solver.solve(crop(t, r), crop(t1, r));
+  const rgbd_frame ct = crop(t, r);
+  if (ct.valid_depth_count() == 0) return out;
+  const scene_flow_field inner = solver.solve(ct, crop(t1, r));
   for (int y = 0; y < r.height; ++y)
     for (int x = 0; x < r.width; ++x) {
       out.vx(r.x + x, r.y + y) = inner.vx(x, y);

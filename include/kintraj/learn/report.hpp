@@ -40,6 +40,8 @@ struct classification_report {
   std::string protocol;
   std::size_t n_videos = 0;
   std::vector<std::pair<std::string, std::string>> params;  ///< shown and stored as given (values are JSON literals)
+  /// Videos that could not be processed at all and were left out: (video, the error).
+  std::vector<std::pair<std::string, std::string>> failed;
 
   /// Confusion with each row divided by its sum (rows with no video stay 0).
   Eigen::MatrixXd row_normalised() const {
@@ -111,7 +113,8 @@ inline std::string num(double x) {
 
 /// The report as JSON: keys accuracy, mean_subject_accuracy, per_subject {subject:
 /// accuracy}, subject_videos, classes, confusion (counts, rows = truth),
-/// confusion_normalised, precision, recall, f1, protocol, n_videos, params.
+/// confusion_normalised, precision, recall, f1, protocol, n_videos, params, failed
+/// [{video, error}] (empty when every video was processed).
 inline std::string to_json(const classification_report& r) {
   using detail_report::json_string;
   using detail_report::num;
@@ -147,7 +150,10 @@ inline std::string to_json(const classification_report& r) {
   vec("f1", r.f1);
   o << ",\n  \"params\": {";
   for (std::size_t i = 0; i < r.params.size(); ++i) o << (i ? ", " : "") << json_string(r.params[i].first) << ": " << r.params[i].second;
-  o << "}\n}\n";
+  o << "},\n  \"failed\": [";
+  for (std::size_t i = 0; i < r.failed.size(); ++i)
+    o << (i ? ", " : "") << "{\"video\": " << json_string(r.failed[i].first) << ", \"error\": " << json_string(r.failed[i].second) << "}";
+  o << "]\n}\n";
   return o.str();
 }
 
@@ -169,6 +175,11 @@ inline void print_report(std::FILE* out, const classification_report& r) {
   std::fprintf(out, "\n%-16s %9s %7s %6s\n", "class", "precision", "recall", "F1");
   for (std::size_t c = 0; c < r.classes.size(); ++c)
     std::fprintf(out, "%-16.16s %9.3f %7.3f %6.3f\n", r.classes[c].c_str(), r.precision[c], r.recall[c], r.f1[c]);
+  if (!r.failed.empty()) {
+    std::fprintf(out, "\n%zu video%s failed and %s left out:\n", r.failed.size(), r.failed.size() == 1 ? "" : "s",
+                 r.failed.size() == 1 ? "was" : "were");
+    for (const auto& [video, why] : r.failed) std::fprintf(out, "  %s: %s\n", video.c_str(), why.c_str());
+  }
 }
 
 /// A labelled heat map of the row-normalised confusion: white (0) to dark blue (1),

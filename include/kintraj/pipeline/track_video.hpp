@@ -92,7 +92,8 @@ using video_observer = std::function<void(std::size_t, const rgbd_frame&, const 
 /// The accepted trajectories of every frame `source` yields, in the order they finish, with
 /// the scene flow of `energy` (any `scene_flow_energy<Terms...>`) and the solver of the preset.
 /// Frames must share one size (a change throws `invalid_argument`); a source with fewer
-/// than two frames throws `invalid_argument` (no motion can be seen in it).
+/// than two frames throws `invalid_argument` (no motion can be seen in it).  A frame with
+/// no depth at any pixel ends no video: the step from it has no flow, tracks resume after it.
 /// With `p.noise_aware` the tracker prunes with `track::noise_aware_pruning` (p.pruning's stop rules and
 /// erratic test, the noise-relative static test), and with `p.calibrate_noise` its noise model
 /// and the motion region's (when it has one) are scaled by `estimate_noise_scale` of frames 0 and 1.
@@ -124,12 +125,20 @@ std::vector<trajectory> track_video(Source& source, Energy energy, const video_t
         throw invalid_argument("track_video: frame " + std::to_string(i) + " is " + std::to_string(frame->width()) + "x" +
                                std::to_string(frame->height()) + ", frame 0 was " + std::to_string(previous->width()) +
                                "x" + std::to_string(previous->height()));
-      scene_flow_field v = region ? flow::solve_in_motion_region(solver, *previous, *frame, *region)
+      // A frame without depth at any pixel (a sensor dropout, a clip that starts before the
+      // depth stream) holds no track and seeds none: the step gets no flow (NaN), the
+      // video goes on.
+      const bool depthless = previous->valid_depth_count() == 0;
+      scene_flow_field v = depthless ? scene_flow_field(frame->width(), frame->height())
+                           : region ? flow::solve_in_motion_region(solver, *previous, *frame, *region)
                            : p.warm_start && last_flow ? solver.solve(*previous, *frame, *last_flow)
                                                        : solver.solve(*previous, *frame);
       tracker.push(*frame, v, nullptr, sink);
       if (observe) observe(i, *frame, &v);
-      if (p.warm_start) last_flow = std::move(v);
+      if (p.warm_start) {
+        if (depthless) last_flow.reset();  // no flow to start the next step from
+        else last_flow = std::move(v);
+      }
       previous = std::move(frame);
       ++i;
     }
