@@ -25,7 +25,9 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 if(Eigen3_VERSION VERSION_LESS 3.4)
   message(FATAL_ERROR "kintraj needs Eigen 3.4 or newer, found ${Eigen3_VERSION}")
 endif()
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d ml video)
+# The OpenCV modules the headers use; cmake/install.cmake finds the same list in the package config.
+set(KINTRAJ_OPENCV_COMPONENTS core imgproc imgcodecs features2d ml video)
+find_package(OpenCV 4 REQUIRED COMPONENTS ${KINTRAJ_OPENCV_COMPONENTS})
 find_package(OpenMP COMPONENTS CXX)
 
 file(GLOB_RECURSE KINTRAJ_HEADERS CONFIGURE_DEPENDS
@@ -41,25 +43,17 @@ target_compile_features(kintraj INTERFACE cxx_std_20)
 target_sources(kintraj INTERFACE
   FILE_SET HEADERS BASE_DIRS include FILES ${KINTRAJ_HEADERS}
   FILE_SET optional_headers TYPE HEADERS BASE_DIRS include FILES ${KINTRAJ_OPTIONAL_HEADERS})
-target_link_libraries(kintraj INTERFACE Eigen3::Eigen ${OpenCV_LIBS})
-target_include_directories(kintraj SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+# Imported targets only: OpenCV's opencv_<module> targets carry their own include folder
+# (as SYSTEM, being imported), so no absolute path is written into the exported target.
+list(TRANSFORM KINTRAJ_OPENCV_COMPONENTS PREPEND opencv_ OUTPUT_VARIABLE _kintraj_opencv_targets)
+target_link_libraries(kintraj INTERFACE Eigen3::Eigen ${_kintraj_opencv_targets})
 if(OpenMP_CXX_FOUND)
   target_link_libraries(kintraj INTERFACE OpenMP::OpenMP_CXX)
 endif()
 set_target_properties(kintraj PROPERTIES VERIFY_INTERFACE_HEADER_SETS ${PROJECT_IS_TOP_LEVEL}
                                          INTERFACE_HEADER_SETS_TO_VERIFY HEADERS)
 
-install(TARGETS kintraj EXPORT kintraj-targets FILE_SET HEADERS FILE_SET optional_headers)
-install(EXPORT kintraj-targets NAMESPACE kintraj::
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/kintraj)
-configure_package_config_file(cmake/kintraj-config.cmake.in
-  "${PROJECT_BINARY_DIR}/kintraj-config.cmake"
-  INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/kintraj)
-write_basic_package_version_file("${PROJECT_BINARY_DIR}/kintraj-config-version.cmake"
-  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
-install(FILES "${PROJECT_BINARY_DIR}/kintraj-config.cmake"
-              "${PROJECT_BINARY_DIR}/kintraj-config-version.cmake"
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/kintraj)
+include(cmake/install.cmake)
 
 if(KINTRAJ_BUILD_EXAMPLES)
   add_subdirectory(examples)

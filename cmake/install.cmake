@@ -1,0 +1,35 @@
+# Installation of kintraj, in three components:
+#   development    headers, the CMake package (find_package(kintraj)) and kintraj.pc
+#   programs       the kintraj_* tools (installed by examples/CMakeLists.txt)
+#   documentation  README.md, CHANGELOG.md, LICENSE and docs/*.md in ${CMAKE_INSTALL_DOCDIR}
+# Every file is relocatable: the prefix can be moved after `cmake --install` (conda, vcpkg,
+# a tarball). Nothing written here holds an absolute path of the build machine: the exported
+# target names its dependencies by imported target, found again by find_dependency, and
+# kintraj.pc computes its prefix from its own folder. tests/package checks both from a moved prefix.
+
+set(KINTRAJ_INSTALL_CMAKEDIR "${CMAKE_INSTALL_DATADIR}/cmake/kintraj")
+
+install(TARGETS kintraj EXPORT kintraj-targets
+        FILE_SET HEADERS COMPONENT development
+        FILE_SET optional_headers COMPONENT development)
+install(EXPORT kintraj-targets NAMESPACE kintraj::
+        DESTINATION ${KINTRAJ_INSTALL_CMAKEDIR} COMPONENT development)
+
+# The package config finds the same dependencies the build used: the OpenCV modules of
+# KINTRAJ_OPENCV_COMPONENTS, and OpenMP only when the exported target links it.
+string(JOIN " " KINTRAJ_CONFIG_OPENCV_COMPONENTS ${KINTRAJ_OPENCV_COMPONENTS})
+if(OpenMP_CXX_FOUND)
+  set(KINTRAJ_CONFIG_WITH_OPENMP ON)
+else()
+  set(KINTRAJ_CONFIG_WITH_OPENMP OFF)
+endif()
+configure_package_config_file(cmake/kintraj-config.cmake.in
+  "${PROJECT_BINARY_DIR}/kintraj-config.cmake"
+  INSTALL_DESTINATION ${KINTRAJ_INSTALL_CMAKEDIR})
+# Before 1.0 a minor release may break the API (SemVer 2.0.0, item 4), so a request for 0.1
+# accepts 0.1.x only; from 1.0 on this becomes SameMajorVersion. Header-only: ARCH_INDEPENDENT.
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/kintraj-config-version.cmake"
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES "${PROJECT_BINARY_DIR}/kintraj-config.cmake"
+              "${PROJECT_BINARY_DIR}/kintraj-config-version.cmake"
+        DESTINATION ${KINTRAJ_INSTALL_CMAKEDIR} COMPONENT development)
