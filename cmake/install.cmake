@@ -33,3 +33,25 @@ write_basic_package_version_file("${PROJECT_BINARY_DIR}/kintraj-config-version.c
 install(FILES "${PROJECT_BINARY_DIR}/kintraj-config.cmake"
               "${PROJECT_BINARY_DIR}/kintraj-config-version.cmake"
         DESTINATION ${KINTRAJ_INSTALL_CMAKEDIR} COMPONENT development)
+
+# kintraj.pc goes to ${CMAKE_INSTALL_DATADIR}/pkgconfig (share/pkgconfig), not LIBDIR: a
+# header-only library has no architecture-specific file, which is what share/pkgconfig is for
+# (Debian puts eigen3.pc there too), pkg-config searches it by default, and its depth below the
+# prefix does not vary with the multiarch LIBDIR (lib/x86_64-linux-gnu), so ${pcfiledir}/../..
+# always finds the prefix. The relative path is derived from the folders, not assumed.
+set(KINTRAJ_PKGCONFIG_DIR "${CMAKE_INSTALL_DATADIR}/pkgconfig")
+if(IS_ABSOLUTE "${KINTRAJ_PKGCONFIG_DIR}")
+  set(KINTRAJ_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")  # an absolute DATADIR cannot be relocated
+else()
+  file(RELATIVE_PATH _kintraj_pc_up "/prefix/${KINTRAJ_PKGCONFIG_DIR}" "/prefix")
+  string(REGEX REPLACE "/$" "" _kintraj_pc_up "${_kintraj_pc_up}")
+  set(KINTRAJ_PC_PREFIX "\${pcfiledir}/${_kintraj_pc_up}")
+endif()
+if(IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+  set(KINTRAJ_PC_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}")
+else()
+  set(KINTRAJ_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+endif()
+configure_file(cmake/kintraj.pc.in "${PROJECT_BINARY_DIR}/kintraj.pc" @ONLY)
+install(FILES "${PROJECT_BINARY_DIR}/kintraj.pc"
+        DESTINATION ${KINTRAJ_PKGCONFIG_DIR} COMPONENT development)
