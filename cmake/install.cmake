@@ -55,3 +55,10 @@ endif()
 configure_file(cmake/kintraj.pc.in "${PROJECT_BINARY_DIR}/kintraj.pc" @ONLY)
 install(FILES "${PROJECT_BINARY_DIR}/kintraj.pc"
         DESTINATION ${KINTRAJ_PKGCONFIG_DIR} COMPONENT development)
+
+# docs/ keeps its folder under the doc dir, so the README's "docs/design.md" still names a file.
+file(GLOB _kintraj_docs CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/docs/*.md")
+install(FILES README.md CHANGELOG.md LICENSE
+        DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT documentation)
+install(FILES ${_kintraj_docs}
+        DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs COMPONENT documentation)
