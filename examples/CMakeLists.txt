@@ -50,3 +50,22 @@ if(TARGET kintraj_capture)
   find_package(OpenCV 4 REQUIRED COMPONENTS highgui)
   target_link_libraries(kintraj_capture PRIVATE opencv_highgui)
 endif()
+
+# The programs are installed to bin/ (component "programs"): every kintraj_* tool configured
+# above; quickstart_* and custom_term are examples to read, not tools. OPTIONAL: a build of a
+# few targets installs what it built (tests/package checks that each built program is there).
+# INSTALL_RPATH_USE_LINK_PATH keeps the folders of non-system libraries (OpenCV or OpenNI2 in
+# a conda or vcpkg prefix) on the installed programs' run path; system folders add nothing.
+set(_kintraj_programs "")
+foreach(src IN LISTS _examples)
+  get_filename_component(name "${src}" NAME_WE)
+  if(name MATCHES "^kintraj_" AND TARGET ${name})
+    list(APPEND _kintraj_programs ${name})
+  endif()
+endforeach()
+if(_kintraj_programs)
+  set_target_properties(${_kintraj_programs} PROPERTIES INSTALL_RPATH_USE_LINK_PATH TRUE)
+  install(TARGETS ${_kintraj_programs} OPTIONAL
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT programs)
+endif()
+set_property(GLOBAL PROPERTY KINTRAJ_PROGRAMS ${_kintraj_programs})
