@@ -68,4 +68,3 @@ if(_kintraj_programs)
   install(TARGETS ${_kintraj_programs} OPTIONAL
           RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT programs)
 endif()
-set_property(GLOBAL PROPERTY KINTRAJ_PROGRAMS ${_kintraj_programs})

@@ -44,12 +44,38 @@ add_test(NAME layers.check_names_an_upward_include
 set_tests_properties(layers.check_names_an_upward_include PROPERTIES
   PASS_REGULAR_EXPRESSION "include/kintraj/core/shared.hpp: core may not include flow")
 
-# Packaging: install into the build tree, then build and run a consumer project.
+# Packaging: install into a temporary prefix, move it, then use it from there with
+# find_package and with pkg-config; the built programs and the docs must be installed.
+find_program(KINTRAJ_PKG_CONFIG pkg-config)
+mark_as_advanced(KINTRAJ_PKG_CONFIG)
+# The programs of the README's table, listed here rather than taken from examples/ so that a
+# program left out of the install rule fails the test; each one configured is checked if built.
+set(_program_files "")
+foreach(program kintraj_gesture kintraj_flow kintraj_track kintraj_synth kintraj_msrc12
+                kintraj_flow_eval kintraj_online kintraj_info kintraj_capture)
+  if(TARGET ${program})
+    list(APPEND _program_files "$<TARGET_FILE:${program}>")
+  endif()
+endforeach()
+list(JOIN _program_files "," _program_files)
+set(_example_files "")
+foreach(example quickstart_flow quickstart_gesture custom_term)
+  if(TARGET ${example})
+    list(APPEND _example_files "$<TARGET_FILE:${example}>")
+  endif()
+endforeach()
+list(JOIN _example_files "," _example_files)
 add_test(NAME package.find_package_consumer
   COMMAND ${CMAKE_COMMAND}
     -DKINTRAJ_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DKINTRAJ_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DKINTRAJ_VERSION=${PROJECT_VERSION}
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package-test
     -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+    -DPKG_CONFIG_EXECUTABLE=$<$<BOOL:${KINTRAJ_PKG_CONFIG}>:${KINTRAJ_PKG_CONFIG}>
+    "-DKINTRAJ_PROGRAMS=${_program_files}"
+    "-DKINTRAJ_EXAMPLES=${_example_files}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
 set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 600 LABELS package)
