@@ -6,6 +6,9 @@
 # a tarball). Nothing written here holds an absolute path of the build machine: the exported
 # target names its dependencies by imported target, found again by find_dependency, and
 # kintraj.pc computes its prefix from its own folder. tests/package checks both from a moved prefix.
+# The include folder comes from the HEADERS file set: include/ of the source tree for the build,
+# ${_IMPORT_PREFIX}/include once installed (what $<BUILD_INTERFACE:...>/$<INSTALL_INTERFACE:include>
+# spell without file sets), so the export holds no include path of its own.
 
 set(KINTRAJ_INSTALL_CMAKEDIR "${CMAKE_INSTALL_DATADIR}/cmake/kintraj")
 
