@@ -1,6 +1,7 @@
 #include "kintraj/pipeline/rgbd_provider.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include <catch2/catch.hpp>
 
@@ -11,12 +12,13 @@ using kintraj::testing_support::temp_dir;
 
 namespace {
 // Writes a folder-layout sequence of a textured plane moving 5 mm per frame to the right.
-void write_plane_sequence(const std::filesystem::path& dir, int frames, double shift_m = 0.005) {
+void write_plane_sequence(const std::filesystem::path& dir, int frames, double shift_m = 0.005,
+                          std::optional<double> fps = std::nullopt) {
   std::filesystem::create_directories(dir / "rgb");
   std::filesystem::create_directories(dir / "depth");
   const int w = 96, h = 72;
   const auto cam = kintraj::kinect_v1_camera<double>().scaled(w / 640.0);
-  kintraj::io::write_camera(dir / "camera.yaml", cam);
+  kintraj::io::write_camera(dir / "camera.yaml", cam, fps);
   for (int k = 0; k < frames; ++k) {
     kintraj::rgbd_frame f;
     f.camera = cam;
@@ -65,4 +67,18 @@ TEST_CASE("the RGB-D provider names a sequence that is too short", "[pipeline]")
   const auto provider = kintraj::pipeline::rgbd_sequence_provider();
   CHECK_THROWS_WITH(provider.tracks(tmp / "short"), Catch::Contains("short") && Catch::Contains("at least 2"));
   CHECK_THROWS_WITH(provider.tracks(tmp / "missing"), Catch::Contains("missing") && Catch::Contains("not found"));
+}
+
+TEST_CASE("the RGB-D provider refuses a sequence recorded at another frame rate than the descriptors'", "[pipeline]") {
+  temp_dir tmp;
+  write_plane_sequence(tmp / "ten", 3, 0.012, 10.0);
+  write_plane_sequence(tmp / "old", 3, 0.012);  // a camera.yaml without fps: 30 assumed, not refused
+  kintraj::pipeline::video_tracking_params p;
+  p.flow_preset = kintraj::flow::preset::realtime;
+  p.pruning.length = 2;
+  const auto at30 = kintraj::pipeline::rgbd_sequence_provider(p, {}, 30.0);
+  CHECK_THROWS_WITH(at30.tracks(tmp / "ten"), Catch::Contains("ten") && Catch::Contains("10 fps") && Catch::Contains("30 fps"));
+  CHECK_NOTHROW(at30.tracks(tmp / "old"));
+  CHECK_NOTHROW(kintraj::pipeline::rgbd_sequence_provider(p, {}, 10.0).tracks(tmp / "ten"));
+  CHECK_NOTHROW(kintraj::pipeline::rgbd_sequence_provider(p, {.fps = 30.0}, 30.0).tracks(tmp / "ten"));  // the caller's rate
 }

@@ -95,7 +95,12 @@ expect_failure("bad stride" "--stride needs an integer" --sequence "${seq}" --ou
 expect_failure("bad preset" "--preset must be" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --preset fastest)
 expect_failure("unknown option" "unknown option --frobnicate" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --frobnicate 1)
 file(MAKE_DIRECTORY "${WORK_DIR}/noflows")
-expect_failure("too few flows" "noflows.*need 1 .pfm flows, found 0" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/noflows")
+expect_failure("too few flows" "noflows.*need 1 .pfm flows, found 0" --sequence "${seq}" --camera "${teddy}/camera.yaml"
+               --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/noflows")
+# No camera.yaml in the sequence folder or above it, and none given: the depth units are
+# unknown, so the run is refused naming the folder (issue 18: no silent Kinect defaults).
+expect_failure("no camera" "no camera.yaml in this folder or any folder above it" --sequence "${seq}" --out "${WORK_DIR}/x.csv"
+               --flows "${WORK_DIR}/flows")
 if(EXISTS "${WORK_DIR}/x.csv")
   message(FATAL_ERROR "a failed run left an output file")
 endif()
@@ -112,11 +117,13 @@ if(EXISTS "${WORK_DIR}/-" OR EXISTS "${CMAKE_CURRENT_BINARY_DIR}/-")
   message(FATAL_ERROR "--out - wrote a file named '-'")
 endif()
 file(SHA256 "${seq}/rgb/0.png" before)
-expect_failure("output is an input" "0.png: is the same file as the input" --sequence "${seq}" --flows "${WORK_DIR}/flows"
+expect_failure("output is an input" "0.png: is the same file as the input" --sequence "${seq}" --camera "${teddy}/camera.yaml"
+               --flows "${WORK_DIR}/flows"
                --out "${seq}/rgb/0.png")
 file(SHA256 "${seq}/rgb/0.png" after)
 if(NOT before STREQUAL after)
   message(FATAL_ERROR "the input frame was changed")
 endif()
-expect_failure("image to stdout" "-: standard output is not available" --sequence "${seq}" --flows "${WORK_DIR}/flows"
+expect_failure("image to stdout" "-: standard output is not available" --sequence "${seq}" --camera "${teddy}/camera.yaml"
+               --flows "${WORK_DIR}/flows"
                --out "${WORK_DIR}/x.csv" --visualize -)
