@@ -315,29 +315,6 @@ void check_descriptors(const std::vector<learn::video_features>& videos, const s
   std::fprintf(stderr, "kintraj_gesture: warning: %s\n", msg.c_str());
 }
 
-/// Progress over videos with ETA, on stderr, only when stderr is a terminal.
-class progress_bar {
- public:
-  progress_bar(std::string what, std::size_t total) : what_(std::move(what)), total_(total), tty_(::isatty(2) != 0), t0_(clock::now()) {}
-  void update(std::size_t done) {
-    if (!tty_ || total_ == 0) return;
-    const double el = std::chrono::duration<double>(clock::now() - t0_).count();
-    const double eta = done ? el * static_cast<double>(total_ - done) / static_cast<double>(done) : 0;
-    const int w = 30, fill = static_cast<int>(w * done / total_);
-    std::fprintf(stderr, "\r%s [%s%s] %zu/%zu  ETA %.0fs ", what_.c_str(), std::string(static_cast<std::size_t>(fill), '=').c_str(),
-                 std::string(static_cast<std::size_t>(w - fill), ' ').c_str(), done, total_, eta);
-    if (done == total_) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  using clock = std::chrono::steady_clock;
-  std::string what_;
-  std::size_t total_;
-  bool tty_;
-  clock::time_point t0_;
-};
-
 struct dataset {
   std::vector<learn::video_features> videos;
   std::vector<int> labels;
@@ -372,7 +349,7 @@ dataset load(const options& o) {
   std::optional<pipeline::descriptor_cache> cache;
   if (!o.cache.empty()) cache.emplace(o.cache);
   const std::string params = descriptor_key(o);
-  progress_bar bar("descriptors", entries.size());
+  auto bar = kintraj::detail::progress_bar::on_stderr(entries.size(), "videos", "descriptors");
   std::size_t hits = 0;
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const auto path = m.resolve(entries[i]);
@@ -404,6 +381,7 @@ dataset load(const options& o) {
     d.names.push_back(path.string());
     bar.update(i + 1);
   }
+  bar.finish();
   if (cache) std::fprintf(stderr, "cache: %zu of %zu videos reused\n", hits, entries.size());
   if (!d.failed.empty()) {
     std::vector<int> left(d.classes.size(), 0);
@@ -513,8 +491,9 @@ int eval(const options& o) {
   check_descriptors(d.videos, d.names, o.strict);
   const auto proto = learn::protocol::parse(o.protocol);
   const auto folds = learn::make_folds(proto, d.subjects, d.labels, o.seed);
-  progress_bar bar("folds", folds.size());
+  auto bar = kintraj::detail::progress_bar::on_stderr(folds.size(), "folds", "cross-validation");
   const auto r = learn::cross_validate(d.videos, d.labels, d.classes, folds, classifier(o), [&](std::size_t a, std::size_t) { bar.update(a); });
+  bar.finish();
   const bool per_fold = by_fold(proto, folds);
   auto rep = fold_report(r, folds, per_fold, d.labels, d.subjects, d.classes, o.protocol, params_json(o));
   rep.failed = d.failed;
@@ -718,7 +697,7 @@ int demo(int argc, char** argv) {
   std::vector<std::size_t> track_counts(specs.size());
   std::vector<trajectory> figure_tracks;
   std::size_t done_frames = 0;
-  auto bar = kintraj::detail::progress_bar::on_stderr(total_frames);
+  auto bar = kintraj::detail::progress_bar::on_stderr(total_frames, "frames", "scene flow and tracks");
   std::exception_ptr failure;
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t i = 0; i < specs.size(); ++i) {

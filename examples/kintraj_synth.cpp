@@ -13,6 +13,7 @@
 
 #include <unistd.h>
 
+#include <kintraj/detail/progress.hpp>
 #include <kintraj/kintraj.hpp>
 
 namespace {
@@ -119,7 +120,7 @@ int main(int argc, char** argv) {
     const std::vector<kintraj::synth::sequence_spec> specs = kintraj::synth::make_dataset(o.data);
     kintraj::io::write_camera(o.out / "camera.yaml", specs.front().camera(), specs.front().fps);
 
-    const bool tty = ::isatty(2) != 0;
+    auto bar = kintraj::detail::progress_bar::on_stderr(specs.size(), "videos", "kintraj_synth");
     std::atomic<int> done{0};
     std::atomic<bool> failed{false};
     std::string failure;
@@ -135,12 +136,10 @@ int main(int argc, char** argv) {
         if (!failed.exchange(true)) failure = e.what();
       }
       const int k = ++done;
-      if (tty) {
 #pragma omp critical(kintraj_synth_progress)
-        std::fprintf(stderr, "\rkintraj_synth: %d/%d videos", k, n);
-      }
+      bar.update(static_cast<std::size_t>(k));
     }
-    if (tty) std::fprintf(stderr, "\n");
+    bar.finish();
     if (failed) throw kintraj::error(failure);
 
     kintraj::io::manifest m;
