@@ -494,6 +494,11 @@ int eval(const options& o) {
   auto bar = kintraj::detail::progress_bar::on_stderr(folds.size(), "folds", "cross-validation");
   const auto r = learn::cross_validate(d.videos, d.labels, d.classes, folds, classifier(o), [&](std::size_t a, std::size_t) { bar.update(a); });
   bar.finish();
+  // The first of the models' notes (e.g. a codebook clamped to the descriptors there were),
+  // and how many more there are: usually one per fold and channel, all alike.
+  if (!r.notes.empty())
+    std::fprintf(stderr, "kintraj_gesture: warning: %s%s\n", r.notes.front().c_str(),
+                 r.notes.size() > 1 ? (" (and " + std::to_string(r.notes.size() - 1) + " more such notes)").c_str() : "");
   const bool per_fold = by_fold(proto, folds);
   auto rep = fold_report(r, folds, per_fold, d.labels, d.subjects, d.classes, o.protocol, params_json(o));
   rep.failed = d.failed;
@@ -517,6 +522,7 @@ int train(const options& o) {
   for (const auto& x : d.videos) v.push_back(&x);
   learn::bow_classifier m(classifier(o));
   m.fit(v, d.labels, d.classes);
+  for (const auto& n : m.notes()) std::fprintf(stderr, "kintraj_gesture: warning: %s\n", n.c_str());
   m.save(o.model, [&](cv::FileStorage& fs) {
     fs << "descriptor" << "{" << "fps" << o.kin.fps << "sigma_frames" << o.kin.smoothing_sigma_frames << "step_m" << o.kin.step_m
        << "min_speed_mps" << o.kin.min_speed_mps << "min_height_m" << o.kin.min_height_m << "compress_tails" << int(o.kin.compress_tails)

@@ -133,6 +133,12 @@ int run(const arguments& a) {
   track::trajectory_pruning pruning;
   pruning.length = a.length;
   track::dense_tracker<> tracker(sampling, {}, pruning);
+  // Tracks shorter than the accepted length are dropped, so a short sequence gives none:
+  // say so instead of reporting "0 trajectories" as if the scene were still.
+  if (const int steps = pruning.min_length > 0 ? pruning.min_length : pruning.length > 0 ? pruning.length : 3;
+      n < static_cast<std::size_t>(steps) + 1)
+    std::fprintf(stderr, "kintraj_track: warning: %s has %zu frames, but accepted tracks are %d steps long (the track length) "
+                 "and need %d frames: no track can be accepted\n", a.sequence.string().c_str(), n, steps, steps + 1);
 
   std::vector<trajectory> tracks;
   auto sink = [&](trajectory&& t) { tracks.push_back(std::move(t)); };

@@ -63,3 +63,21 @@ TEST_CASE("the classifier rejects inconsistent training sets", "[learn]") {
   video_features empty{{Eigen::MatrixXd(0, 8)}};
   CHECK_THROWS_AS(m.fit({&empty}, {0}, d.classes), kintraj::invalid_argument);
 }
+
+TEST_CASE("a codebook clamped to the descriptors there are is noted, one that is not is silent", "[learn]") {
+  const auto d = synthetic_descriptors(1, 2, 5);
+  Eigen::Index rows = 0;
+  for (const auto& v : d.videos) rows += v.channels[0].rows();
+  std::vector<const video_features*> all;
+  std::vector<int> labels;
+  for (std::size_t i = 0; i < d.videos.size(); ++i) all.push_back(&d.videos[i]), labels.push_back(d.labels[i]);
+  bow_classifier fits(small_params(static_cast<int>(rows)));
+  fits.fit(all, labels, d.classes);
+  CHECK(fits.notes().empty());
+  bow_classifier clamped(small_params(static_cast<int>(rows) + 50));
+  clamped.fit(all, labels, d.classes);
+  REQUIRE(clamped.notes().size() == 1);
+  CHECK_THAT(clamped.notes().front(), Catch::Contains("has " + std::to_string(rows) + " words, not " + std::to_string(rows + 50)));
+  clamped.fit(all, labels, d.classes);
+  CHECK(clamped.notes().size() == 1);  // a refit starts afresh
+}

@@ -64,6 +64,7 @@ class bow_classifier {
   void fit(const std::vector<const video_features*>& videos, const std::vector<int>& labels, std::vector<std::string> class_names) {
     if (videos.empty() || videos.size() != labels.size()) throw invalid_argument("bow_classifier::fit: no videos or label count mismatch");
     classes_ = std::move(class_names);
+    notes_.clear();
     const std::size_t nc = videos.front()->channels.size();
     if (nc == 0) throw invalid_argument("bow_classifier::fit: videos have no channels");
     channels_.assign(nc, {});
@@ -87,6 +88,10 @@ class bow_classifier {
       kp.seed += c;
       channels_[c].codebook = bow::kmeans_codebook(kp);
       channels_[c].codebook.fit(channels_[c].norm.transform(X));
+      if (channels_[c].codebook.size() < kp.k)
+        notes_.push_back("channel " + std::to_string(c) + ": the codebook has " + std::to_string(channels_[c].codebook.size()) +
+                         " words, not " + std::to_string(kp.k) + ": the training videos hold only " + std::to_string(rows) +
+                         " descriptors");
     }
     // kernel normalisers from the training histograms only
     std::vector<Eigen::MatrixXd> raw(nc);
@@ -128,6 +133,9 @@ class bow_classifier {
   const std::vector<std::string>& class_names() const noexcept { return classes_; }
   const classifier_params& params() const noexcept { return params_; }
   double chosen_c() const noexcept { return chosen_c_; }
+  /// What the last `fit` had to change and a user should hear about (e.g. a codebook with
+  /// fewer words than asked for, because the training data held fewer descriptors).
+  const std::vector<std::string>& notes() const noexcept { return notes_; }
   int channel_count() const noexcept { return static_cast<int>(channels_.size()); }
   const bow::kmeans_codebook& codebook(int c) const { return channels_.at(static_cast<std::size_t>(c)).codebook; }
   const bow::standardiser& normaliser(int c) const { return channels_.at(static_cast<std::size_t>(c)).norm; }
@@ -280,6 +288,7 @@ class bow_classifier {
   classifier_params params_{};
   std::vector<std::string> classes_;
   std::vector<channel> channels_;
+  std::vector<std::string> notes_;
   double gamma_ = 1;
   double chosen_c_ = 1;
   one_vs_rest_svm svm_;

@@ -34,6 +34,7 @@ struct cv_outcome {
   std::vector<std::uint64_t> fingerprints;    ///< per fold: the fitted model's fingerprint
   std::vector<double> chosen_c;               ///< per fold
   std::vector<fold_outcome> per_fold;         ///< per fold, in the order of the folds
+  std::vector<std::string> notes;             ///< the models' `notes()`, "fold <name>: <note>"
 };
 
 /// Every (fold, test video) pair of a cross-validation, flattened in fold order:
@@ -80,6 +81,7 @@ inline cv_outcome cross_validate(const std::vector<video_features>& videos, cons
     model.fit(train, y, class_names);
     out.fingerprints.push_back(model.fingerprint());
     out.chosen_c.push_back(model.chosen_c());
+    for (const auto& n : model.notes()) out.notes.push_back("fold " + fo.name + ": " + n);
     fold_outcome fr;
     fr.name = fo.name;
     for (std::size_t i : fo.test) {

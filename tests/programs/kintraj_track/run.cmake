@@ -116,6 +116,13 @@ endif()
 if(EXISTS "${WORK_DIR}/-" OR EXISTS "${CMAKE_CURRENT_BINARY_DIR}/-")
   message(FATAL_ERROR "--out - wrote a file named '-'")
 endif()
+# A sequence shorter than the track length gives no track, and says why (issue 18).
+execute_process(
+  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --flows "${WORK_DIR}/flows" --out "${WORK_DIR}/short.csv"
+  RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "has 2 frames, but accepted tracks are 15 steps long.*need 16 frames: no track can be accepted")
+  message(FATAL_ERROR "a 2-frame sequence with the default track length (${rc}) did not warn: ${err}")
+endif()
 file(SHA256 "${seq}/rgb/0.png" before)
 expect_failure("output is an input" "0.png: is the same file as the input" --sequence "${seq}" --camera "${teddy}/camera.yaml"
                --flows "${WORK_DIR}/flows"
