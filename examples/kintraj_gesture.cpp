@@ -27,6 +27,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <climits>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -343,6 +344,23 @@ dataset load(const options& o) {
   if (d.classes.size() < 2) throw file_error(o.dataset, "needs at least two gestures, found " + std::to_string(d.classes.size()));
   std::map<std::string, int> per_class;
   for (const auto& e : entries) ++per_class[e.gesture];
+  // Classes unevenly spread over the subjects bias per-subject folds: say which.
+  std::map<std::string, std::map<std::string, int>> by_subject;  // subject -> gesture -> videos
+  for (const auto& e : entries) ++by_subject[e.subject][e.gesture];
+  int uneven = 0;
+  for (const auto& g : d.classes) {
+    int lo = INT_MAX, hi = 0;
+    std::string fewest;
+    for (const auto& [subject, counts] : by_subject) {
+      const auto it = counts.find(g);
+      const int n = it == counts.end() ? 0 : it->second;
+      if (n < lo) lo = n, fewest = subject;
+      hi = std::max(hi, n);
+    }
+    if (lo != hi && by_subject.size() > 1 && ++uneven <= 5)
+      std::fprintf(stderr, "kintraj_gesture: warning: %s: gesture '%s' has %d to %d videos per subject (%s: %d); the classes are unbalanced across subjects\n",
+                   o.dataset.c_str(), g.c_str(), lo, hi, fewest.c_str(), lo);
+  }
   if (o.command == "eval")
     for (const auto& [g, n] : per_class)
       if (n < 2) throw file_error(o.dataset, "gesture '" + g + "' has only one video: it cannot be both trained and tested");
