@@ -1,0 +1,327 @@
+/// \file
+/// The `kintraj._kintraj` extension, second unit: the paper's kinematic descriptor of
+/// trajectories and the bag-of-kinematic-words classifier (learn::bow_classifier).
+
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "bindings.hpp"
+#include "kintraj/core/error.hpp"
+#include "kintraj/core/trajectory.hpp"
+#include "kintraj/kinematics/descriptor.hpp"
+#include "kintraj/learn/bow_classifier.hpp"
+
+namespace kintraj::python {
+namespace {
+
+using namespace pybind11::literals;
+
+/// A row-major numpy copy of `X` (float64).
+py::array_t<double> to_array(const Eigen::MatrixXd& X) {
+  py::array_t<double> out({static_cast<py::ssize_t>(X.rows()), static_cast<py::ssize_t>(X.cols())});
+  auto r = out.mutable_unchecked<2>();
+  for (Eigen::Index i = 0; i < X.rows(); ++i)
+    for (Eigen::Index j = 0; j < X.cols(); ++j) r(i, j) = X(i, j);
+  return out;
+}
+
+/// `obj` as a 2-D float64 Eigen matrix (copied); `invalid_argument` naming `what` otherwise.
+Eigen::MatrixXd matrix_of(const py::handle& obj, const std::string& what) {
+  const py::array a0 = require_array(obj, what);
+  const char kind = a0.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw invalid_argument(what + ": expected a real dtype, got " + dtype_text(a0));
+  if (a0.ndim() != 2) throw invalid_argument(what + ": expected a 2-D (descriptors, dimension) array, got shape " + shape_text(a0));
+  const auto a = py::array_t<double, py::array::forcecast>::ensure(a0);
+  const auto r = a.unchecked<2>();
+  Eigen::MatrixXd X(r.shape(0), r.shape(1));
+  for (py::ssize_t i = 0; i < r.shape(0); ++i)
+    for (py::ssize_t j = 0; j < r.shape(1); ++j) X(i, j) = r(i, j);
+  if (!X.allFinite()) throw invalid_argument(what + ": holds NaN or infinite values");
+  return X;
+}
+
+/// The trajectories of a Python iterable of kintraj.Trajectory (copied, with the GIL).
+std::vector<trajectory> trajectories_of(const py::handle& obj, const char* what) {
+  std::vector<trajectory> out;
+  if (!py::hasattr(obj, "__iter__")) throw invalid_argument(std::string(what) + ": expected an iterable of kintraj.Trajectory");
+  for (const py::handle t : obj) {
+    if (!py::isinstance<trajectory>(t))
+      throw invalid_argument(std::string(what) + ": item " + std::to_string(out.size()) + " is a " +
+                             py::str(py::type::handle_of(t).attr("__name__")).cast<std::string>() + ", expected kintraj.Trajectory");
+    out.push_back(t.cast<const trajectory&>());
+  }
+  return out;
+}
+
+/// One video's features: a 2-D array (one channel) or a list / tuple of them (channels).
+learn::video_features video_of(const py::handle& obj, std::size_t index) {
+  const std::string what = "video " + std::to_string(index);
+  learn::video_features v;
+  if (py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
+    std::size_t c = 0;
+    for (const py::handle ch : obj) v.channels.push_back(matrix_of(ch, what + " channel " + std::to_string(c++)));
+    if (v.channels.empty()) throw invalid_argument(what + ": no channels");
+  } else {
+    v.channels.push_back(matrix_of(obj, what));
+  }
+  return v;
+}
+
+std::vector<learn::video_features> videos_of(const py::handle& obj, const char* what) {
+  if (!py::hasattr(obj, "__iter__") || py::isinstance<py::array>(obj))
+    throw invalid_argument(std::string(what) + ": expected a list of per-video descriptor arrays (or lists of channel arrays)");
+  std::vector<learn::video_features> out;
+  for (const py::handle v : obj) out.push_back(video_of(v, out.size()));
+  return out;
+}
+
+/// Every video has `channels` channels whose non-empty matrices have `cols[c]` columns.
+/// `cols[c] < 0` on entry: taken from the first video with rows in that channel.
+void check_shapes(const std::vector<learn::video_features>& videos, std::size_t channels, std::vector<Eigen::Index>& cols,
+                  const char* what) {
+  cols.resize(channels, -1);
+  for (std::size_t i = 0; i < videos.size(); ++i) {
+    if (videos[i].channels.size() != channels)
+      throw invalid_argument(std::string(what) + ": video " + std::to_string(i) + " has " + std::to_string(videos[i].channels.size()) +
+                             " channels, expected " + std::to_string(channels));
+    for (std::size_t c = 0; c < channels; ++c) {
+      const Eigen::MatrixXd& X = videos[i].channels[c];
+      if (X.rows() == 0) continue;
+      if (cols[c] < 0) cols[c] = X.cols();
+      if (X.cols() != cols[c])
+        throw invalid_argument(std::string(what) + ": video " + std::to_string(i) + " channel " + std::to_string(c) + " has " +
+                               std::to_string(X.cols()) + " columns, expected " + std::to_string(cols[c]));
+    }
+  }
+}
+
+/// learn::bow_classifier with Python-side checks of what the C++ class takes as preconditions.
+class py_classifier {
+ public:
+  explicit py_classifier(learn::classifier_params p) : model_(std::move(p)) { model_.params().codebook.validate(); }
+  explicit py_classifier(learn::bow_classifier m) : model_(std::move(m)) {}
+
+  /// labels: ints in [0, C) or strings; class_names: C names (default: the sorted distinct
+  /// string labels, or "0".."C-1" for ints).
+  void fit(const py::object& videos_obj, const py::object& labels_obj, const py::object& names_obj) {
+    std::vector<learn::video_features> videos = videos_of(videos_obj, "BowClassifier.fit");
+    if (videos.empty()) throw invalid_argument("BowClassifier.fit: no videos");
+    const py::list labels_list = py::list(labels_obj);
+    if (labels_list.size() != videos.size())
+      throw invalid_argument("BowClassifier.fit: " + std::to_string(videos.size()) + " videos but " +
+                             std::to_string(labels_list.size()) + " labels");
+    std::vector<std::string> names;
+    if (!names_obj.is_none()) names = names_obj.cast<std::vector<std::string>>();
+    std::vector<int> labels;
+    const bool strings = py::isinstance<py::str>(labels_list[0]);
+    if (strings && names.empty()) {
+      py::list sorted = py::module_::import("builtins").attr("sorted")(py::module_::import("builtins").attr("set")(labels_list));
+      names = sorted.cast<std::vector<std::string>>();
+    }
+    for (std::size_t i = 0; i < labels_list.size(); ++i) {
+      const py::handle l = labels_list[i];
+      if (strings) {
+        if (!py::isinstance<py::str>(l)) throw invalid_argument("BowClassifier.fit: labels mix strings and other types");
+        const auto s = l.cast<std::string>();
+        const auto it = std::find(names.begin(), names.end(), s);
+        if (it == names.end()) throw invalid_argument("BowClassifier.fit: label '" + s + "' is not in class_names");
+        labels.push_back(static_cast<int>(it - names.begin()));
+      } else {
+        PyObject* index = PyNumber_Index(l.ptr());  // ints and numpy integers
+        if (!index) {
+          PyErr_Clear();
+          throw invalid_argument("BowClassifier.fit: labels must be ints or strings, label " + std::to_string(i) + " is a " +
+                                 py::str(py::type::handle_of(l).attr("__name__")).cast<std::string>());
+        }
+        labels.push_back(py::reinterpret_steal<py::int_>(index).cast<int>());
+      }
+    }
+    if (!strings) {
+      int top = -1;
+      for (const int l : labels) {
+        if (l < 0) throw invalid_argument("BowClassifier.fit: label " + std::to_string(l) + " is negative");
+        top = std::max(top, l);
+      }
+      if (names.empty())
+        for (int c = 0; c <= top; ++c) names.push_back(std::to_string(c));
+      if (top >= static_cast<int>(names.size()))
+        throw invalid_argument("BowClassifier.fit: label " + std::to_string(top) + " but only " + std::to_string(names.size()) +
+                               " class names");
+    }
+    std::vector<Eigen::Index> cols;
+    check_shapes(videos, videos.front().channels.size(), cols, "BowClassifier.fit");
+    std::vector<const learn::video_features*> ptrs;
+    for (const auto& v : videos) ptrs.push_back(&v);
+    py::gil_scoped_release nogil;
+    model_.fit(ptrs, labels, std::move(names));
+  }
+
+  /// (n, C) SVM decision values and the predicted class indices.
+  std::pair<Eigen::MatrixXd, std::vector<int>> scores(const py::object& videos_obj) const {
+    if (model_.channel_count() == 0) throw invalid_argument("BowClassifier: not fitted (call fit, or BowClassifier.load)");
+    std::vector<learn::video_features> videos = videos_of(videos_obj, "BowClassifier.predict");
+    std::vector<Eigen::Index> cols;
+    for (int c = 0; c < model_.channel_count(); ++c) cols.push_back(model_.normaliser(c).mean().size());
+    check_shapes(videos, static_cast<std::size_t>(model_.channel_count()), cols, "BowClassifier.predict");
+    Eigen::MatrixXd S(static_cast<Eigen::Index>(videos.size()), static_cast<Eigen::Index>(model_.class_names().size()));
+    std::vector<int> labels(videos.size());
+    py::gil_scoped_release nogil;
+    for (std::size_t i = 0; i < videos.size(); ++i) {
+      const learn::prediction p = model_.predict(videos[i]);
+      S.row(static_cast<Eigen::Index>(i)) = p.scores.transpose();
+      labels[i] = p.label;
+    }
+    return {std::move(S), std::move(labels)};
+  }
+
+  const learn::bow_classifier& model() const noexcept { return model_; }
+
+ private:
+  learn::bow_classifier model_;
+};
+
+}  // namespace
+
+void bind_learn(py::module_& m) {
+  using kinematics::kinematic_params;
+  py::class_<kinematic_params>(m, "KinematicParams",
+                               "Parameters of the paper's kinematic descriptor (Castillo et al., Sec. 3; docs/kinematics.md).")
+      .def(py::init([](double fps, double smoothing_sigma_frames, double step_m, double min_speed_mps, double min_height_m,
+                       bool compress_tails) {
+             if (!(fps > 0) || !(step_m > 0) || !(smoothing_sigma_frames >= 0) || !(min_speed_mps >= 0) || !(min_height_m >= 0))
+               throw invalid_argument("KinematicParams: fps and step_m must be > 0, the others >= 0");
+             return kinematic_params{fps, smoothing_sigma_frames, step_m, min_speed_mps, min_height_m, compress_tails};
+           }),
+           "fps"_a = 30.0, "smoothing_sigma_frames"_a = 1.5, "step_m"_a = 0.01, "min_speed_mps"_a = 0.05,
+           "min_height_m"_a = 2e-4, "compress_tails"_a = true)
+      .def_readonly("fps", &kinematic_params::fps)
+      .def_readonly("smoothing_sigma_frames", &kinematic_params::smoothing_sigma_frames)
+      .def_readonly("step_m", &kinematic_params::step_m)
+      .def_readonly("min_speed_mps", &kinematic_params::min_speed_mps)
+      .def_readonly("min_height_m", &kinematic_params::min_height_m)
+      .def_readonly("compress_tails", &kinematic_params::compress_tails)
+      .def("__repr__", [](const kinematic_params& k) {
+        return "kintraj.KinematicParams(fps=" + py::repr(py::float_(k.fps)).cast<std::string>() +
+               ", smoothing_sigma_frames=" + py::repr(py::float_(k.smoothing_sigma_frames)).cast<std::string>() +
+               ", step_m=" + py::repr(py::float_(k.step_m)).cast<std::string>() +
+               ", min_speed_mps=" + py::repr(py::float_(k.min_speed_mps)).cast<std::string>() +
+               ", min_height_m=" + py::repr(py::float_(k.min_height_m)).cast<std::string>() +
+               ", compress_tails=" + (k.compress_tails ? "True" : "False") + ")";
+      });
+
+  m.attr("DESCRIPTOR_COLUMNS") = py::make_tuple("speed_mean", "speed_std", "angle_mean", "angle_std", "curvature_mean",
+                                                "curvature_std", "torsion_mean", "torsion_std");
+
+  m.def("descriptors",
+        [](const py::object& tracks_obj, const kinematic_params& k, int window, int stride, int min_points) {
+          if (window < 0 || (window > 0 && stride < 1)) throw invalid_argument("descriptors: need window >= 0 and stride >= 1");
+          const std::vector<trajectory> tracks = trajectories_of(tracks_obj, "descriptors");
+          Eigen::MatrixXd X;
+          {
+            py::gil_scoped_release nogil;
+            X = kinematics::descriptor_matrix(kinematics::make_paper_descriptor(k), tracks, window, stride, min_points);
+          }
+          return to_array(X);
+        },
+        "trajectories"_a, "params"_a = kinematic_params{}, "window"_a = 0, "stride"_a = 1, "min_points"_a = 4,
+        "The paper's 8-scalar kinematic descriptor, one row per trajectory (or per window of `window` frames every "
+        "`stride` when window > 0) with at least min_points points: (n, 8) float64, columns DESCRIPTOR_COLUMNS (speed "
+        "mean, std in m/s; velocity angle mean, std in rad; curvature and torsion mean, std).");
+
+  m.def("pyramid_descriptors",
+        [](const py::object& tracks_obj, int levels, const kinematic_params& k, int window, int stride, int min_points) {
+          if (window < 0 || (window > 0 && stride < 1)) throw invalid_argument("pyramid_descriptors: need window >= 0 and stride >= 1");
+          const std::vector<trajectory> tracks = trajectories_of(tracks_obj, "pyramid_descriptors");
+          std::vector<Eigen::MatrixXd> Xs;
+          {
+            py::gil_scoped_release nogil;
+            Xs = kinematics::pyramid_descriptor_matrices(kinematics::make_paper_descriptor(k), tracks, window, stride, levels,
+                                                         min_points);
+          }
+          py::list out;
+          for (const auto& X : Xs) out.append(to_array(X));
+          return out;
+        },
+        "trajectories"_a, "levels"_a, "params"_a = kinematic_params{}, "window"_a = 0, "stride"_a = 1, "min_points"_a = 4,
+        "A temporal pyramid of descriptor matrices (2^levels - 1 of them: [0] every window, [1], [2] the first and "
+        "second halves of the tracks' span, ...), as kintraj_gesture --pyramid.");
+
+  py::class_<py_classifier>(m, "BowClassifier",
+                            "The bag-of-kinematic-words classifier (learn/bow_classifier.hpp): per channel a standardiser "
+                            "and a k-means codebook of k words; per video the word histograms; a one-vs-rest SVM whose C "
+                            "is chosen by cross-validation inside the training set.")
+      .def(py::init([](int k, const std::string& kernel, const std::string& encoding, double soft_sigma, std::vector<double> c_grid,
+                       int inner_folds, bool balanced, std::uint64_t seed, int restarts, int max_iterations, Eigen::Index max_samples) {
+             learn::classifier_params p;
+             p.codebook.k = k;
+             p.codebook.seed = seed;
+             p.codebook.restarts = restarts;
+             p.codebook.max_iterations = max_iterations;
+             p.codebook.max_samples = max_samples;
+             p.kernel = learn::kernel_from_string(kernel);
+             if (encoding != "hard" && encoding != "soft")
+               throw invalid_argument("BowClassifier: unknown encoding '" + encoding + "' (expected hard or soft)");
+             p.encoding = encoding == "hard" ? bow::assignment::hard : bow::assignment::soft;
+             if (!(soft_sigma > 0)) throw invalid_argument("BowClassifier: soft_sigma must be > 0");
+             p.soft_sigma = soft_sigma;
+             if (c_grid.empty()) throw invalid_argument("BowClassifier: c_grid is empty");
+             for (const double c : c_grid)
+               if (!(c > 0)) throw invalid_argument("BowClassifier: every C of c_grid must be > 0");
+             p.c_grid = std::move(c_grid);
+             if (inner_folds < 2) throw invalid_argument("BowClassifier: inner_folds must be >= 2");
+             p.inner_folds = inner_folds;
+             p.balanced = balanced;
+             return std::make_unique<py_classifier>(std::move(p));
+           }),
+           "k"_a = 250, "kernel"_a = "chi2", "encoding"_a = "hard", "soft_sigma"_a = 1.0,
+           "c_grid"_a = std::vector<double>{0.1, 1, 10, 100, 1000}, "inner_folds"_a = 3, "balanced"_a = true, "seed"_a = 1,
+           "restarts"_a = 3, "max_iterations"_a = 100, "max_samples"_a = 100000)
+      .def("fit", [](py::object self, const py::object& videos, const py::object& labels, const py::object& names) {
+             self.cast<py_classifier&>().fit(videos, labels, names);
+             return self;
+           }, "videos"_a, "labels"_a, "class_names"_a = py::none(),
+           "Fits on per-video descriptor arrays (each (n_i, d), or a list of channel arrays).  labels: ints in [0, C) or "
+           "strings (class_names default to their sorted distinct values).  Returns self.")
+      .def("decision_function", [](const py_classifier& c, const py::object& v) { return to_array(c.scores(v).first); }, "videos"_a,
+           "(n, C) SVM decision values, columns in class_names order.")
+      .def("predict", [](const py_classifier& c, const py::object& v) {
+             const auto labels = c.scores(v).second;
+             py::array_t<std::int64_t> out(static_cast<py::ssize_t>(labels.size()));
+             for (std::size_t i = 0; i < labels.size(); ++i) out.mutable_data()[i] = labels[i];
+             return out;
+           }, "videos"_a, "Predicted class indices (int64), into class_names.")
+      .def("histogram", [](const py_classifier& c, const py::object& v) {
+             if (c.model().channel_count() == 0) throw invalid_argument("BowClassifier: not fitted (call fit, or BowClassifier.load)");
+             const learn::video_features f = video_of(v, 0);
+             std::vector<Eigen::Index> cols;
+             for (int ch = 0; ch < c.model().channel_count(); ++ch) cols.push_back(c.model().normaliser(ch).mean().size());
+             check_shapes({f}, static_cast<std::size_t>(c.model().channel_count()), cols, "BowClassifier.histogram");
+             const Eigen::VectorXd h = c.model().histogram(f);
+             return to_array(h.transpose());
+           }, "video"_a, "The kernel-ready (1, total words) feature vector of one video.")
+      .def_property_readonly("class_names", [](const py_classifier& c) { return c.model().class_names(); })
+      .def_property_readonly("chosen_c", [](const py_classifier& c) { return c.model().chosen_c(); })
+      .def_property_readonly("channel_count", [](const py_classifier& c) { return c.model().channel_count(); })
+      .def_property_readonly("fingerprint", [](const py_classifier& c) { return c.model().fingerprint(); },
+                             "FNV-1a hash of every fitted number: equal fingerprints mean equal models.")
+      .def("save", [](const py_classifier& c, const std::filesystem::path& p) {
+             py::gil_scoped_release nogil;
+             c.model().save(p);
+           }, "path"_a, "Saves the model file (atomically; format by extension, e.g. .yml).")
+      .def_static("load", [](const std::filesystem::path& p) {
+             py::gil_scoped_release nogil;
+             return std::make_unique<py_classifier>(learn::bow_classifier::load(p));
+           }, "path"_a, "Loads a model file written by save or kintraj_gesture train.");
+}
+
+}  // namespace kintraj::python
