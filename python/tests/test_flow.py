@@ -1,0 +1,91 @@
+"""Scene flow: the Teddy pair against its ground truth and the C++ test's bar, the (H, W, 3)
+layout, argument errors, and the GIL released while solving."""
+
+import random
+import threading
+
+import numpy as np
+import pytest
+
+import kintraj
+from conftest import python_progress_during
+
+
+def read_pfm(path):
+    """A 3-channel PFM as (H, W, 3) float32, top row first (PFM stores rows bottom to top)."""
+    with open(path, "rb") as f:
+        assert f.readline().strip() == b"PF"
+        w, h = map(int, f.readline().split())
+        scale = float(f.readline())
+        data = np.frombuffer(f.read(), dtype="<f4" if scale < 0 else ">f4")
+    return data.reshape(h, w, 3)[::-1].astype(np.float32)
+
+
+def test_teddy_mean_motion_is_the_camera_baseline(teddy_flow):
+    # The camera translates by B = 0.10 m along +X: every point moves by (-0.1, 0, 0) m.
+    v = teddy_flow
+    assert v.shape == (375, 450, 3) and v.dtype == np.float32 and v.flags["C_CONTIGUOUS"]
+    mean = np.nanmean(v.reshape(-1, 3), axis=0)
+    assert mean[0] == pytest.approx(-0.10, abs=0.005)
+    assert abs(mean[1]) < 0.003 and abs(mean[2]) < 0.003
+
+
+def test_teddy_meets_the_cpp_tests_bar_against_ground_truth(teddy_dir, teddy, teddy_flow):
+    # The C++ test "Teddy: the balanced preset meets RMS_OF <= 1 px, EPE3D <= 5 mm, density
+    # >= 99 percent" (docs/scene_flow.md: EPE3D 2.09 mm): the same numbers through the module.
+    gt = read_pfm(teddy_dir / "gt_scene_flow.pfm")
+    mask = kintraj.read_image(teddy_dir / "gt_mask.png") > 0
+    assert gt.shape == teddy_flow.shape and mask.shape == gt.shape[:2]
+    scored = mask & np.isfinite(teddy[1].depth)
+    est = teddy_flow[scored]
+    has = np.all(np.isfinite(est), axis=1)
+    epe_mm = 1000 * np.linalg.norm(est[has] - gt[scored][has], axis=1).mean()
+    print(f"Teddy balanced through Python: EPE3D {epe_mm:.2f} mm, density {has.mean():.4f}")
+    assert epe_mm <= 5.0
+    assert abs(epe_mm - 2.09) < 0.3  # the C++ solver's number in docs/scene_flow.md
+    assert has.mean() >= 0.99
+    # Pixel by pixel, the sign of vx is the ground truth's nearly everywhere.
+    assert np.mean(np.sign(est[has, 0]) == np.sign(gt[scored][has, 0])) > 0.99
+
+
+def test_flow_arguments_are_checked(teddy):
+    cam, t, t1 = teddy
+    with pytest.raises(ValueError, match="unknown preset 'quick'"):
+        kintraj.scene_flow(t, t1, preset="quick")
+    small = kintraj.Frame(np.full((40, 50), 0.5, np.float32), np.ones((40, 50), np.float32), cam)
+    with pytest.raises(ValueError, match="frame t is 450x375 but frame t\\+1 is 50x40"):
+        kintraj.scene_flow(t, small)
+    with pytest.raises(TypeError):
+        kintraj.scene_flow(t, np.zeros((375, 450), np.float32))
+
+
+def test_scene_flow_releases_the_gil(teddy):
+    _, t, t1 = teddy
+    elapsed, inside = python_progress_during(lambda: kintraj.scene_flow(t, t1, preset="balanced"))
+    print(f"another thread made {inside} progress stamps during a {elapsed * 1000:.0f} ms solve")
+    assert elapsed > 0.3
+    assert inside > 20
+
+
+def test_the_gil_measure_sees_a_call_that_holds_the_gil():
+    # Control for the test above: sorting Python floats is C code that keeps the GIL throughout.
+    rng = random.Random(0)
+    data = [rng.random() for _ in range(2_000_000)]
+    elapsed, inside = python_progress_during(lambda: sorted(data))
+    assert elapsed > 0.3
+    assert inside == 0
+
+
+def test_two_threads_solve_at_once_and_agree(teddy):
+    _, t, t1 = teddy
+    out = [None, None]
+
+    def run(k):
+        out[k] = kintraj.scene_flow(t, t1, preset="fast")
+
+    threads = [threading.Thread(target=run, args=(k,)) for k in range(2)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    np.testing.assert_array_equal(out[0], out[1])

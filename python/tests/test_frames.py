@@ -1,0 +1,129 @@
+"""Cameras, frames from files and from numpy arrays (views, validation), images, sequences."""
+
+import shutil
+
+import numpy as np
+import pytest
+
+import kintraj
+
+
+def test_camera_validates_and_round_trips(tmp_path):
+    cam = kintraj.Camera(500.0, 501.0, 319.5, 239.5, 5000.0)
+    assert (cam.fx, cam.fy, cam.cx, cam.cy, cam.depth_scale) == (500.0, 501.0, 319.5, 239.5, 5000.0)
+    u, v = cam.project(*cam.back_project(100.0, 50.0, 2.0))
+    assert u == pytest.approx(100.0) and v == pytest.approx(50.0)
+    kintraj.write_camera(tmp_path / "camera.yaml", cam)
+    assert kintraj.read_camera(tmp_path / "camera.yaml") == cam
+    with pytest.raises(ValueError, match="focal lengths must be finite and > 0"):
+        kintraj.Camera(0.0, 500.0, 1.0, 1.0)
+
+
+def test_read_frame_gives_float32_views(teddy):
+    cam, t, _ = teddy
+    assert t.shape == (375, 450) and t.camera == cam
+    for plane in (t.intensity, t.depth):
+        assert plane.dtype == np.float32 and plane.shape == (375, 450)
+        assert not plane.flags["OWNDATA"]  # a view of the frame, not a copy
+    assert np.shares_memory(t.depth, t.depth)  # two accesses see the same memory
+    z = t.depth
+    assert np.nanmin(z) > 0.8 and np.nanmax(z) < 3.7  # Z = f B / d: 0.85-3.6 m (data README)
+    assert 0.0 <= np.min(t.intensity) and np.max(t.intensity) <= 1.0
+    assert t.colour.shape == (375, 450, 3) and t.colour.dtype == np.uint8
+    assert t.valid_depth_count() == np.count_nonzero(~np.isnan(z))
+
+
+def test_writes_through_a_view_are_seen_by_the_frame(teddy_dir):
+    cam = kintraj.read_camera(teddy_dir / "camera.yaml")
+    f = kintraj.read_frame(teddy_dir / "rgb1.png", teddy_dir / "depth1.png", cam)
+    f.depth[10, 20] = 1.2345
+    assert f.depth[10, 20] == np.float32(1.2345)
+    d = f.depth
+    del f  # the view keeps the frame alive
+    assert d[10, 20] == np.float32(1.2345)
+
+
+def test_frame_from_numpy_shares_memory():
+    cam = kintraj.Camera(100.0, 100.0, 15.5, 11.5)
+    i = np.full((24, 32), 0.5, np.float32)
+    z = np.full((24, 32), 2.0, np.float32)
+    f = kintraj.Frame(i, z, cam)
+    assert not f.owns_memory
+    assert np.shares_memory(f.intensity, i) and np.shares_memory(f.depth, z)
+    i[3, 4] = 0.75
+    assert f.intensity[3, 4] == np.float32(0.75)
+    # Rows with padding (a slice of a wider array) are still viewed, not copied.
+    wide = np.full((24, 40), 0.25, np.float32)
+    g = kintraj.Frame(wide[:, 4:36], z, cam)
+    assert np.shares_memory(g.intensity, wide) and g.intensity.shape == (24, 32)
+    # Columns that are not packed cannot be viewed: a copy with the same values.
+    h = kintraj.Frame(wide[:, ::2], np.full((24, 20), 1.0, np.float32), cam)
+    assert not np.shares_memory(h.intensity, wide) and np.all(h.intensity == 0.25)
+
+
+def test_read_only_arrays_give_read_only_views():
+    cam = kintraj.Camera(100.0, 100.0, 15.5, 11.5)
+    i = np.full((24, 32), 0.5, np.float32)
+    i.setflags(write=False)
+    f = kintraj.Frame(i, np.full((24, 32), 2.0, np.float32), cam)
+    assert not f.intensity.flags.writeable
+
+
+@pytest.mark.parametrize("intensity, depth, message", [
+    (np.zeros((24, 32)), np.ones((24, 32), np.float32), "intensity: expected dtype float32, got float64"),
+    (np.zeros((24, 32), np.float32), np.ones((24, 32), np.uint16), "depth: expected dtype float32, got uint16"),
+    (np.zeros(24, np.float32), np.ones((24, 32), np.float32), r"intensity: expected shape \(H, W\), got \(24,\)"),
+    (np.zeros((24, 32), np.float32), np.ones((24, 30), np.float32), "intensity is 32x24 but depth is 30x24"),
+    (np.zeros((24, 32), np.float32), np.zeros((24, 32), np.float32), "depth must be > 0 and finite, or NaN"),
+    (np.full((24, 32), 2.0, np.float32), np.ones((24, 32), np.float32), r"intensity outside \[0, 1\]"),
+    ([[0.5]], np.ones((1, 1), np.float32), "intensity: expected a numpy array, got list"),
+])
+def test_bad_frame_arrays_raise_value_error(intensity, depth, message):
+    cam = kintraj.Camera(100.0, 100.0, 15.5, 11.5)
+    with pytest.raises(ValueError, match=message):
+        kintraj.Frame(intensity, depth, cam)
+
+
+def test_frame_from_sensor_arrays_matches_read_frame(teddy_dir, teddy):
+    cam, t, _ = teddy
+    rgb = kintraj.read_image(teddy_dir / "rgb1.png")
+    depth = kintraj.read_image(teddy_dir / "depth1.png")
+    assert rgb.shape == (375, 450, 3) and rgb.dtype == np.uint8 and depth.dtype == np.uint16
+    f = kintraj.Frame.from_sensor(rgb, depth, cam)
+    np.testing.assert_array_equal(f.intensity, t.intensity)
+    np.testing.assert_array_equal(f.depth, t.depth)
+    np.testing.assert_array_equal(f.colour, t.colour)  # RGB order both ways
+    with pytest.raises(ValueError, match="depth: expected dtype uint16"):
+        kintraj.Frame.from_sensor(rgb, depth.astype(np.float32), cam)
+
+
+def test_missing_files_raise_os_error_naming_the_file(teddy_dir):
+    cam = kintraj.read_camera(teddy_dir / "camera.yaml")
+    missing = teddy_dir / "no_such_rgb.png"
+    with pytest.raises(OSError) as e:
+        kintraj.read_frame(missing, teddy_dir / "depth1.png", cam)
+    assert isinstance(e.value, kintraj.FileError)
+    assert str(e.value) == f"{missing}: file not found"
+    assert e.value.path == str(missing)
+    with pytest.raises(kintraj.FileError, match="no_camera.yaml"):
+        kintraj.read_camera(teddy_dir / "no_camera.yaml")
+    with pytest.raises(OSError, match="not an RGB-D sequence"):
+        kintraj.read_sequence(teddy_dir)
+
+
+def test_read_sequence_reads_frames_on_demand(tmp_path, teddy_dir, teddy):
+    _, t, t1 = teddy
+    for sub in ("rgb", "depth"):
+        (tmp_path / sub).mkdir()
+    for i in (1, 2):
+        shutil.copy(teddy_dir / f"rgb{i}.png", tmp_path / "rgb" / f"{i - 1:06d}.png")
+        shutil.copy(teddy_dir / f"depth{i}.png", tmp_path / "depth" / f"{i - 1:06d}.png")
+    shutil.copy(teddy_dir / "camera.yaml", tmp_path / "camera.yaml")
+    seq = kintraj.read_sequence(tmp_path, fps=10.0)
+    assert len(seq) == 2 and seq.camera == t.camera
+    assert seq.timestamps == [0.0, 0.1]
+    np.testing.assert_array_equal(seq[0].depth, t.depth)
+    np.testing.assert_array_equal(seq[-1].intensity, t1.intensity)
+    assert [f.shape for f in seq] == [(375, 450)] * 2
+    with pytest.raises(IndexError):
+        seq[2]

@@ -1,0 +1,89 @@
+"""The bag-of-words classifier on seeded synthetic descriptor sets."""
+
+import numpy as np
+import pytest
+
+import kintraj
+from conftest import python_progress_during
+
+
+def videos(rng, centre, n_videos, rows=40, dim=8):
+    return [centre + rng.standard_normal((rows, dim)) for _ in range(n_videos)]
+
+
+def two_classes(seed, n_videos):
+    rng = np.random.default_rng(seed)
+    a = videos(rng, np.zeros(8), n_videos)
+    b = videos(rng, np.r_[np.full(4, 2.5), np.zeros(4)], n_videos)
+    return a + b, ["still"] * n_videos + ["wave"] * n_videos
+
+
+def small_model():
+    return kintraj.BowClassifier(k=8, c_grid=[1.0, 10.0], seed=3)
+
+
+def test_fit_predict_separates_two_classes(tmp_path):
+    X, y = two_classes(0, 10)
+    model = small_model().fit(X, y)
+    assert model.class_names == ["still", "wave"]
+    Xt, yt = two_classes(1, 8)
+    pred = model.predict(Xt)
+    assert pred.dtype == np.int64 and pred.shape == (16,)
+    assert [model.class_names[i] for i in pred] == yt
+    S = model.decision_function(Xt)
+    assert S.shape == (16, 2) and np.all(np.argmax(S, axis=1) == pred)
+    assert model.histogram(Xt[0]).shape == (1, 8)
+    # Save and load: the same fitted numbers, the same predictions.
+    model.save(tmp_path / "model.yml")
+    again = kintraj.BowClassifier.load(tmp_path / "model.yml")
+    assert again.fingerprint == model.fingerprint
+    np.testing.assert_array_equal(again.predict(Xt), pred)
+
+
+def test_fit_is_seeded():
+    X, y = two_classes(0, 6)
+    assert small_model().fit(X, y).fingerprint == small_model().fit(X, y).fingerprint
+
+
+def test_integer_labels_and_channels():
+    X, y = two_classes(0, 6)
+    labels = [0 if l == "still" else 1 for l in y]
+    model = small_model().fit([[x[:, :4], x[:, 4:]] for x in X], np.array(labels), class_names=["s", "w"])
+    assert model.channel_count == 2 and model.class_names == ["s", "w"]
+    Xt, yt = two_classes(2, 4)
+    assert list(model.predict([[x[:, :4], x[:, 4:]] for x in Xt])) == [0] * 4 + [1] * 4
+
+
+def test_classifier_errors_are_value_errors():
+    X, y = two_classes(0, 4)
+    with pytest.raises(ValueError, match="not fitted"):
+        small_model().predict(X)
+    with pytest.raises(ValueError, match="8 videos but 7 labels"):
+        small_model().fit(X, y[:-1])
+    bad = list(X)
+    bad[3] = bad[3][:, :7]
+    with pytest.raises(ValueError, match="video 3 channel 0 has 7 columns, expected 8"):
+        small_model().fit(bad, y)
+    model = small_model().fit(X, y)
+    with pytest.raises(ValueError, match="video 0 channel 0 has 6 columns, expected 8"):
+        model.predict([X[0][:, :6]])
+    with pytest.raises(ValueError, match="video 1: expected a 2-D"):
+        model.predict([X[0], X[1][0]])
+    with pytest.raises(ValueError, match="unknown kernel 'poly'"):
+        kintraj.BowClassifier(kernel="poly")
+    with pytest.raises(ValueError, match="kmeans_params: k must be >= 1"):
+        kintraj.BowClassifier(k=0)
+    with pytest.raises(kintraj.FileError, match="missing.yml"):
+        kintraj.BowClassifier.load("missing.yml")
+
+
+def test_fit_and_predict_release_the_gil():
+    X, y = two_classes(0, 30)
+    model = kintraj.BowClassifier(k=64, seed=1)
+    elapsed, inside = python_progress_during(lambda: model.fit(X, y))
+    print(f"another thread made {inside} progress stamps during a {elapsed * 1000:.0f} ms fit")
+    assert elapsed > 0.3 and inside > 5
+    Xt = X * 40  # the 60 videos 40 times over
+    elapsed, inside = python_progress_during(lambda: model.predict(Xt))
+    print(f"another thread made {inside} progress stamps during a {elapsed * 1000:.0f} ms predict")
+    assert elapsed > 0.3 and inside > 5
