@@ -63,11 +63,16 @@ foreach(f IN LISTS KINTRAJ_PYTHON_SOURCES)
   configure_file(kintraj/${f} "${CMAKE_CURRENT_BINARY_DIR}/kintraj/${f}" COPYONLY)
 endforeach()
 
-# Install: <prefix>/<the interpreter's platlib relative to its prefix>, e.g.
-# lib/python3.11/dist-packages on Debian (on sys.path for the prefix /usr/local).
+# Install: <prefix>/<the interpreter's platlib relative to its prefix>: lib/python3.11/dist-packages
+# on Debian (whose default scheme, posix_local, adds a "local/" that the CMake prefix stands
+# for; on sys.path for the prefixes /usr and /usr/local), lib/python3.X/site-packages elsewhere.
 execute_process(
-  COMMAND "${Python3_EXECUTABLE}" -c
-    "import sysconfig; print(sysconfig.get_path('platlib', vars={'base': '', 'platbase': ''}).lstrip('/'))"
+  COMMAND "${Python3_EXECUTABLE}" -c "
+import sysconfig
+scheme = sysconfig.get_default_scheme() if hasattr(sysconfig, 'get_default_scheme') else 'posix_prefix'
+p = sysconfig.get_path('platlib', scheme, vars={'base': '', 'platbase': ''}).lstrip('/')
+print(p[len('local/'):] if scheme == 'posix_local' and p.startswith('local/') else p)
+"
   OUTPUT_VARIABLE _kintraj_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(NOT _kintraj_platlib)
   set(_kintraj_platlib "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages")
@@ -85,7 +90,7 @@ if(KINTRAJ_BUILD_TESTS)
   else()
     # -p no:cacheprovider and PYTHONDONTWRITEBYTECODE: nothing is written into the source tree.
     add_test(NAME python.pytest
-      COMMAND "${Python3_EXECUTABLE}" -m pytest -v -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+      COMMAND "${Python3_EXECUTABLE}" -m pytest -v -rs -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/tests")
     set_tests_properties(python.pytest PROPERTIES
       ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;KINTRAJ_DATA_DIR=${KINTRAJ_DATA_DIR};KINTRAJ_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
       TIMEOUT 600 LABELS python)

@@ -7,7 +7,8 @@ if(NOT rc EQUAL 0)
 endif()
 set(ENV{PYTHONPATH} "${PREFIX}/${PACKAGE_DIR}")
 execute_process(COMMAND "${PYTHON}" -c
-  "import kintraj, sys; p = kintraj.__file__; print(p); sys.exit(0 if p.startswith('${PREFIX}') else 1)"
+  "import kintraj, sys; p = kintraj.__file__; print(p); sys.exit(0 if p.startswith('${PREFIX}/') and kintraj.Camera.kinect_v1().fx == 525 else 1)"
+  WORKING_DIRECTORY "${PREFIX}"  # not the build tree: python -c puts the working directory first on sys.path
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}${err}")
 if(NOT rc EQUAL 0)
