@@ -61,7 +61,7 @@ def test_flow_arguments_are_checked(teddy):
 
 def test_scene_flow_releases_the_gil(teddy):
     _, t, t1 = teddy
-    elapsed, inside = python_progress_during(lambda: kintraj.scene_flow(t, t1, preset="balanced"))
+    elapsed, inside = python_progress_during(lambda: kintraj.scene_flow(t, t1, preset="accurate"))
     print(f"another thread made {inside} progress stamps during a {elapsed * 1000:.0f} ms solve")
     assert elapsed > 0.3
     assert inside > 20

@@ -78,12 +78,12 @@ def test_classifier_errors_are_value_errors():
 
 
 def test_fit_and_predict_release_the_gil():
-    X, y = two_classes(0, 30)
+    X, y = two_classes(0, 60)
     model = kintraj.BowClassifier(k=64, seed=1)
     elapsed, inside = python_progress_during(lambda: model.fit(X, y))
     print(f"another thread made {inside} progress stamps during a {elapsed * 1000:.0f} ms fit")
     assert elapsed > 0.3 and inside > 5
-    Xt = X * 40  # the 60 videos 40 times over
+    Xt = X * 20  # the 120 videos 20 times over
     elapsed, inside = python_progress_during(lambda: model.predict(Xt))
     print(f"another thread made {inside} progress stamps during a {elapsed * 1000:.0f} ms predict")
     assert elapsed > 0.3 and inside > 5
