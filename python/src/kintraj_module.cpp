@@ -247,6 +247,12 @@ py::array_t<float> scene_flow(const py_frame& t, const py_frame& t1, const std::
   return out;
 }
 
+std::string camera_repr(const camera& c) {
+  return "kintraj.Camera(fx=" + py::repr(py::float_(c.fx)).cast<std::string>() + ", fy=" + py::repr(py::float_(c.fy)).cast<std::string>() +
+         ", cx=" + py::repr(py::float_(c.cx)).cast<std::string>() + ", cy=" + py::repr(py::float_(c.cy)).cast<std::string>() +
+         ", depth_scale=" + py::repr(py::float_(c.depth_scale)).cast<std::string>() + ")";
+}
+
 /// Trajectories of a Sequence or of an iterable of Frames (scene flow + dense tracker,
 /// pipeline::track_video).
 py::list track_source(const py::object& source, const pipeline::video_tracking_params& p) {
@@ -266,8 +272,12 @@ py::list track_source(const py::object& source, const pipeline::video_tracking_p
         throw invalid_argument("track: item " + std::to_string(frames.size()) + " is a " +
                                py::str(py::type::handle_of(item).attr("__name__")).cast<std::string>() +
                                ", expected kintraj.Frame");
+      const rgbd_frame& f = item.cast<const py_frame&>().frame;
+      if (!frames.empty() && !(f.camera == frames.front().camera))  // a frame-source law
+        throw invalid_argument("track: frame " + std::to_string(frames.size()) + " has another camera than frame 0 (" +
+                               camera_repr(f.camera) + " vs " + camera_repr(frames.front().camera) + ")");
       held.append(item);
-      frames.push_back(view_of(item.cast<const py_frame&>().frame));
+      frames.push_back(view_of(f));
     }
     io::vector_frame_source src(std::move(frames));
     py::gil_scoped_release nogil;
@@ -302,12 +312,6 @@ trajectory trajectory_from_arrays(const py::object& points_obj, const py::object
     for (py::ssize_t i = 0; i < qr.shape(0); ++i) t.pixels.emplace_back(qr(i, 0), qr(i, 1));
   }
   return t;
-}
-
-std::string camera_repr(const camera& c) {
-  return "kintraj.Camera(fx=" + py::repr(py::float_(c.fx)).cast<std::string>() + ", fy=" + py::repr(py::float_(c.fy)).cast<std::string>() +
-         ", cx=" + py::repr(py::float_(c.cx)).cast<std::string>() + ", cy=" + py::repr(py::float_(c.cy)).cast<std::string>() +
-         ", depth_scale=" + py::repr(py::float_(c.depth_scale)).cast<std::string>() + ")";
 }
 
 void bind_core(py::module_& m) {
@@ -457,7 +461,7 @@ void bind_core(py::module_& m) {
   m.def("track",
         [](const py::object& source, const std::string& flow_preset, int stride_px, double min_eigen_quality, int length,
            int min_length, double min_spread_m, double max_step_m, double max_fb_error_m, bool warm_start, bool noise_aware,
-           bool calibrate_noise) {
+           bool calibrate_noise, bool static_camera) {
           pipeline::video_tracking_params p;
           p.flow_preset = flow::preset_from_string(flow_preset);
           p.sampling.stride_px = stride_px;
@@ -471,15 +475,19 @@ void bind_core(py::module_& m) {
           p.warm_start = warm_start;
           if (noise_aware) p.noise_aware = track::noise_static_test{};
           p.calibrate_noise = calibrate_noise;
+          if (static_camera && warm_start) throw invalid_argument("track: static_camera and warm_start do not combine");
+          if (static_camera) p.static_camera = flow::motion_region_params{};
           return track_source(source, p);
         },
         "source"_a, "flow_preset"_a = "balanced", "stride_px"_a = 5, "min_eigen_quality"_a = 0.001, "length"_a = 15,
         "min_length"_a = 0, "min_spread_m"_a = 0.01, "max_step_m"_a = 0.15, "max_fb_error_m"_a = 0.01,
-        "warm_start"_a = false, "noise_aware"_a = false, "calibrate_noise"_a = true,
+        "warm_start"_a = false, "noise_aware"_a = false, "calibrate_noise"_a = true, "static_camera"_a = false,
         "Dense 3D+t trajectories of a Sequence or an iterable of Frames (scene flow of flow_preset between "
         "consecutive frames, Wang-style dense tracker on a stride_px grid, tracks of `length` steps; "
-        "docs/trajectories.md).  Returns a list of Trajectory.  kintraj_gesture's defaults for sequences: "
-        "flow_preset='fast', min_spread_m=0.03, noise_aware=True.");
+        "docs/trajectories.md).  warm_start: start each solve from the previous flow; noise_aware: the Kinect "
+        "noise-relative static test in place of min_spread_m (calibrated on frames 0 and 1 with calibrate_noise); "
+        "static_camera: solve only where the frames change (a fixed camera).  Returns a list of Trajectory.  "
+        "kintraj_gesture's defaults for sequences: flow_preset='fast', min_spread_m=0.03, noise_aware=True.");
 }
 
 }  // namespace

@@ -61,6 +61,19 @@ def test_frame_from_numpy_shares_memory():
     assert not np.shares_memory(h.intensity, wide) and np.all(h.intensity == 0.25)
 
 
+def test_colour_from_numpy_is_viewed_in_rgb_order():
+    cam = kintraj.Camera(100.0, 100.0, 15.5, 11.5)
+    rgb = np.zeros((24, 32, 3), np.uint8)
+    rgb[..., 0] = 200  # red
+    f = kintraj.Frame(np.full((24, 32), 0.5, np.float32), np.full((24, 32), 2.0, np.float32), cam, colour=rgb)
+    assert np.shares_memory(f.colour, rgb) and f.colour.shape == (24, 32, 3)
+    assert f.colour[0, 0].tolist() == [200, 0, 0]
+    with pytest.raises(ValueError, match=r"colour: expected shape \(H, W, 3\), got \(24, 32, 4\)"):
+        kintraj.Frame(f.intensity, f.depth, cam, colour=np.zeros((24, 32, 4), np.uint8))
+    with pytest.raises(ValueError, match="colour is 16x24 but intensity is 32x24"):
+        kintraj.Frame(f.intensity, f.depth, cam, colour=np.zeros((24, 16, 3), np.uint8))
+
+
 def test_read_only_arrays_give_read_only_views():
     cam = kintraj.Camera(100.0, 100.0, 15.5, 11.5)
     i = np.full((24, 32), 0.5, np.float32)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import kintraj
-from conftest import translating_plane
+from conftest import smooth_texture, translating_plane
 
 
 def test_tracks_of_a_translating_plane_move_by_the_known_amount():
@@ -115,3 +115,32 @@ def test_descriptor_of_a_circle_has_its_curvature():
     d = dict(zip(kintraj.DESCRIPTOR_COLUMNS, kintraj.descriptors([kintraj.Trajectory(pts)], k)[0]))
     assert d["curvature_mean"] == pytest.approx(1 / r, rel=0.02)
     assert abs(d["torsion_mean"]) < 0.5
+
+
+def test_track_refuses_frames_of_two_cameras():
+    frames, cam, _ = translating_plane(frames=3)
+    other = kintraj.Camera(300.0, 300.0, cam.cx, cam.cy)
+    odd = kintraj.Frame(frames[1].intensity, frames[1].depth, other)
+    with pytest.raises(ValueError, match="track: frame 1 has another camera than frame 0"):
+        kintraj.track([frames[0], odd, frames[2]])
+
+
+def test_static_camera_tracks_a_moving_patch_at_its_speed():
+    # A textured square at 1 m moves 2 px per frame over a static textured wall at 2 m.
+    rng = np.random.default_rng(11)
+    h, w, f_px, n = 120, 160, 200.0, 18
+    wall = smooth_texture(rng, h, w)
+    patch = smooth_texture(rng, 40, 40)
+    cam = kintraj.Camera(f_px, f_px, (w - 1) / 2, (h - 1) / 2)
+    frames = []
+    for i in range(n):
+        inten, depth = wall.copy(), np.full((h, w), 2.0, np.float32)
+        x0 = 20 + 2 * i
+        inten[40:80, x0:x0 + 40] = patch
+        depth[40:80, x0:x0 + 40] = 1.0
+        frames.append(kintraj.Frame(inten, depth, cam))
+    tracks = kintraj.track(frames, flow_preset="fast", static_camera=True)
+    assert len(tracks) > 5
+    steps = np.concatenate([np.diff(tr.points, axis=0) for tr in tracks])
+    np.testing.assert_allclose(np.median(steps, axis=0), [2 * 1.0 / f_px, 0, 0], atol=0.001)
+    assert all(np.all(np.abs(tr.points[:, 2] - 1.0) < 0.05) for tr in tracks)  # on the patch, not the wall
