@@ -36,13 +36,15 @@ find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
 if(Python3_FOUND)
   find_package(pybind11 CONFIG)  # after Python3: pybind11 then uses FindPython3's targets
 endif()
-if(NOT Python3_FOUND OR NOT pybind11_FOUND)
-  message(FATAL_ERROR
-    "KINTRAJ_BUILD_PYTHON is ON but the Python module's dependencies are missing "
-    "(Python3 with numpy and its headers: ${Python3_FOUND}; pybind11: ${pybind11_FOUND}).  "
+set(_kintraj_python_hint
     "On Debian: apt-get install pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest "
-    "(scripts/install-deps.sh), or pass -DPython3_EXECUTABLE=<python with numpy>, "
-    "or configure with -DKINTRAJ_BUILD_PYTHON=OFF.")
+    "(scripts/install-deps.sh), or pass -DPython3_EXECUTABLE=<a python3 with numpy>, or configure with "
+    "-DKINTRAJ_BUILD_PYTHON=OFF.")
+if(NOT Python3_FOUND)
+  message(FATAL_ERROR "KINTRAJ_BUILD_PYTHON is ON but no Python 3 with numpy and its C headers was found "
+    "(interpreter tried: '${Python3_EXECUTABLE}').  " ${_kintraj_python_hint})
+elseif(NOT pybind11_FOUND)
+  message(FATAL_ERROR "KINTRAJ_BUILD_PYTHON is ON but pybind11's CMake package was not found.  " ${_kintraj_python_hint})
 endif()
 message(STATUS "kintraj Python module: ${Python3_EXECUTABLE} (${Python3_VERSION}, numpy ${Python3_NumPy_VERSION}), pybind11 ${pybind11_VERSION}")
 
