@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
+#include <mutex>
+#include <set>
+#include <shared_mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -124,6 +127,9 @@ class py_classifier {
     if (!names_obj.is_none()) names = names_obj.cast<std::vector<std::string>>();
     std::vector<int> labels;
     const bool strings = py::isinstance<py::str>(labels_list[0]);
+    for (std::size_t i = 0; i < labels_list.size(); ++i)
+      if (py::isinstance<py::str>(labels_list[i]) != strings)
+        throw invalid_argument("BowClassifier.fit: labels mix strings and other types (label " + std::to_string(i) + ")");
     if (strings && names.empty()) {
       py::list sorted = py::module_::import("builtins").attr("sorted")(py::module_::import("builtins").attr("set")(labels_list));
       names = sorted.cast<std::vector<std::string>>();
@@ -131,7 +137,6 @@ class py_classifier {
     for (std::size_t i = 0; i < labels_list.size(); ++i) {
       const py::handle l = labels_list[i];
       if (strings) {
-        if (!py::isinstance<py::str>(l)) throw invalid_argument("BowClassifier.fit: labels mix strings and other types");
         const auto s = l.cast<std::string>();
         const auto it = std::find(names.begin(), names.end(), s);
         if (it == names.end()) throw invalid_argument("BowClassifier.fit: label '" + s + "' is not in class_names");
@@ -158,24 +163,28 @@ class py_classifier {
         throw invalid_argument("BowClassifier.fit: label " + std::to_string(top) + " but only " + std::to_string(names.size()) +
                                " class names");
     }
+    if (std::set<int>(labels.begin(), labels.end()).size() < 2)
+      throw invalid_argument("BowClassifier.fit: the labels hold one class; a classifier needs at least two");
     std::vector<Eigen::Index> cols;
     check_shapes(videos, videos.front().channels.size(), cols, "BowClassifier.fit");
     std::vector<const learn::video_features*> ptrs;
     for (const auto& v : videos) ptrs.push_back(&v);
     py::gil_scoped_release nogil;
+    const std::unique_lock<std::shared_mutex> lock(mutex_);
     model_.fit(ptrs, labels, std::move(names));
   }
 
   /// (n, C) SVM decision values and the predicted class indices.
   std::pair<Eigen::MatrixXd, std::vector<int>> scores(const py::object& videos_obj) const {
-    if (model_.channel_count() == 0) throw invalid_argument("BowClassifier: not fitted (call fit, or BowClassifier.load)");
     std::vector<learn::video_features> videos = videos_of(videos_obj, "BowClassifier.predict");
+    py::gil_scoped_release nogil;
+    const std::shared_lock<std::shared_mutex> lock(mutex_);
+    if (model_.channel_count() == 0) throw invalid_argument("BowClassifier: not fitted (call fit, or BowClassifier.load)");
     std::vector<Eigen::Index> cols;
     for (int c = 0; c < model_.channel_count(); ++c) cols.push_back(model_.normaliser(c).mean().size());
     check_shapes(videos, static_cast<std::size_t>(model_.channel_count()), cols, "BowClassifier.predict");
     Eigen::MatrixXd S(static_cast<Eigen::Index>(videos.size()), static_cast<Eigen::Index>(model_.class_names().size()));
     std::vector<int> labels(videos.size());
-    py::gil_scoped_release nogil;
     for (std::size_t i = 0; i < videos.size(); ++i) {
       const learn::prediction p = model_.predict(videos[i]);
       S.row(static_cast<Eigen::Index>(i)) = p.scores.transpose();
@@ -184,10 +193,20 @@ class py_classifier {
     return {std::move(S), std::move(labels)};
   }
 
-  const learn::bow_classifier& model() const noexcept { return model_; }
+  /// f(model) under the shared lock (not while a fit runs), waiting without the GIL; f must
+  /// not touch Python objects.
+  template <class F>
+  auto read(F&& f) const {
+    py::gil_scoped_release nogil;
+    const std::shared_lock<std::shared_mutex> lock(mutex_);
+    return f(model_);
+  }
 
  private:
   learn::bow_classifier model_;
+  /// A fit (run without the GIL) excludes other fits and the readers.  Always taken after the
+  /// GIL is released, so a thread waiting for it never blocks the others' Python code.
+  mutable std::shared_mutex mutex_;
 };
 
 }  // namespace
@@ -301,22 +320,26 @@ void bind_learn(py::module_& m) {
              return out;
            }, "videos"_a, "Predicted class indices (int64), into class_names.")
       .def("histogram", [](const py_classifier& c, const py::object& v) {
-             if (c.model().channel_count() == 0) throw invalid_argument("BowClassifier: not fitted (call fit, or BowClassifier.load)");
              const learn::video_features f = video_of(v, 0);
-             std::vector<Eigen::Index> cols;
-             for (int ch = 0; ch < c.model().channel_count(); ++ch) cols.push_back(c.model().normaliser(ch).mean().size());
-             check_shapes({f}, static_cast<std::size_t>(c.model().channel_count()), cols, "BowClassifier.histogram");
-             const Eigen::VectorXd h = c.model().histogram(f);
+             const Eigen::VectorXd h = c.read([&](const learn::bow_classifier& m) {
+               if (m.channel_count() == 0) throw invalid_argument("BowClassifier: not fitted (call fit, or BowClassifier.load)");
+               std::vector<Eigen::Index> cols;
+               for (int ch = 0; ch < m.channel_count(); ++ch) cols.push_back(m.normaliser(ch).mean().size());
+               check_shapes({f}, static_cast<std::size_t>(m.channel_count()), cols, "BowClassifier.histogram");
+               return Eigen::VectorXd(m.histogram(f));
+             });
              return to_array(h.transpose());
            }, "video"_a, "The kernel-ready (1, total words) feature vector of one video.")
-      .def_property_readonly("class_names", [](const py_classifier& c) { return c.model().class_names(); })
-      .def_property_readonly("chosen_c", [](const py_classifier& c) { return c.model().chosen_c(); })
-      .def_property_readonly("channel_count", [](const py_classifier& c) { return c.model().channel_count(); })
-      .def_property_readonly("fingerprint", [](const py_classifier& c) { return c.model().fingerprint(); },
+      .def_property_readonly("class_names", [](const py_classifier& c) { return c.read([](const auto& m) { return m.class_names(); }); })
+      .def_property_readonly("chosen_c", [](const py_classifier& c) { return c.read([](const auto& m) { return m.chosen_c(); }); })
+      .def_property_readonly("channel_count", [](const py_classifier& c) { return c.read([](const auto& m) { return m.channel_count(); }); })
+      .def_property_readonly("fingerprint", [](const py_classifier& c) { return c.read([](const auto& m) { return m.fingerprint(); }); },
                              "FNV-1a hash of every fitted number: equal fingerprints mean equal models.")
       .def("save", [](const py_classifier& c, const std::filesystem::path& p) {
-             py::gil_scoped_release nogil;
-             c.model().save(p);
+             c.read([&](const learn::bow_classifier& m) {
+               m.save(p);
+               return 0;
+             });
            }, "path"_a, "Saves the model file (atomically; format by extension, e.g. .yml).")
       .def_static("load", [](const std::filesystem::path& p) {
              py::gil_scoped_release nogil;

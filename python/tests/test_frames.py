@@ -140,3 +140,38 @@ def test_read_sequence_reads_frames_on_demand(tmp_path, teddy_dir, teddy):
     assert [f.shape for f in seq] == [(375, 450)] * 2
     with pytest.raises(IndexError):
         seq[2]
+
+
+def test_threads_read_one_sequence_at_once(tmp_path, teddy_dir, teddy):
+    import threading
+    _, t, t1 = teddy
+    for sub in ("rgb", "depth"):
+        (tmp_path / sub).mkdir()
+    for k in range(6):
+        i = 1 + k % 2
+        shutil.copy(teddy_dir / f"rgb{i}.png", tmp_path / "rgb" / f"{k:06d}.png")
+        shutil.copy(teddy_dir / f"depth{i}.png", tmp_path / "depth" / f"{k:06d}.png")
+    seq = kintraj.read_sequence(tmp_path, camera=t.camera)
+    got = {}
+
+    def read(k):
+        got[k] = seq[k]
+
+    threads = [threading.Thread(target=read, args=(k,)) for k in range(6)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    for k in range(6):
+        np.testing.assert_array_equal(got[k].depth, (t if k % 2 == 0 else t1).depth)
+
+
+def test_flipped_and_strided_arrays_are_copied_with_their_values():
+    cam = kintraj.Camera(100.0, 100.0, 15.5, 11.5)
+    rng = np.random.default_rng(5)
+    i = rng.random((24, 32)).astype(np.float32)
+    z = (1 + rng.random((24, 32))).astype(np.float32)
+    f = kintraj.Frame(i[::-1], z.T.copy().T, cam)  # negative row stride; Fortran order
+    assert not np.shares_memory(f.intensity, i)
+    np.testing.assert_array_equal(f.intensity, i[::-1])
+    np.testing.assert_array_equal(f.depth, z)

@@ -1,5 +1,7 @@
 """The bag-of-words classifier on seeded synthetic descriptor sets."""
 
+import threading
+
 import numpy as np
 import pytest
 
@@ -69,6 +71,14 @@ def test_classifier_errors_are_value_errors():
         model.predict([X[0][:, :6]])
     with pytest.raises(ValueError, match="video 1: expected a 2-D"):
         model.predict([X[0], X[1][0]])
+    with pytest.raises(ValueError, match="the labels hold one class"):
+        small_model().fit(X, ["still"] * len(X))
+    with pytest.raises(ValueError, match=r"labels mix strings and other types \(label 1\)"):
+        small_model().fit(X, ["still", 1] * 4)
+    with pytest.raises(ValueError, match="labels must be ints or strings, label 0 is a float"):
+        small_model().fit(X, [0.5] * len(X))
+    with pytest.raises(ValueError, match="channel 0 has no descriptors in the training videos"):
+        small_model().fit([np.zeros((0, 8))] * 4, [0, 1, 0, 1])
     with pytest.raises(ValueError, match="unknown kernel 'poly'"):
         kintraj.BowClassifier(kernel="poly")
     with pytest.raises(ValueError, match="kmeans_params: k must be >= 1"):
@@ -87,3 +97,32 @@ def test_fit_and_predict_release_the_gil():
     elapsed, inside = python_progress_during(lambda: model.predict(Xt))
     print(f"another thread made {inside} progress stamps during a {elapsed * 1000:.0f} ms predict")
     assert elapsed > 0.3 and inside > 5
+
+
+def test_threads_predict_and_refit_one_model_safely():
+    # Predictions from several threads at once equal the sequential ones; a refit in another
+    # thread (with the same data and seed) waits for them and leaves the same model.
+    X, y = two_classes(0, 10)
+    Xt, _ = two_classes(1, 8)
+    model = small_model().fit(X, y)
+    expected = model.decision_function(Xt)
+    fingerprint = model.fingerprint
+    results, errors = [], []
+
+    def predict():
+        try:
+            for _ in range(5):
+                results.append(model.decision_function(Xt))
+        except Exception as e:  # pragma: no cover - reported below
+            errors.append(e)
+
+    threads = [threading.Thread(target=predict) for _ in range(3)]
+    threads.append(threading.Thread(target=lambda: model.fit(X, y)))
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    assert not errors and len(results) == 15
+    for r in results:
+        np.testing.assert_array_equal(r, expected)
+    assert model.fingerprint == fingerprint
