@@ -104,6 +104,6 @@ if(KINTRAJ_BUILD_TESTS)
         -DPACKAGE_DIR=${KINTRAJ_PYTHON_INSTALL_DIR}
         -DPYTHON=${Python3_EXECUTABLE}
         -P "${CMAKE_CURRENT_SOURCE_DIR}/tests/install_test.cmake")
-    set_tests_properties(python.install_component PROPERTIES LABELS python)
+    set_tests_properties(python.install_component PROPERTIES LABELS python TIMEOUT 120)
   endif()
 endif()
