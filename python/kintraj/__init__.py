@@ -44,11 +44,14 @@ del _cls
 FLOW_PRESETS = ("fast", "realtime", "balanced", "accurate")
 
 
-def read_sequence(folder, camera=None, fps=30.0):
+def read_sequence(folder, camera=None, sensor=None, fps=None):
     """Opens an RGB-D sequence folder (rgb/ + depth/ folders, or the TUM layout): a
     Sequence of len(seq) frames, seq[i] read from disk on demand.  The camera is `camera`,
-    else camera.yaml of the folder or its parent, else the Kinect v1 defaults."""
-    return Sequence(folder, camera=camera, fps=fps)
+    else the nearest camera.yaml in the folder or above it, else the named `sensor`
+    ("kinect-v1", "tum", "kinect-v2") scaled to the frame size, else TUM's defaults for the
+    TUM layout; anything else raises FileError (the depth units would be a guess).  The
+    frame rate is `fps`, else camera.yaml's, the TUM timestamps' or the sensor's."""
+    return Sequence(folder, camera=camera, sensor=sensor, fps=fps)
 
 
 __all__ = [

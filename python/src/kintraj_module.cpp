@@ -398,21 +398,28 @@ void bind_core(py::module_& m) {
 
   py::class_<py_sequence>(m, "Sequence",
                           "An RGB-D sequence folder (rgb/ + depth/ folders, or the TUM layout), frames read on demand.")
-      .def(py::init([](const std::filesystem::path& folder, std::optional<camera> cam, double fps) {
+      .def(py::init([](const std::filesystem::path& folder, std::optional<camera> cam, std::optional<std::string> sensor,
+                       std::optional<double> fps) {
              io::sequence_options o;
              o.camera = cam;
+             o.sensor = sensor;
              o.fps = fps;
              py::gil_scoped_release nogil;
              return std::make_unique<py_sequence>(folder, o);
            }),
-           "folder"_a, "camera"_a = py::none(), "fps"_a = 30.0,
-           "Opens a sequence; the camera is `camera`, else camera.yaml of the folder or its parent, else the Kinect "
-           "v1 defaults.")
+           "folder"_a, "camera"_a = py::none(), "sensor"_a = py::none(), "fps"_a = py::none(),
+           "Opens a sequence; the camera is `camera`, else the nearest camera.yaml in the folder or above it, else the "
+           "named `sensor` (kinect-v1, tum, kinect-v2) scaled to the frame size, else TUM's defaults for the TUM layout; "
+           "anything else raises FileError.  The frame rate is `fps`, else camera.yaml's, the TUM timestamps' or the "
+           "sensor's (`setup` says which).")
       .def("__len__", [](const py_sequence& s) { return s.sequence.size(); })
       .def("__getitem__", [](py_sequence& s, py::ssize_t i) { return s.frame(s.index(i)); }, "i"_a)
       .def_property_readonly("camera", [](const py_sequence& s) { return s.sequence.camera(); })
       .def_property_readonly("folder", [](const py_sequence& s) { return s.sequence.folder(); })
       .def_property_readonly("camera_file", [](const py_sequence& s) { return s.sequence.camera_file(); })
+      .def_property_readonly("fps", [](const py_sequence& s) { return s.sequence.fps(); }, "Frames per second.")
+      .def_property_readonly("setup", [](const py_sequence& s) { return s.sequence.setup(); },
+                             "One line: frames, size, intrinsics, depth scale, frame rate and where each came from.")
       .def_property_readonly("timestamps", [](const py_sequence& s) {
              std::vector<double> t;
              for (std::size_t i = 0; i < s.sequence.size(); ++i) t.push_back(s.sequence.timestamp(i));

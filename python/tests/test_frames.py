@@ -142,6 +142,29 @@ def test_read_sequence_reads_frames_on_demand(tmp_path, teddy_dir, teddy):
         seq[2]
 
 
+def test_a_sequence_without_camera_yaml_needs_a_camera_or_a_sensor(tmp_path, teddy_dir):
+    seq_dir = tmp_path / "data" / "s1" / "r0"
+    for sub in ("rgb", "depth"):
+        (seq_dir / sub).mkdir(parents=True)
+    for i in (1, 2):
+        shutil.copy(teddy_dir / f"rgb{i}.png", seq_dir / "rgb" / f"{i - 1:06d}.png")
+        shutil.copy(teddy_dir / f"depth{i}.png", seq_dir / "depth" / f"{i - 1:06d}.png")
+    if not any((p / "camera.yaml").exists() for p in seq_dir.parents):
+        with pytest.raises(kintraj.FileError, match="no camera.yaml"):
+            kintraj.read_sequence(seq_dir)
+    # Teddy is 450x375, not a scaled 640x480 image: the Kinect defaults do not fit it.
+    with pytest.raises(ValueError, match="450x375"):
+        kintraj.read_sequence(seq_dir, sensor="kinect-v1")
+    # One camera.yaml with the frame rate at the dataset's root serves the folders below it.
+    cam = kintraj.read_camera(teddy_dir / "camera.yaml")
+    with open(teddy_dir / "camera.yaml") as f:
+        text = f.read()
+    (tmp_path / "data" / "camera.yaml").write_text(text.rstrip() + "\nfps: 10.\n")
+    seq = kintraj.read_sequence(seq_dir)
+    assert seq.camera == cam and seq.fps == 10.0 and seq.timestamps == [0.0, 0.1]
+    assert "camera.yaml" in seq.setup and "10 fps (camera.yaml)" in seq.setup
+
+
 def test_threads_read_one_sequence_at_once(tmp_path, teddy_dir, teddy):
     import threading
     _, t, t1 = teddy
