@@ -5,7 +5,7 @@
 #                                         scripts/ci-reliability.sh (GCC's ASan/UBSan/TSan
 #                                         runtimes come with g++)
 set -euo pipefail
-pkgs=(cmake g++ make libeigen3-dev libopencv-dev libopencv-contrib-dev catch2 libbenchmark-dev libopenni2-dev)
+pkgs=(cmake g++ make libeigen3-dev libopencv-dev libopencv-contrib-dev catch2 libbenchmark-dev libopenni2-dev libcli11-dev)
 for a in "$@"; do
   case "$a" in
     --reliability) pkgs+=(clang libclang-rt-14-dev) ;;

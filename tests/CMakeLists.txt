@@ -53,3 +53,13 @@ add_test(NAME package.find_package_consumer
     -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
 set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 600 LABELS package)
+
+# kintraj/version.hpp equals project(kintraj VERSION ...); the second test runs the check on a
+# header whose minor version drifted and expects it named.
+add_test(NAME version.matches_cmake
+  COMMAND ${CMAKE_COMMAND} -DKINTRAJ_SOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/core/check_version.cmake)
+add_test(NAME version.check_names_a_drift
+  COMMAND ${CMAKE_COMMAND} -DKINTRAJ_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DHEADER=${CMAKE_CURRENT_SOURCE_DIR}/core/version_drift/version.hpp -P ${CMAKE_CURRENT_SOURCE_DIR}/core/check_version.cmake)
+set_tests_properties(version.check_names_a_drift PROPERTIES
+  PASS_REGULAR_EXPRESSION "version_minor is 2")

@@ -93,5 +93,6 @@
 #include "kintraj/track/surface_depth.hpp"
 #include "kintraj/track/track_step.hpp"
 #include "kintraj/track/trajectory_pruning.hpp"
+#include "kintraj/version.hpp"
 
 #endif  // KINTRAJ_KINTRAJ_HPP
