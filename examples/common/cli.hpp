@@ -138,30 +138,30 @@ inline CLI::Validator positive() {
 /// A finite number >= 0.
 inline CLI::Validator non_negative() { return in_range(0, HUGE_VAL, ">= 0"); }
 
-/// An existing regular file; the error is "<path>: file not found" (or "is a folder").
-inline CLI::Validator existing_file() {
+/// An existing regular file; the error is "<path>: <what> not found" (or "is a folder").
+inline CLI::Validator existing_file(std::string what = "file") {
   return CLI::Validator(
-      [](std::string& s) -> std::string {
+      [what](std::string& s) -> std::string {
         std::error_code ec;
         const std::filesystem::path p(s);
-        if (std::filesystem::is_directory(p, ec)) return s + ": is a folder, not a file";
-        if (!std::filesystem::exists(p, ec)) return s + ": file not found";
+        if (std::filesystem::is_directory(p, ec)) return s + ": is a folder, not a " + what;
+        if (!std::filesystem::exists(p, ec)) return s + ": " + what + " not found";
         return {};
       },
-      "FILE");
+      "");
 }
 
-/// An existing folder; the error is "<path>: folder not found" (or "is not a folder").
-inline CLI::Validator existing_folder() {
+/// An existing folder; the error is "<path>: <what> not found" (or "is not a folder").
+inline CLI::Validator existing_folder(std::string what = "folder") {
   return CLI::Validator(
-      [](std::string& s) -> std::string {
+      [what](std::string& s) -> std::string {
         std::error_code ec;
         const std::filesystem::path p(s);
-        if (!std::filesystem::exists(p, ec)) return s + ": folder not found";
+        if (!std::filesystem::exists(p, ec)) return s + ": " + what + " not found";
         if (!std::filesystem::is_directory(p, ec)) return s + ": is not a folder";
         return {};
       },
-      "DIR");
+      "");
 }
 
 /// An existing file or folder; the error is "<path>: not found".

@@ -203,7 +203,7 @@ std::vector<bad_case> kintraj_flow_cases(const inputs& in, const fs::path& out) 
   const std::string o = (out / "flow.pfm").string();
   auto pair = [&](const std::string& r1, const std::string& d1, const std::string& r2, const std::string& d2) {
     return std::vector<std::string>{"--rgb1", in.at(r1), "--depth1", in.at(d1), "--rgb2", in.at(r2), "--depth2",
-                                    in.at(d2), "--camera", in.at("camera.yaml"), "--preset", "realtime", "--out", o};
+                                    in.at(d2), "--camera", in.at("camera.yaml"), "--flow-preset", "realtime", "--out", o};
   };
   auto with = [](std::vector<std::string> a, std::initializer_list<std::string> more) {
     a.insert(a.end(), more);
@@ -248,7 +248,7 @@ std::vector<bad_case> kintraj_flow_cases(const inputs& in, const fs::path& out) 
       {"Inf depth scale", {"--rgb1", in.at("rgb1.png"), "--depth1", in.at("depth1.png"), "--rgb2", in.at("rgb2.png"),
                            "--depth2", in.at("depth2.png"), "--intrinsics", "40,40,23.5,17.5", "--depth-scale", "inf",
                            "--out", o},
-       "depth_scale", {o}},
+       "--depth-scale: 'inf' is not a finite number", {o}},
       {"output folder missing", with(good, {"--out", (out / "no_such_dir" / "flow.pfm").string()}),
        "no_such_dir/flow\\.pfm: ", {(out / "no_such_dir").string()}},
       {"output folder is a file", with(good, {"--out", in.at("not_a_folder") + "/flow.pfm"}), "not_a_folder/flow\\.pfm: ", {}},
@@ -330,7 +330,7 @@ std::vector<bad_case> kintraj_track_cases(const inputs& in, const fs::path& out)
   const fs::path seq = in.dir / "track_seq", flows = in.dir / "track_flows";
   const std::string o = (out / "tracks.csv").string();
   auto track = [&](const fs::path& s, std::vector<std::string> more = {}) {
-    std::vector<std::string> a{"--sequence", s.string(), "--out", o, "--preset", "realtime"};
+    std::vector<std::string> a{"--sequence", s.string(), "--out", o, "--flow-preset", "realtime"};
     a.insert(a.end(), more.begin(), more.end());
     return a;
   };
@@ -391,7 +391,7 @@ std::vector<bad_case> kintraj_track_cases(const inputs& in, const fs::path& out)
        })},
       {"output folder missing", {"--sequence", seq.string(), "--out", (out / "no_dir" / "t.csv").string()},
        "no_dir/t\\.csv: ", {(out / "no_dir").string()}, 1, sequence(3, 48, 36)},
-      {"stride not a number", track(seq, {"--stride", "nan"}), "--stride needs an integer", {o}, 1, sequence(3, 48, 36)},
+      {"stride not a number", track(seq, {"--track-stride", "nan"}), "--track-stride", {o}, 1, sequence(3, 48, 36)},
   };
 }
 
@@ -563,7 +563,7 @@ int atomic_test(const fs::path& work, const std::string& prog) {
   const std::vector<fs::path> outputs = {out / "flow.pfm", out / "flow.flo", out / "flow.png"};
   const std::vector<std::string> args = {prog, "--rgb1", in.at("big_rgb1.png"), "--depth1", in.at("big_depth1.png"),
                                          "--rgb2", in.at("big_rgb2.png"), "--depth2", in.at("big_depth2.png"),
-                                         "--camera", in.at("big_camera.yaml"), "--preset", "realtime",
+                                         "--camera", in.at("big_camera.yaml"), "--flow-preset", "realtime",
                                          "--out", outputs[0].string(), "--optical-flow", outputs[1].string(),
                                          "--visualize", outputs[2].string()};
   int failures = 0;

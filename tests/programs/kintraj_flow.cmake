@@ -35,9 +35,25 @@ if(TARGET kintraj_flow)
   kintraj_flow_test(unparseable_intrinsics FAIL REGEX "--intrinsics: expected fx,fy,cx,cy"
                     ARGS ${_tiny} --intrinsics 40,40 --depth1 ${_kf_data}/tiny_depth.png
                     --depth2 ${_kf_data}/tiny_depth.png --out ${_kf_dir}/bad.pfm)
-  kintraj_flow_test(bad_preset FAIL REGEX "unknown preset 'fastest'"
+  kintraj_flow_test(bad_preset FAIL REGEX "--flow-preset: unknown preset 'fastest'"
                     ARGS ${_tiny} --depth1 ${_kf_data}/tiny_depth.png --depth2 ${_kf_data}/tiny_depth.png
-                    --preset fastest --out ${_kf_dir}/bad.pfm)
+                    --flow-preset fastest --out ${_kf_dir}/bad.pfm)
+  # The command line (examples/common/cli.hpp): help, version, a typo, a bad preset, a missing
+  # file; and the values that used to run: a negative focal length, a misspelt --visualize.
+  include("${CMAKE_CURRENT_SOURCE_DIR}/programs/scripts/cli_tests.cmake")
+  set(_tiny_pair ${_tiny} --depth1 ${_kf_data}/tiny_depth.png --depth2 ${_kf_data}/tiny_depth.png --out ${_kf_dir}/bad.pfm)
+  kintraj_cli_tests(kintraj_flow
+    HELP_REGEX "--flow-preset TEXT:\\{fast,realtime,balanced,accurate\\}=balanced"
+    TYPO ${_tiny_pair} --visualise ${_kf_dir}/typo.png  TYPO_REGEX "unknown option '--visualise'"
+    ENUM ${_tiny_pair} --flow-preset=fastest  ENUM_REGEX "--flow-preset: unknown preset 'fastest' \\(expected fast, realtime, balanced or accurate\\)"
+    MISSING --rgb1 ${_kf_data}/no_such.png --depth1 ${_kf_data}/tiny_depth.png --rgb2 ${_kf_data}/tiny_rgb.png
+            --depth2 ${_kf_data}/tiny_depth.png --intrinsics 40,40,15.5,11.5 --out ${_kf_dir}/bad.pfm
+    MISSING_REGEX "--rgb1: .*no_such.png: file not found")
+  kintraj_flow_test(negative_focal_length FAIL REGEX "^kintraj_flow: --intrinsics: .*focal lengths must be finite and > 0"
+                    ARGS --rgb1 ${_kf_data}/tiny_rgb.png --rgb2 ${_kf_data}/tiny_rgb.png --intrinsics -1,450,224,187
+                    --depth1 ${_kf_data}/tiny_depth.png --depth2 ${_kf_data}/tiny_depth.png --out ${_kf_dir}/bad.pfm)
+  kintraj_flow_test(deprecated_preset_warns REGEX "^kintraj_flow: warning: --preset is deprecated, use --flow-preset\n$" ARGS ${_tiny} --depth1 ${_kf_data}/tiny_depth.png --depth2 ${_kf_data}/tiny_depth.png
+                    --preset fast --out ${_kf_dir}/deprecated.pfm FILES ${_kf_dir}/deprecated.pfm)
   # Safe outputs (issue 20, docs/reliability.md): '-' streams the PFM, an image cannot stream,
   # an output naming an input (a copy of the test image) is refused before the work.
   configure_file(${_kf_data}/tiny_rgb.png ${_kf_dir}/input_rgb.png COPYONLY)

@@ -2,14 +2,33 @@
 #   EXPECT_FAIL=ON   -> the exit code must be non-zero and stderr must match STDERR_REGEX
 #                       and be one line;
 #   EXPECT_FAIL=OFF  -> the exit code must be 0 and every file in FILES (|-separated) must
-#                       exist and be non-empty afterwards (they are removed first).
+#                       exist and be non-empty afterwards (they are removed first), and
+#                       stdout / stderr must match STDOUT_REGEX / STDERR_REGEX when given;
+#   EXPECT_RC=N      -> the exit code must be N (N != 0 implies EXPECT_FAIL=ON);
+#   MAX_SECONDS=S    -> the run must end within S seconds (wall time), e.g. a usage error
+#                       that must be found before any work.
 string(REPLACE "|" ";" _args "${ARGS}")
 string(REPLACE "|" ";" _files "${FILES}")
 foreach(f IN LISTS _files)
   file(REMOVE "${f}")
 endforeach()
+if(NOT "${EXPECT_RC}" STREQUAL "" AND NOT EXPECT_RC EQUAL 0)
+  set(EXPECT_FAIL ON)
+endif()
+string(TIMESTAMP _t0 "%s%f")
 execute_process(COMMAND "${PROG}" ${_args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-message(STATUS "exit ${rc}\nstdout: ${out}\nstderr: ${err}")
+string(TIMESTAMP _t1 "%s%f")
+math(EXPR _ms "(${_t1} - ${_t0}) / 1000")
+message(STATUS "exit ${rc} after ${_ms} ms\nstdout: ${out}\nstderr: ${err}")
+if(NOT "${EXPECT_RC}" STREQUAL "" AND NOT rc EQUAL EXPECT_RC)
+  message(FATAL_ERROR "expected exit code ${EXPECT_RC}, got ${rc}")
+endif()
+if(MAX_SECONDS)
+  math(EXPR _max_ms "${MAX_SECONDS} * 1000")
+  if(_ms GREATER _max_ms)
+    message(FATAL_ERROR "took ${_ms} ms, more than ${MAX_SECONDS} s")
+  endif()
+endif()
 if(EXPECT_FAIL)
   if(rc EQUAL 0)
     message(FATAL_ERROR "expected a non-zero exit code")
@@ -34,6 +53,9 @@ else()
       message(FATAL_ERROR "empty output ${f}")
     endif()
   endforeach()
+  if(STDERR_REGEX AND NOT err MATCHES "${STDERR_REGEX}")
+    message(FATAL_ERROR "stderr does not match '${STDERR_REGEX}'")
+  endif()
   if(STDOUT_REGEX AND NOT out MATCHES "${STDOUT_REGEX}")
     message(FATAL_ERROR "stdout does not match '${STDOUT_REGEX}'")
   endif()
