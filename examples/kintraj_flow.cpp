@@ -77,10 +77,7 @@ int main(int argc, char** argv) {
   app.add_option("--optical-flow", a.optical_flow, "The implied optical flow as .flo ('-': standard output)");
   app.add_option("--visualize", a.visualize, "A picture: vx, vy, vz and the colour-coded image-plane flow (PNG)");
   namespace kf = kintraj::flow;
-  app.add_option("--flow-preset", a.flow_preset, "Scene-flow speed/accuracy preset")
-      ->check(cli::parsed_by(kf::preset_from_string,
-                             cli::names_of({kf::preset::fast, kf::preset::realtime, kf::preset::balanced, kf::preset::accurate},
-                                           [](kf::preset p) { return kf::to_string(p); })));
+  cli::add_flow_preset(app, a.flow_preset);
   app.add_flag("--timing", a.timing, "Print the time of each stage");
   return cli::run(app, argc, argv, {{"--preset", "--flow-preset"}}, [&] {
     if (a.camera.empty() && a.intrinsics.empty())

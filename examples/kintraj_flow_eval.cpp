@@ -1,11 +1,12 @@
 // kintraj_flow_eval: scores kintraj's presets and OpenCV's optical-flow peers (lifted to 3-D
 // through the depth maps) on Middlebury Teddy and prints a Markdown table.
-//   kintraj_flow_eval [teddy_dir] [--repeat N]
-// Times are the median wall time of N runs (default 3) of one pair, reading excluded.
+//   kintraj_flow_eval [TEDDY_DIR] [--repeat N]
+// Without TEDDY_DIR it reads $KINTRAJ_DATA_DIR/middlebury-teddy and says so on stderr; with
+// neither it is a usage error (exit 2).  Times are the median wall time of N runs (default 3)
+// of one pair, reading excluded.  --help lists every option.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -18,17 +19,15 @@
 
 #include <kintraj/kintraj.hpp>
 
+#include "cli.hpp"
+
 namespace fs = std::filesystem;
 namespace kf = kintraj::flow;
 
 
-int main(int argc, char** argv) try {
-  fs::path dir = fs::path(KINTRAJ_DEFAULT_DATA_DIR) / "middlebury-teddy";
-  int repeat = 3;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
-    else dir = argv[i];
-  }
+namespace {
+
+int evaluate(const fs::path& dir, int repeat) {
   const auto cam = kintraj::io::read_camera(dir / "camera.yaml");
   const auto t = kintraj::io::read_rgbd_frame(dir / "rgb1.png", dir / "depth1.png", cam);
   const auto t1 = kintraj::io::read_rgbd_frame(dir / "rgb2.png", dir / "depth2.png", cam);
@@ -85,7 +84,30 @@ int main(int argc, char** argv) try {
                 s.aae_deg, s.rms_vz_mm, 100 * s.outliers_5cm, 100 * s.density, ms[ms.size() / 2]);
     std::fflush(stdout);
   }
-} catch (const std::exception& e) {
-  std::fprintf(stderr, "kintraj_flow_eval: %s\n", e.what());
-  return 1;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace cli = kintraj::cli;
+  CLI::App app{"Scores kintraj's scene-flow presets and OpenCV's optical-flow peers (lifted to 3-D) on Middlebury Teddy.",
+               "kintraj_flow_eval"};
+  cli::setup(app, "kintraj_flow_eval /data/middlebury-teddy --repeat 5\n"
+                  "KINTRAJ_DATA_DIR=/data kintraj_flow_eval    (reads /data/middlebury-teddy)");
+  std::string dir;
+  int repeat = 3;
+  app.add_option("teddy_dir", dir, "Folder with rgb1/2.png, depth1/2.png, camera.yaml and the ground truth")
+      ->check(cli::existing_folder("data folder"));
+  app.add_option("--repeat", repeat, "Runs per method; the median time is reported")->check(cli::integer(1, 1000));
+  return cli::run(app, argc, argv, {}, [&] {
+    fs::path d = dir;
+    if (d.empty()) {
+      const fs::path data = cli::data_dir_from_environment();
+      if (data.empty()) throw cli::usage_error("give the Teddy folder (TEDDY_DIR) or set KINTRAJ_DATA_DIR to the shared data");
+      d = data / "middlebury-teddy";
+      std::fprintf(stderr, "kintraj_flow_eval: reading %s (from KINTRAJ_DATA_DIR)\n", d.c_str());
+    }
+    return evaluate(d, repeat);
+  });
 }

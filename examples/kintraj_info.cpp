@@ -1,35 +1,41 @@
 // kintraj_info: reads one RGB-D frame pair and prints what kintraj sees in it.
-//   kintraj_info [--rgb A.png --depth A_d.png] [--camera camera.yaml]
-// Without arguments it reads the first Teddy frame of the shared data.
+//   kintraj_info --rgb A.png --depth A_d.png [--camera camera.yaml]
+// Without --rgb/--depth it reads the first Middlebury Teddy frame under $KINTRAJ_DATA_DIR and
+// says so; with neither it is a usage error (exit 2).  --help lists every option.
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <string>
 
 #include <kintraj/kintraj.hpp>
 
+#include "cli.hpp"
+
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
-  fs::path rgb, depth, camera;
-  const fs::path data = KINTRAJ_DEFAULT_DATA_DIR;
-  if (argc == 1 && !data.empty()) {
-    rgb = data / "middlebury-teddy/rgb1.png";
-    depth = data / "middlebury-teddy/depth1.png";
-    camera = data / "middlebury-teddy/camera.yaml";
-  }
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--rgb")) rgb = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--depth")) depth = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--camera")) camera = argv[i + 1];
-  }
-  try {
-    if (rgb.empty() || depth.empty()) throw kintraj::invalid_argument("usage: kintraj_info --rgb A.png --depth A_d.png [--camera camera.yaml]");
+  namespace cli = kintraj::cli;
+  CLI::App app{"Reads one RGB-D frame and prints its size and depth coverage.", "kintraj_info"};
+  cli::setup(app, "kintraj_info --rgb rgb1.png --depth depth1.png --camera camera.yaml\n"
+                  "KINTRAJ_DATA_DIR=/data kintraj_info    (reads /data/middlebury-teddy/rgb1.png)");
+  std::string rgb, depth, camera;
+  auto* rgb_opt = app.add_option("--rgb", rgb, "Colour image")->check(cli::existing_file());
+  auto* depth_opt = app.add_option("--depth", depth, "16-bit depth image")->check(cli::existing_file());
+  rgb_opt->needs(depth_opt);
+  depth_opt->needs(rgb_opt);
+  app.add_option("--camera", camera, "camera.yaml (default: the Kinect v1 intrinsics)")->check(cli::existing_file("camera file"));
+  return cli::run(app, argc, argv, {}, [&] {
+    if (rgb.empty()) {
+      const fs::path data = cli::data_dir_from_environment();
+      if (data.empty()) throw cli::usage_error("give --rgb A.png --depth A_d.png (or set KINTRAJ_DATA_DIR to the shared data)");
+      const fs::path teddy = data / "middlebury-teddy";
+      rgb = (teddy / "rgb1.png").string();
+      depth = (teddy / "depth1.png").string();
+      if (camera.empty()) camera = (teddy / "camera.yaml").string();
+      std::fprintf(stderr, "kintraj_info: reading %s (from KINTRAJ_DATA_DIR)\n", rgb.c_str());
+    }
     const auto cam = camera.empty() ? kintraj::kinect_v1_camera<double>() : kintraj::io::read_camera(camera);
     const auto f = kintraj::io::read_rgbd_frame(rgb, depth, cam);
     std::printf("%s: %dx%d, %.1f%% of pixels with depth\n", rgb.c_str(), f.width(), f.height(),
                 100.0 * double(f.valid_depth_count()) / double(f.width() * f.height()));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "kintraj_info: %s\n", e.what());
-    return 1;
-  }
+    return 0;
+  });
 }

@@ -1,7 +1,8 @@
 // kintraj_online: online gesture recognition on a recorded RGB-D sequence, no camera needed.
 //   kintraj_online --model model.yml --sequence DIR [--out decisions.csv] [--every N]
-//                  [--window S] [--min-parts N] [--min-score X] [--spread METRES] [--stride PX]
-//                  [--smooth R] [--preset fast|realtime|balanced|accurate]
+//                  [--window-s S] [--min-parts N] [--min-score X] [--min-part-spread METRES]
+//                  [--track-stride PX] [--smooth R] [--flow-preset fast|realtime|balanced|accurate]
+// (--help lists every option with its default.)
 // Plays the sequence frame by frame through the online recogniser (the same code as
 // kintraj_capture --model) and prints one line per decision, then the labelled segments
 // (mode-filtered over 2R + 1 decisions, --smooth R, default 2) and the time per frame.  docs/capture.md.
@@ -15,6 +16,8 @@
 
 #include <kintraj/kintraj.hpp>
 
+#include "cli.hpp"
+
 using namespace kintraj;
 
 namespace {
@@ -22,45 +25,9 @@ namespace {
 struct options {
   std::string model, sequence, out;
   pipeline::online_params online{};
+  std::string flow_preset;
   int smooth = 2;
 };
-
-double number(const std::string& flag, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const double x = std::stod(v, &used);
-    if (used == v.size()) return x;
-  } catch (...) {
-  }
-  throw invalid_argument(flag + ": '" + v + "' is not a number");
-}
-
-options parse(int argc, char** argv) {
-  options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("--", 0) != 0 || i + 1 >= argc) throw invalid_argument("expected '--option value', got '" + a + "'");
-    const std::string v = argv[++i];
-    if (a == "--model") o.model = v;
-    else if (a == "--sequence") o.sequence = v;
-    else if (a == "--out") o.out = v;
-    else if (a == "--every") o.online.every_frames = static_cast<int>(number(a, v));
-    else if (a == "--window") o.online.window_s = number(a, v);
-    else if (a == "--min-parts") o.online.min_parts = static_cast<int>(number(a, v));
-    else if (a == "--min-score") o.online.min_score = number(a, v);
-    else if (a == "--smooth") o.smooth = static_cast<int>(number(a, v));
-    else if (a == "--spread") o.online.min_spread_m = number(a, v);
-    else if (a == "--stride") o.online.tracking.sampling.stride_px = static_cast<int>(number(a, v));
-    else if (a == "--preset") o.online.tracking.flow_preset = flow::preset_from_string(v);
-    else throw invalid_argument("unknown option '" + a + "'");
-  }
-  if (o.smooth < 0) throw invalid_argument("--smooth must be >= 0");
-  if (o.online.tracking.sampling.stride_px < 1) throw invalid_argument("--stride must be >= 1");
-  if (o.model.empty()) throw invalid_argument("--model model.yml is required");
-  if (o.sequence.empty()) throw invalid_argument("--sequence DIR is required");
-  o.online.validate();
-  return o;
-}
 
 int run(const options& o) {
   if (!o.out.empty()) io::check_output_path(o.out, io::standard_output::allowed);
@@ -111,11 +78,39 @@ int run(const options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = kintraj::cli;
   kintraj::io::remove_temporaries_on_signals();
-  try {
-    return run(parse(argc, argv));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "kintraj_online: %s\n", e.what());
-    return 1;
-  }
+  CLI::App app{"Online gesture recognition on a recorded RGB-D sequence (the recogniser of kintraj_capture --model).",
+               "kintraj_online"};
+  cli::setup(app, "kintraj_online --model model.yml --sequence recording/ --out decisions.csv --every 10 --window-s 2");
+  options o;
+  o.flow_preset = flow::to_string(o.online.tracking.flow_preset);
+  app.add_option("--model", o.model, "Online model (kintraj_gesture train)")->required()->check(cli::existing_file("model file"));
+  app.add_option("--sequence", o.sequence, "RGB-D sequence folder (docs/formats.md)")
+      ->required()
+      ->check(cli::existing_folder("sequence folder"));
+  app.add_option("--out", o.out, "Decisions as CSV ('-': standard output)");
+  app.add_option("--every", o.online.every_frames, "A decision after every N-th frame")->check(cli::integer(1, 1000000));
+  app.add_option("--window-s", o.online.window_s, "Sliding window, seconds")->check(cli::positive());
+  app.add_option("--min-parts", o.online.min_parts, "Fewer counting track parts in the window: no gesture")
+      ->check(cli::integer(1, 1000000));
+  app.add_option("--min-score", o.online.min_score, "Decisions scoring lower are 'no gesture'")
+      ->check(cli::in_range(-HUGE_VAL, HUGE_VAL));
+  app.add_option("--min-part-spread", o.online.min_spread_m, "A track part counts when its lateral spread is at least this, metres")
+      ->check(cli::non_negative());
+  cli::add_track_stride(app, o.online.tracking.sampling.stride_px);
+  cli::add_flow_preset(app, o.flow_preset);
+  app.add_option("--smooth", o.smooth, "Segments: mode filter over 2R + 1 decisions")->check(cli::integer(0, 1000));
+  return cli::run(app, argc, argv,
+                  {{"--preset", "--flow-preset"}, {"--stride", "--track-stride"}, {"--spread", "--min-part-spread"},
+                   {"--window", "--window-s"}},
+                  [&] {
+                    o.online.tracking.flow_preset = flow::preset_from_string(o.flow_preset);
+                    try {
+                      o.online.validate();
+                    } catch (const invalid_argument& e) {
+                      throw cli::usage_error(e.what());
+                    }
+                    return run(o);
+                  });
 }

@@ -1,22 +1,20 @@
 // kintraj_track: dense 3D+t trajectories of an RGB-D sequence, followed through its scene flow.
 //
-//   kintraj_track --sequence DIR [--camera camera.yaml] --out tracks.csv [--stride 5] [--length 15]
-//                 [--preset fast|realtime|balanced|accurate] [--flows DIR] [--visualize tracks.png]
-//                 [--video tracks.avi]
+//   kintraj_track --sequence DIR [--camera camera.yaml] --out tracks.csv [--track-stride 5]
+//                 [--track-length 15] [--flow-preset fast|realtime|balanced|accurate] [--flows DIR]
+//                 [--visualize tracks.png] [--video tracks.avi]      (--help lists every option)
 //
 // DIR is a sequence folder (rgb/ + depth/ folders, or the TUM layout; docs/formats.md).
 // The scene flow between consecutive frames is solved with kintraj::flow::estimate_scene_flow
-// at --preset (default balanced).
+// at --flow-preset (default balanced).
 // --flows DIR reads precomputed scene flows instead of solving them: the i-th .pfm file in
-// natural order is the flow from frame i to frame i+1.  --length 0 keeps tracks as long as
+// natural order is the flow from frame i to frame i+1.  --track-length 0 keeps tracks as long as
 // they last.  The CSV has the header track_id,frame,x,y,z,u,v (docs/formats.md).
 // A progress bar goes to stderr when it is a terminal; errors are one line on stderr and a
 // non-zero exit.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -28,13 +26,11 @@
 #include <kintraj/detail/progress.hpp>
 #include <kintraj/kintraj.hpp>
 
+#include "cli.hpp"
+
 namespace {
 namespace fs = std::filesystem;
 using namespace kintraj;
-
-constexpr const char* usage =
-    "usage: kintraj_track --sequence DIR [--camera camera.yaml] --out tracks.csv [--stride 5] [--length 15] "
-    "[--preset fast|realtime|balanced|accurate] [--flows DIR] [--visualize tracks.png] [--video tracks.avi]";
 
 struct arguments {
   fs::path sequence, camera, out, flows, visualize, video;
@@ -42,41 +38,6 @@ struct arguments {
   int length = 15;
   std::string preset = "balanced";
 };
-
-int parse_int(const std::string& flag, const std::string& value, int lo) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(value.c_str(), &end, 10);
-  if (value.empty() || *end != '\0' || errno != 0 || v < lo || v > 1000000)
-    throw invalid_argument(flag + " needs an integer >= " + std::to_string(lo) + ", got '" + value + "'");
-  return static_cast<int>(v);
-}
-
-arguments parse(int argc, char** argv) {
-  arguments a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") throw invalid_argument(usage);
-    if (i + 1 >= argc) throw invalid_argument(flag + " needs a value (" + usage + ")");
-    const std::string value = argv[++i];
-    if (flag == "--sequence") a.sequence = value;
-    else if (flag == "--camera") a.camera = value;
-    else if (flag == "--out") a.out = value;
-    else if (flag == "--flows") a.flows = value;
-    else if (flag == "--visualize") a.visualize = value;
-    else if (flag == "--video") a.video = value;
-    else if (flag == "--stride") a.stride = parse_int(flag, value, 1);
-    else if (flag == "--length") a.length = parse_int(flag, value, 0);
-    else if (flag == "--preset") {
-      if (value != "fast" && value != "realtime" && value != "balanced" && value != "accurate")
-        throw invalid_argument("--preset must be fast, realtime, balanced or accurate, got '" + value + "'");
-      a.preset = value;
-    } else
-      throw invalid_argument("unknown option " + flag + " (" + usage + ")");
-  }
-  if (a.sequence.empty() || a.out.empty()) throw invalid_argument(usage);
-  return a;
-}
 
 /// The .pfm files of a folder in natural order.
 std::vector<fs::path> list_flows(const fs::path& dir) {
@@ -208,11 +169,32 @@ int run(const arguments& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = kintraj::cli;
   kintraj::io::remove_temporaries_on_signals();
-  try {
-    return run(parse(argc, argv));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "kintraj_track: %s\n", e.what());
-    return 1;
-  }
+  CLI::App app{"Dense 3D+t trajectories of an RGB-D sequence, followed through its scene flow.", "kintraj_track"};
+  cli::setup(app, "kintraj_track --sequence recording/ --out tracks.csv --track-stride 5 --track-length 15 --visualize tracks.png");
+  arguments a;
+  std::string sequence, camera, out, flows, visualize, video;
+  app.add_option("--sequence", sequence, "RGB-D sequence folder: rgb/ + depth/, or the TUM layout (docs/formats.md)")
+      ->required()
+      ->check(cli::existing_folder("sequence folder"));
+  app.add_option("--camera", camera, "camera.yaml (default: the sequence's own)")->check(cli::existing_file("camera file"));
+  app.add_option("--out", out, "Trajectories as CSV, track_id,frame,x,y,z,u,v ('-': standard output)")->required();
+  cli::add_track_stride(app, a.stride);
+  cli::add_track_length(app, a.length);
+  cli::add_flow_preset(app, a.preset);
+  app.add_option("--flows", flows, "Read precomputed scene flows (.pfm, natural order) instead of solving them")
+      ->check(cli::existing_folder("flow folder"));
+  app.add_option("--visualize", visualize, "A picture of the last frame's tracks (PNG)");
+  app.add_option("--video", video, "A video of the tracks (MJPG .avi)");
+  return cli::run(app, argc, argv, {{"--preset", "--flow-preset"}, {"--stride", "--track-stride"}, {"--length", "--track-length"}},
+                  [&] {
+                    a.sequence = sequence;
+                    a.camera = camera;
+                    a.out = out;
+                    a.flows = flows;
+                    a.visualize = visualize;
+                    a.video = video;
+                    return run(a);
+                  });
 }

@@ -14,6 +14,8 @@
 /// Validators check every value before any work (README.md, "Options").
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -29,6 +31,7 @@
 #include <CLI/CLI.hpp>
 
 #include <kintraj/core/error.hpp>
+#include <kintraj/flow/solver_parameters.hpp>
 #include <kintraj/version.hpp>
 
 namespace kintraj::cli {
@@ -122,6 +125,20 @@ inline CLI::Validator in_range(double lo, double hi, std::string what = "") {
       "");
 }
 
+/// A decimal integer in [lo, hi]: "2.5", "1e3" and "0x10" are refused, not rounded.
+inline CLI::Validator integer(long long lo, long long hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long long v = std::strtoll(s.c_str(), &end, 10);
+        if (s.empty() || *end != '\0' || errno == ERANGE) return "'" + s + "' is not an integer";
+        if (v < lo || v > hi) return "'" + s + "' is not in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+        return {};
+      },
+      "");
+}
+
 /// A finite number > 0.
 inline CLI::Validator positive() {
   return CLI::Validator(
@@ -174,6 +191,38 @@ inline CLI::Validator existing_path() {
       "PATH");
 }
 
+// ----------------------------------------------------------------- the shared vocabulary
+// One name, one meaning, one unit in every program (README.md, "Options").
+
+/// The names of the scene-flow presets, "{fast,realtime,balanced,accurate}".
+inline std::string flow_preset_names() {
+  namespace kf = flow;
+  return names_of({kf::preset::fast, kf::preset::realtime, kf::preset::balanced, kf::preset::accurate},
+                  [](kf::preset p) { return kf::to_string(p); });
+}
+
+/// --flow-preset NAME: the scene-flow solver's preset (flow::preset_from_string).
+inline CLI::Option* add_flow_preset(CLI::App& app, std::string& name) {
+  return app.add_option("--flow-preset", name, "Scene-flow speed/accuracy preset (docs/scene_flow.md)")
+      ->check(parsed_by(flow::preset_from_string, flow_preset_names()));
+}
+
+/// --track-stride PX: the tracker's sampling grid, pixels (>= 1).
+inline CLI::Option* add_track_stride(CLI::App& app, int& px) {
+  return app.add_option("--track-stride", px, "Tracker sampling grid, pixels between new tracks")->check(integer(1, 1000000));
+}
+
+/// --track-length FRAMES: the tracks' length, frames (0 = as long as they last).
+inline CLI::Option* add_track_length(CLI::App& app, int& frames) {
+  return app.add_option("--track-length", frames, "Track length, frames (0: as long as they last)")->check(integer(0, 1000000));
+}
+
+/// --min-spread METRES: the tracker's static test, a track moving less is dropped.
+inline CLI::Option* add_min_spread(CLI::App& app, double& metres) {
+  return app.add_option("--min-spread", metres, "Static-track threshold: tracks spreading less are dropped, metres")
+      ->check(non_negative());
+}
+
 namespace detail {
 
 /// argv with the old spellings of `aliases` replaced (`--old v` and `--old=v`), a one-line
@@ -197,6 +246,31 @@ inline std::vector<std::string> rewrite_aliases(const std::string& program, int 
     args.push_back(std::move(a));
   }
   return {args.rbegin(), args.rend()};
+}
+
+/// Every option name of `app` and its subcommands ("--out", "-h", ...).
+inline void option_names(const CLI::App& app, std::vector<std::string>& out) {
+  for (const CLI::Option* o : app.get_options()) {
+    for (const auto& n : o->get_lnames()) out.push_back("--" + n);
+    for (const auto& n : o->get_snames()) out.push_back("-" + n);
+  }
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) option_names(*sub, out);
+}
+
+/// The first word of `args` (reversed) that looks like an option but names none: CLI11 would
+/// report it only after the values' validators, and then as a stray value.  Negative numbers
+/// ("-1,450,224,187") and "-" are values.
+inline std::string unknown_option(const CLI::App& app, const std::vector<std::string>& args) {
+  std::vector<std::string> names;
+  option_names(app, names);
+  for (auto it = args.rbegin(); it != args.rend(); ++it) {
+    const std::string& a = *it;
+    if (a == "--") break;
+    if (a.size() < 2 || a[0] != '-' || std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.') continue;
+    const std::string name = a.substr(0, a.find('='));
+    if (std::find(names.begin(), names.end(), name) == names.end()) return name;
+  }
+  return {};
 }
 
 /// One line for a CLI11 parse error: unknown options are named as such.
@@ -225,6 +299,10 @@ inline int run(CLI::App& app, int argc, char** argv, const std::vector<alias>& a
   const std::string program = app.get_name();
   std::vector<std::string> args = detail::rewrite_aliases(program, argc, argv, aliases);
   const std::vector<std::string> words = args;
+  if (const std::string u = detail::unknown_option(app, words); !u.empty()) {
+    std::fprintf(stderr, "%s: unknown option '%s' (see --help)\n", program.c_str(), u.c_str());
+    return 2;
+  }
   try {
     app.parse(args);
   } catch (const CLI::ParseError& e) {

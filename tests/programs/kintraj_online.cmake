@@ -24,3 +24,27 @@ add_test(NAME programs.kintraj_online.names_the_model
   COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_online> "-DARGS=${_a}" -DEXPECT_FAIL=ON
           "-DSTDERR_REGEX=no_model.yml: model file not found" -P "${CMAKE_CURRENT_LIST_DIR}/scripts/run_expect.cmake")
 set_tests_properties(programs.kintraj_online.names_the_model PROPERTIES TIMEOUT 30 LABELS programs)
+
+include("${CMAKE_CURRENT_LIST_DIR}/scripts/cli_tests.cmake")
+set(_ko_ok --model "${CMAKE_CURRENT_LIST_DIR}/data/tiny_rgb.png" --sequence "${CMAKE_CURRENT_LIST_DIR}/data")
+kintraj_cli_tests(kintraj_online
+  HELP_REGEX "--every INT=10.*--window-s FLOAT=2.*--min-part-spread FLOAT=0.02.*--track-stride INT=5.*--flow-preset TEXT:\\{fast,realtime,balanced,accurate\\}=fast"
+  TYPO ${_ko_ok} --evry 5  TYPO_REGEX "unknown option '--evry'"
+  ENUM ${_ko_ok} --flow-preset turbo  ENUM_REGEX "--flow-preset: unknown preset 'turbo' \\(expected fast, realtime, balanced or accurate\\)"
+  MISSING --model "${CMAKE_CURRENT_BINARY_DIR}/no_model.yml" --sequence "${CMAKE_CURRENT_LIST_DIR}/data"
+  MISSING_REGEX "--model: .*no_model.yml: model file not found")
+# Integers are refused when fractional (2.5 used to run as 2), windows are positive seconds.
+foreach(case every_fractional window_zero)
+  if(case STREQUAL every_fractional)
+    set(_a ${_ko_ok} --every 2.5)
+    set(_r "^kintraj_online: --every: '2.5' is not an integer")
+  else()
+    set(_a ${_ko_ok} --window-s 0)
+    set(_r "^kintraj_online: --window-s: must be positive, got '0'")
+  endif()
+  string(REPLACE ";" "|" _a "${_a}")
+  add_test(NAME programs.kintraj_online.rejects_${case}
+    COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_online> "-DARGS=${_a}" -DEXPECT_RC=2
+            "-DSTDERR_REGEX=${_r}" -P "${CMAKE_CURRENT_LIST_DIR}/scripts/run_expect.cmake")
+  set_tests_properties(programs.kintraj_online.rejects_${case} PROPERTIES TIMEOUT 30 LABELS programs)
+endforeach()

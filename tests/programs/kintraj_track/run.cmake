@@ -34,7 +34,7 @@ endfunction()
 
 execute_process(
   COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --flows "${WORK_DIR}/flows"
-          --out "${WORK_DIR}/tracks.csv" --length 1 --visualize "${WORK_DIR}/tracks.png" --video "${WORK_DIR}/tracks.avi"
+          --out "${WORK_DIR}/tracks.csv" --track-length 1 --visualize "${WORK_DIR}/tracks.png" --video "${WORK_DIR}/tracks.avi"
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "kintraj_track failed (${rc}): ${err}")
@@ -78,8 +78,8 @@ endforeach()
 
 # The same pair through the built-in solver (realtime preset) instead of the exact flow.
 execute_process(
-  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --preset realtime
-          --out "${WORK_DIR}/solved.csv" --length 1
+  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --flow-preset realtime
+          --out "${WORK_DIR}/solved.csv" --track-length 1
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "kintraj_track with the solver failed (${rc}): ${err}")
@@ -91,9 +91,10 @@ if(n_solved LESS 201)
 endif()
 
 expect_failure("missing sequence" "nowhere.*not found" --sequence "${WORK_DIR}/nowhere" --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/flows")
-expect_failure("bad stride" "--stride needs an integer" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --stride zero)
-expect_failure("bad preset" "--preset must be" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --preset fastest)
-expect_failure("unknown option" "unknown option --frobnicate" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --frobnicate 1)
+expect_failure("bad stride" "--track-stride: 'zero' is not an integer" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --track-stride zero)
+expect_failure("fractional length" "--track-length: '2.5' is not an integer" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --track-length 2.5)
+expect_failure("bad preset" "--flow-preset: unknown preset 'fastest'" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --flow-preset fastest)
+expect_failure("unknown option" "unknown option '--frobnicate'" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --frobnicate 1)
 file(MAKE_DIRECTORY "${WORK_DIR}/noflows")
 expect_failure("too few flows" "noflows.*need 1 .pfm flows, found 0" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/noflows")
 if(EXISTS "${WORK_DIR}/x.csv")
@@ -103,7 +104,7 @@ endif()
 # Safe outputs (issue 20): "--out -" streams the CSV to stdout (the summary line goes to
 # stderr); an output naming an input frame is refused before the work; an image cannot stream.
 execute_process(
-  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --flows "${WORK_DIR}/flows" --out - --length 1
+  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --flows "${WORK_DIR}/flows" --out - --track-length 1
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0 OR NOT out MATCHES "^track_id,frame,x,y,z,u,v\n[0-9]+,0," OR NOT err MATCHES "trajectories written to -")
   message(FATAL_ERROR "--out - (${rc}): stdout does not start with the CSV or the summary is not on stderr: ${err}")

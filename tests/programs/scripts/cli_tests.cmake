@@ -2,7 +2,7 @@
 #   kintraj_cli_tests(<program> [SUBCOMMAND <name>]
 #     HELP_REGEX <regex>                       --help: exit 0, stdout matches (and shows "Example:")
 #     TYPO <args...>      TYPO_REGEX <regex>   a misspelt option: exit 2, one line naming it
-#     ENUM <args...>      ENUM_REGEX <regex>   a bad enum value: exit 2, one line listing the valid names
+#     [ENUM <args...>     ENUM_REGEX <regex>]  a bad enum value: exit 2, one line listing the valid names
 #     MISSING <args...>   MISSING_REGEX <regex> [MISSING_RC 1|2]   a missing input path: named
 #     [FAST_SECONDS <s>])                      the failures must come within s seconds (default 5)
 # and --version must print "<program> <PROJECT_VERSION>".  Tests: programs.<program>.cli.*.
@@ -41,6 +41,8 @@ function(kintraj_cli_tests prog)
     _kintraj_cli_case(${prog} version 0 "^${prog} ${_v}\n$" "" 0 --version)
   endif()
   _kintraj_cli_case(${prog} ${_p}typo 2 "" "^${prog}: .*${C_TYPO_REGEX}" ${C_FAST_SECONDS} ${C_TYPO})
-  _kintraj_cli_case(${prog} ${_p}bad_enum 2 "" "^${prog}: .*${C_ENUM_REGEX}" ${C_FAST_SECONDS} ${C_ENUM})
+  if(C_ENUM)  # programs without an enumerated option have no such case
+    _kintraj_cli_case(${prog} ${_p}bad_enum 2 "" "^${prog}: .*${C_ENUM_REGEX}" ${C_FAST_SECONDS} ${C_ENUM})
+  endif()
   _kintraj_cli_case(${prog} ${_p}missing_path ${C_MISSING_RC} "" "^${prog}: .*${C_MISSING_REGEX}" ${C_FAST_SECONDS} ${C_MISSING})
 endfunction()

@@ -9,7 +9,7 @@ endif()
 file(GLOB _frames "${WORK}/sequence/rgb/*.png")
 list(LENGTH _frames n)
 execute_process(COMMAND "${PROG}" --model "${WORK}/model.yml" --sequence "${WORK}/sequence" --every ${EVERY}
-                        --stride 3 --min-parts 4 --spread 0.015
+                        --track-stride 3 --min-parts 4 --min-part-spread 0.015
                         --out "${WORK}/decisions.csv"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 240)
 message(STATUS "exit ${rc}\n${out}${err}")
