@@ -8,6 +8,7 @@
 //   calibrated per video; spread: the absolute --min-spread)  --region-noise on|off
 //   eval: videos with no descriptors are named in a warning; --strict on makes it an error (exit 1).
 //   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
+//                           [--track-stride PX] [--track-length FRAMES] [--min-spread METRES]
 //                           [--difficulty X] [--noise X] [--variation X] [--protocol loso|train:K|...]
 //                           [--flow-preset fast|realtime|balanced|accurate] [--roi on|off]
 //                           [--static-test noise|spread] [--region-noise on|off] [--normalise on|off] [--strict on|off]
@@ -17,10 +18,11 @@
 //   follows the report, which then counts every (fold, test video) pair.
 // --difficulty X scales the person-to-person variation and the sensor noise together (0..4);
 //   --noise X and --variation X set either scale alone (docs/synth.md).
-// Common options: --codebook K  --gestures a,b,c  --cache DIR  --preset paper|skeleton
-//   --kernel chi2|rbf|linear  --encoding hard|soft  --window L[:stride]  --channels all|0-3/4-7/...
+// Common options: --codebook K  --gestures a,b,c  --cache DIR  --feature-preset paper|skeleton
+//   --kernel chi2|rbf|linear  --encoding hard|soft  --window-frames L[:STRIDE]  --channels all|0-3/4-7/...
 //   --features kin|bkin,pos,disp,shape  --pyramid LEVELS  --normalise on|off (kin: per-video scale and tempo)
 //   --step METRES  --sigma FRAMES  --fps F  --seed N  --C c1,c2,...
+// `kintraj_gesture <command> --help` lists every option with its default (README.md, "Options").
 // docs/learning.md describes the pipeline, the cache and the report.
 #include <unistd.h>
 
@@ -41,7 +43,10 @@
 #include <kintraj/detail/progress.hpp>
 #include <kintraj/kintraj.hpp>
 
+#include "cli.hpp"
+
 namespace fs = std::filesystem;
+namespace cli = kintraj::cli;
 using namespace kintraj;
 
 namespace {
@@ -118,85 +123,6 @@ long long integer(const std::string& flag, const std::string& v, long long lo, l
   if (x != std::floor(x) || x < static_cast<double>(lo) || x > static_cast<double>(hi))
     throw invalid_argument(flag + ": '" + v + "' is not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return static_cast<long long>(x);
-}
-
-/// Presets first, so that explicit flags override them.
-void apply_preset(options& o) {
-  if (o.preset == "paper") return;  // whole trajectories, one channel, k = 250 (Castillo et al.)
-  if (o.preset == "skeleton") {     // skeleton joints: 30-frame windows, joint-group channels, body frame (docs/learning.md)
-    o.window = 30;
-    o.stride = 5;
-    o.channels = "0-3/4-7/8-11/12-19";
-    o.codebook = 100;
-    o.features = "bkin,pos,disp,shape";
-    return;
-  }
-  throw invalid_argument("--preset: unknown preset '" + o.preset + "' (expected paper or skeleton)");
-}
-
-options parse(int argc, char** argv) {
-  if (argc < 2) throw invalid_argument("usage: kintraj_gesture eval|train|predict --dataset manifest.csv ... (see docs/learning.md)");
-  options o;
-  o.tracking = default_tracking();
-  o.command = argv[1];
-  if (o.command != "eval" && o.command != "train" && o.command != "predict") throw invalid_argument("unknown command '" + o.command + "' (expected eval, train or predict)");
-  std::map<std::string, std::string> kv;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("--", 0) != 0 || i + 1 >= argc) throw invalid_argument("expected '--option value', got '" + a + "'");
-    kv[a] = argv[++i];
-  }
-  if (kv.count("--preset")) o.preset = kv["--preset"];
-  apply_preset(o);
-  for (const auto& [k, v] : kv) {
-    if (k == "--dataset") o.dataset = v;
-    else if (k == "--protocol") o.protocol = v;
-    else if (k == "--report") o.report = v;
-    else if (k == "--cache") o.cache = v;
-    else if (k == "--model") o.model = v;
-    else if (k == "--tracks") o.tracks = v;
-    else if (k == "--sequence") o.sequence = v;
-    else if (k == "--preset") continue;
-    else if (k == "--gestures") o.gestures = v;
-    else if (k == "--flow-preset") o.tracking.flow_preset = flow::preset_from_string(v);
-    else if (k == "--static-camera") {
-      if (v != "on" && v != "off") throw invalid_argument("--static-camera: expected on or off");
-      o.tracking.static_camera = v == "on" ? std::optional<flow::motion_region_params>(flow::motion_region_params{}) : std::nullopt;
-    } else if (k == "--track-stride") o.tracking.sampling.stride_px = static_cast<int>(integer(k, v, 1, 1000000));
-    else if (k == "--track-length") o.tracking.pruning.length = static_cast<int>(integer(k, v, 0, 1000000));
-    else if (k == "--min-spread") o.tracking.pruning.min_spread_m = number(k, v);
-    else if (k == "--static-test") set_static_test(o.tracking, v);
-    else if (k == "--region-noise") continue;
-    else if (k == "--strict") o.strict = on_off(k, v);
-    else if (k == "--normalise") o.normalise = on_off(k, v);
-    else if (k == "--channels") o.channels = v;
-    else if (k == "--features") o.features = v;
-    else if (k == "--pyramid") {
-      o.pyramid = static_cast<int>(integer(k, v, 1, 4));
-      // Measured 22.3% on MSRC-12 where its own whole-sample channels alone give 88.4%: a bug
-      // not found yet (docs/results.md), so the option refuses rather than give such results.
-      if (o.pyramid > 1) throw invalid_argument("--pyramid: levels above 1 are disabled until a known bug is fixed (docs/results.md, MSRC-12)");
-    }
-    else if (k == "--kernel") o.kernel = v;
-    else if (k == "--encoding") o.encoding = v;
-    else if (k == "--C") o.c_grid = v;
-    else if (k == "--codebook") o.codebook = static_cast<int>(integer(k, v, 1, 1000000));
-    else if (k == "--seed") o.seed = static_cast<unsigned>(integer(k, v, 0, 4294967295LL));
-    else if (k == "--step") o.kin.step_m = number(k, v);
-    else if (k == "--sigma") o.kin.smoothing_sigma_frames = number(k, v);
-    else if (k == "--fps") o.kin.fps = number(k, v);
-    else if (k == "--window") {
-      const auto p = split(v, ':');
-      if (p.empty()) throw invalid_argument("--window: expected L or L:stride");
-      o.window = static_cast<int>(integer(k, p[0], 0, 1000000));
-      if (p.size() > 1) o.stride = static_cast<int>(integer(k, p[1], 1, 1000000));
-    } else throw invalid_argument("unknown option '" + k + "'");
-  }
-  if (kv.count("--region-noise")) set_region_noise(o.tracking, kv["--region-noise"]);
-  if (o.codebook < 1) throw invalid_argument("--codebook must be at least 1");
-  if (o.window < 0 || o.stride < 1) throw invalid_argument("--window: need L >= 0 and stride >= 1");
-  if (!(o.kin.step_m > 0) || !(o.kin.fps > 0) || !(o.kin.smoothing_sigma_frames >= 0)) throw invalid_argument("--step and --fps must be > 0, --sigma >= 0");
-  return o;
 }
 
 /// Track id -> channel: "all" (one channel) or groups of id ranges "0-3/4-7/8".
@@ -363,9 +289,23 @@ dataset load(const options& o) {
   if (d.classes.size() < 2) throw file_error(o.dataset, "needs at least two gestures, found " + std::to_string(d.classes.size()));
   std::map<std::string, int> per_class;
   for (const auto& e : entries) ++per_class[e.gesture];
-  if (o.command == "eval")
+  if (o.command == "eval") {
     for (const auto& [g, n] : per_class)
       if (n < 2) throw file_error(o.dataset, "gesture '" + g + "' has only one video: it cannot be both trained and tested");
+    // The folds from the manifest alone, before any descriptor: a protocol the data cannot
+    // serve (subjects:a+b naming an absent subject, train:K with too few subjects) fails at once.
+    std::vector<int> labels;
+    std::vector<std::string> subjects;
+    for (const auto& e : entries) {
+      labels.push_back(static_cast<int>(std::lower_bound(d.classes.begin(), d.classes.end(), e.gesture) - d.classes.begin()));
+      subjects.push_back(e.subject);
+    }
+    try {
+      (void)learn::make_folds(learn::protocol::parse(o.protocol), subjects, labels, o.seed);
+    } catch (const invalid_argument& e) {
+      throw file_error(o.dataset, e.what());
+    }
+  }
   std::optional<pipeline::descriptor_cache> cache;
   if (!o.cache.empty()) cache.emplace(o.cache);
   const std::string params = descriptor_key(o);
@@ -587,57 +527,6 @@ struct demo_options {
   options learning{};
 };
 
-demo_options parse_demo(int argc, char** argv) {
-  demo_options d;
-  d.learning.command = "eval";
-  for (int i = 2; i < argc; ++i) {
-    const std::string k = argv[i];
-    if (k.rfind("--", 0) != 0 || i + 1 >= argc) throw invalid_argument("demo: expected '--option value', got '" + k + "'");
-    const std::string v = argv[++i];
-    if (k == "--report") d.report = v;
-    else if (k == "--size") {
-      const auto x = v.find('x');
-      if (x == std::string::npos) throw invalid_argument("--size: expected WxH, got '" + v + "'");
-      d.data.width = static_cast<int>(integer(k, v.substr(0, x), 1, 100000));
-      d.data.height = static_cast<int>(integer(k, v.substr(x + 1), 1, 100000));
-    } else if (k == "--subjects") d.data.subjects = static_cast<int>(integer(k, v, 1, 99));
-    else if (k == "--reps") d.data.repetitions = static_cast<int>(integer(k, v, 1, 999));
-    else if (k == "--seed") d.data.seed = static_cast<std::uint64_t>(integer(k, v, 0, 1LL << 53));
-    else if (k == "--difficulty") d.data.difficulty = number(k, v);
-    else if (k == "--noise") d.data.noise_scale = number(k, v);
-    else if (k == "--variation") d.data.variation_scale = number(k, v);
-    else if (k == "--protocol") d.protocol = v;
-    else if (k == "--fps") d.data.fps = number(k, v);
-    else if (k == "--flow-preset") d.flow_preset = flow::preset_from_string(v);
-    else if (k == "--stride") d.stride = static_cast<int>(integer(k, v, 1, 1000000));
-    else if (k == "--length") d.length = static_cast<int>(integer(k, v, 0, 1000000));
-    else if (k == "--roi") d.roi = v != "off";
-    else if (k == "--min-spread") d.min_spread_m = number(k, v);
-    else if (k == "--static-test") d.static_test = v;
-    else if (k == "--region-noise") d.region_noise = on_off(k, v);
-    else if (k == "--strict") d.strict = on_off(k, v);
-    else if (k == "--normalise") d.learning.normalise = on_off(k, v);
-    else if (k == "--encoding") d.learning.encoding = v;
-    else if (k == "--step") d.learning.kin.step_m = number(k, v);
-    else if (k == "--sigma") d.learning.kin.smoothing_sigma_frames = number(k, v);
-    else if (k == "--window") d.learning.window = static_cast<int>(integer(k, v, 0, 1000000));
-    else if (k == "--codebook") d.learning.codebook = static_cast<int>(integer(k, v, 1, 1000000));
-    else if (k == "--kernel") d.learning.kernel = v;
-    else if (k == "--gestures") {
-      d.data.gestures.clear();
-      for (const auto& g : split(v, ',')) {
-        const auto parsed = synth::parse_gesture(g);
-        if (!parsed) throw invalid_argument("--gestures: unknown gesture '" + g + "' (ring, triangle, flexion, rotation, push)");
-        d.data.gestures.push_back(*parsed);
-      }
-    } else throw invalid_argument("demo: unknown option '" + k + "'");
-  }
-  d.data.validate();
-  learn::protocol::parse(d.protocol);
-  d.learning.kin.fps = d.data.fps;
-  return d;
-}
-
 /// A synthetic video as a frame source (frames rendered on demand).
 struct rendered_source {
   const synth::video* video;
@@ -648,10 +537,9 @@ struct rendered_source {
   }
 };
 
-int demo(int argc, char** argv) {
+int demo(const demo_options& d) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
-  const demo_options d = parse_demo(argc, argv);
   const auto specs = synth::make_dataset(d.data);
   std::vector<std::string> classes;
   for (const auto g : d.data.gestures) classes.emplace_back(synth::to_string(g));
@@ -770,18 +658,301 @@ int demo(int argc, char** argv) {
   return 0;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The command line (examples/common/cli.hpp): every option of every subcommand is checked by
+// a validator before any work, so a bad value fails at once (exit 2) whatever the data size.
+
+/// The option texts applied after parsing (their order matters: presets first, then the
+/// static camera before the region noise).
+struct option_texts {
+  std::string flow_preset, static_camera = "off", static_test, region_noise = "off", strict = "off", normalise = "off";
+  std::string window = "0:5";  ///< --window-frames L[:STRIDE]
+  std::string feature_preset = "paper";
+};
+
+/// --window-frames L[:STRIDE]: per-window descriptors of L frames every STRIDE frames (0: whole
+/// trajectories).
+void parse_window(const std::string& v, int& window, int& stride) {
+  const auto p = split(v, ':');
+  if (p.empty() || p.size() > 2) throw invalid_argument("expected L or L:STRIDE (frames), got '" + v + "'");
+  window = static_cast<int>(integer("L", p[0], 0, 1000000));
+  if (p.size() > 1) stride = static_cast<int>(integer("STRIDE", p[1], 1, 1000000));
+}
+
+CLI::Validator window_validator() {
+  return cli::parsed_by(
+      [](const std::string& v) {
+        int w = 0, s = 5;
+        parse_window(v, w, s);
+      },
+      "L[:STRIDE]");
+}
+
+/// --features a,b: each of kin, bkin, pos, disp, shape.
+void check_features(const std::string& v) {
+  const auto names = split(v, ',');
+  if (names.empty()) throw invalid_argument("no features in '" + v + "'");
+  for (const auto& n : names)
+    if (n != "kin" && n != "bkin" && n != "pos" && n != "disp" && n != "shape")
+      throw invalid_argument("unknown feature '" + n + "' (expected kin, bkin, pos, disp, shape)");
+}
+
+/// --gestures a,b (demo): the synthetic gestures, by the library's names.
+std::vector<synth::gesture> parse_gestures(const std::string& v) {
+  std::vector<synth::gesture> out;
+  for (const auto& g : split(v, ',')) {
+    const auto parsed = synth::parse_gesture(g);
+    if (!parsed) throw invalid_argument("unknown gesture '" + g + "' (expected ring, triangle, flexion, rotation, push)");
+    out.push_back(*parsed);
+  }
+  if (out.empty()) throw invalid_argument("no gestures in '" + v + "'");
+  return out;
+}
+
+const CLI::Validator on_off_values = cli::one_of({"on", "off"});
+
+CLI::Validator kernel_validator() {
+  return cli::parsed_by(learn::kernel_from_string, cli::names_of({learn::kernel_type::chi2, learn::kernel_type::rbf,
+                                                                   learn::kernel_type::linear},
+                                                                  [](learn::kernel_type k) { return learn::to_string(k); }));
+}
+
+CLI::Validator protocol_validator() {
+  return cli::parsed_by(learn::protocol::parse, "{loso,kfold:K,subjects:a+b,train:K}");
+}
+
+/// The options of the kinematic words and the classifier (eval, train, predict).
+void add_learning_options(CLI::App& c, options& o, option_texts& t) {
+  c.add_option("--cache", o.cache, "Descriptor cache folder (reused across runs)");
+  c.add_option("--feature-preset", t.feature_preset,
+               "paper: whole trajectories, one channel, k = 250; skeleton: 30-frame windows, joint groups, body frame")
+      ->check(cli::one_of({"paper", "skeleton"}));
+  cli::add_flow_preset(c, t.flow_preset);
+  c.add_option("--static-camera", t.static_camera, "Solve the flow only where the frames change (a fixed camera)")
+      ->check(on_off_values);
+  cli::add_track_stride(c, o.tracking.sampling.stride_px);
+  cli::add_track_length(c, o.tracking.pruning.length);
+  cli::add_min_spread(c, o.tracking.pruning.min_spread_m);
+  c.add_option("--static-test", t.static_test, "noise: relative to the sensor noise at the track's depth; spread: --min-spread")
+      ->check(cli::one_of({"noise", "spread"}));
+  c.add_option("--region-noise", t.region_noise, "Static-camera region threshold relative to the sensor noise (needs --static-camera on)")
+          ->check(on_off_values);
+  c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(on_off_values);
+  c.add_option("--channels", o.channels, "all, or track-id groups 0-3/4-7/...")
+                       ->check(cli::parsed_by(
+          [](const std::string& v) {
+            try {
+              (void)channel_map(v);
+            } catch (const invalid_argument& e) {
+              const std::string m = e.what(), prefix = "--channels: ";
+              throw invalid_argument(m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m);
+            }
+          },
+          ""));
+  c.add_option("--features", o.features, "Per-window features, comma-separated: kin, bkin, pos, disp, shape")
+                       ->check(cli::parsed_by(check_features, ""));
+  // Measured 22.3% on MSRC-12 where its own whole-sample channels alone give 88.4%: a bug
+  // not found yet (docs/results.md), so the option refuses rather than give such results.
+  c.add_option("--pyramid", o.pyramid, "Temporal pyramid levels")
+      ->check(cli::integer(1, 4) & cli::parsed_by(
+                                       [](const std::string& v) {
+                                         if (v != "1")
+                                           throw invalid_argument("levels above 1 are disabled until a known bug is fixed "
+                                                                  "(docs/results.md, MSRC-12)");
+                                       },
+                                       ""));
+  c.add_option("--kernel", o.kernel, "SVM kernel")->check(kernel_validator());
+  c.add_option("--encoding", o.encoding, "Word assignment")->check(cli::one_of({"hard", "soft"}));
+  c.add_option("--C", o.c_grid, "SVM C values to cross-validate, comma-separated (default: the library's grid)")
+      ->check(cli::parsed_by(
+          [](const std::string& v) {
+            for (const auto& x : split(v, ','))
+              if (!(number("C", x) > 0)) throw invalid_argument("C must be > 0, got '" + x + "'");
+          },
+          "C1,C2,..."));
+  c.add_option("--codebook", o.codebook, "Codebook size k (words)")->check(cli::integer(1, 1000000));
+  c.add_option("--seed", o.seed, "Seed of k-means and of the folds")->check(cli::integer(0, 4294967295LL));
+  c.add_option("--step", o.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
+  c.add_option("--sigma", o.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
+  c.add_option("--fps", o.kin.fps, "Frame rate of the data, frames per second")->check(cli::positive());
+  c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
+                     ->check(window_validator());
+}
+
+/// Applies the option texts of the parsed subcommand `c` in the order the pipeline needs;
+/// `invalid_argument` from contradicting options becomes a usage error.
+void finish_learning_options(const CLI::App& c, options& o, const option_texts& t) {
+  const auto given = [&](const char* name) { return c.get_option(name)->count() > 0; };
+  try {
+    if (t.feature_preset == "skeleton") {  // skeleton joints (docs/learning.md); explicit flags win
+      if (!given("--window-frames")) {
+        o.window = 30;
+        o.stride = 5;
+      }
+      if (!given("--channels")) o.channels = "0-3/4-7/8-11/12-19";
+      if (!given("--codebook")) o.codebook = 100;
+      if (!given("--features")) o.features = "bkin,pos,disp,shape";
+    }
+    o.preset = t.feature_preset;
+    if (given("--window-frames")) parse_window(t.window, o.window, o.stride);
+    o.tracking.flow_preset = flow::preset_from_string(t.flow_preset);
+    o.tracking.static_camera =
+        t.static_camera == "on" ? std::optional<flow::motion_region_params>(flow::motion_region_params{}) : std::nullopt;
+    set_static_test(o.tracking, t.static_test);
+    if (given("--region-noise")) set_region_noise(o.tracking, t.region_noise);
+    o.strict = t.strict == "on";
+    o.normalise = t.normalise == "on";
+  } catch (const invalid_argument& e) {
+    throw cli::usage_error(e.what());
+  }
+}
+
+/// --size WxH.
+void parse_size(const std::string& v, int& w, int& h) {
+  const auto x = v.find('x');
+  if (x == std::string::npos) throw invalid_argument("expected WxH, got '" + v + "'");
+  w = static_cast<int>(integer("W", v.substr(0, x), 1, 100000));
+  h = static_cast<int>(integer("H", v.substr(x + 1), 1, 100000));
+}
+
+/// demo's options; its own learning defaults (`d.learning`) and the synthetic data's.
+struct demo_texts {
+  std::string size, gestures, flow_preset, roi = "on", region_noise = "off", strict = "off", normalise = "off";
+  std::string window = "0";
+  double noise = 1, variation = 1;
+  CLI::Option *noise_opt = nullptr, *variation_opt = nullptr, *window_opt = nullptr;
+};
+
+void add_demo_options(CLI::App& c, demo_options& d, demo_texts& t) {
+  c.add_option("--report", d.report, "Report folder (report.json, confusion.png, scene_flow.png, trajectories.png)");
+  c.add_option("--size", t.size, "Frame size WxH, pixels (4:3)")
+      ->default_str(std::to_string(d.data.width) + "x" + std::to_string(d.data.height))
+      ->check(cli::parsed_by([](const std::string& v) { int w = 0, h = 0; parse_size(v, w, h); }, "WxH"));
+  c.add_option("--subjects", d.data.subjects, "Synthetic subjects")->check(cli::integer(1, 99));
+  c.add_option("--reps", d.data.repetitions, "Repetitions of each gesture per subject")->check(cli::integer(1, 999));
+  c.add_option("--gestures", t.gestures, "Gestures, comma-separated: ring, triangle, flexion, rotation, push")
+      ->default_str("ring,triangle,flexion,rotation,push")
+      ->check(cli::parsed_by(parse_gestures, ""));
+  c.add_option("--seed", d.data.seed, "Seed of the synthetic data")->check(cli::integer(0, 1LL << 53));
+  // The ranges (0..4) are checked by synth::dataset_options::validate, before any rendering.
+  const auto finite = cli::in_range(-HUGE_VAL, HUGE_VAL, "finite");
+  c.add_option("--difficulty", d.data.difficulty, "Variation and sensor noise together (0..4)")->check(finite);
+  t.noise_opt = c.add_option("--noise", t.noise, "Sensor-noise scale alone (0..4; default: --difficulty)")->check(finite);
+  t.variation_opt = c.add_option("--variation", t.variation, "Person-to-person variation scale alone (0..4; default: --difficulty)")
+                        ->check(finite);
+  c.add_option("--fps", d.data.fps, "Frame rate, frames per second")->check(cli::positive());
+  c.add_option("--protocol", d.protocol, "Evaluation protocol")->check(protocol_validator());
+  cli::add_flow_preset(c, t.flow_preset);
+  cli::add_track_stride(c, d.stride);
+  cli::add_track_length(c, d.length);
+  cli::add_min_spread(c, d.min_spread_m);
+  c.add_option("--roi", t.roi, "Static-camera motion region (solve only where the frames change)")->check(on_off_values);
+  c.add_option("--static-test", d.static_test, "noise: relative to the sensor noise; spread: the absolute --min-spread")
+      ->check(cli::one_of({"noise", "spread"}));
+  c.add_option("--region-noise", t.region_noise, "Motion-region threshold relative to the sensor noise")->check(on_off_values);
+  c.add_option("--strict", t.strict, "Videos without descriptors are an error, not a warning")->check(on_off_values);
+  c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(on_off_values);
+  c.add_option("--encoding", d.learning.encoding, "Word assignment")->check(cli::one_of({"hard", "soft"}));
+  c.add_option("--kernel", d.learning.kernel, "SVM kernel")->check(kernel_validator());
+  c.add_option("--codebook", d.learning.codebook, "Codebook size k (words)")->check(cli::integer(1, 1000000));
+  c.add_option("--step", d.learning.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
+  c.add_option("--sigma", d.learning.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
+  c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
+                     ->check(window_validator());
+}
+
+void finish_demo_options(demo_options& d, const demo_texts& t) {
+  try {
+    if (!t.size.empty()) parse_size(t.size, d.data.width, d.data.height);
+    if (!t.gestures.empty()) d.data.gestures = parse_gestures(t.gestures);
+    if (t.noise_opt->count() > 0) d.data.noise_scale = t.noise;
+    if (t.variation_opt->count() > 0) d.data.variation_scale = t.variation;
+    if (t.window_opt->count() > 0) parse_window(t.window, d.learning.window, d.learning.stride);
+    d.flow_preset = flow::preset_from_string(t.flow_preset);
+    d.roi = t.roi == "on";
+    d.region_noise = t.region_noise == "on";
+    d.strict = t.strict == "on";
+    d.learning.normalise = t.normalise == "on";
+    if (d.region_noise && !d.roi) throw invalid_argument("--region-noise on needs --roi on");
+    d.data.validate();
+    learn::protocol::parse(d.protocol);
+  } catch (const invalid_argument& e) {
+    throw cli::usage_error(e.what());
+  }
+  d.learning.kin.fps = d.data.fps;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   kintraj::io::remove_temporaries_on_signals();
-  try {
-    if (argc >= 2 && std::string(argv[1]) == "demo") return demo(argc, argv);
-    const auto o = parse(argc, argv);
-    if (o.command == "eval") return eval(o);
-    if (o.command == "train") return train(o);
+  CLI::App app{"Bag-of-kinematic-words gesture recognition (docs/learning.md).", "kintraj_gesture"};
+  cli::setup(app,
+             "kintraj_gesture demo --report kintraj-demo\n"
+             "kintraj_gesture eval --dataset manifest.csv --protocol loso --report report/\n"
+             "kintraj_gesture train --dataset manifest.csv --model model.yml\n"
+             "kintraj_gesture predict --model model.yml --sequence recording/");
+  app.require_subcommand(1);
+  options o;
+  o.tracking = default_tracking();
+  option_texts t;
+  t.flow_preset = flow::to_string(o.tracking.flow_preset);
+  t.static_test = o.tracking.noise_aware ? "noise" : "spread";
+
+  CLI::App* eval_cmd = app.add_subcommand("eval", "Cross-validate on a dataset manifest and print (and write) the report");
+  cli::set_example(*eval_cmd, "kintraj_gesture eval --dataset manifest.csv --protocol train:3 --report report/ --cache cache/");
+  eval_cmd->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->required()->check(cli::existing_file());
+  eval_cmd->add_option("--protocol", o.protocol,
+                       "loso (leave one subject out), kfold:K, subjects:a+b (test on those), train:K (every K-subject training set)")
+      ->check(protocol_validator());
+  eval_cmd->add_option("--report", o.report, "Report folder (report.json, confusion.png, per_fold.csv)");
+  eval_cmd->add_option("--gestures", o.gestures, "Only these gestures of the manifest, comma-separated");
+  eval_cmd->add_option("--strict", t.strict, "Videos without descriptors are an error, not a warning")->check(on_off_values);
+
+  CLI::App* train_cmd = app.add_subcommand("train", "Train on a dataset manifest and write the model");
+  cli::set_example(*train_cmd, "kintraj_gesture train --dataset manifest.csv --model model.yml");
+  train_cmd->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->required()->check(cli::existing_file());
+  train_cmd->add_option("--model", o.model, "Model to write (YAML)")->required();
+  train_cmd->add_option("--gestures", o.gestures, "Only these gestures of the manifest, comma-separated");
+
+  CLI::App* predict_cmd = app.add_subcommand("predict", "Classify one video (tracks CSV or RGB-D sequence) with a model");
+  cli::set_example(*predict_cmd, "kintraj_gesture predict --model model.yml --sequence recording/");
+  predict_cmd->add_option("--model", o.model, "Model (kintraj_gesture train)")->required()->check(cli::existing_file("model file"));
+  auto* tracks = predict_cmd->add_option("--tracks", o.tracks, "Trajectories CSV (kintraj_track)")->check(cli::existing_file());
+  predict_cmd->add_option("--sequence", o.sequence, "RGB-D sequence folder")
+                       ->check(cli::existing_folder("sequence folder"))
+                       ->excludes(tracks);
+  for (CLI::App* c : {eval_cmd, train_cmd, predict_cmd}) add_learning_options(*c, o, t);
+
+  demo_options d;
+  d.learning.command = "eval";
+  demo_texts dt;
+  dt.flow_preset = flow::to_string(d.flow_preset);
+  CLI::App* demo_cmd = app.add_subcommand("demo", "Render the synthetic RGB-D gesture dataset and run the whole pipeline on it");
+  cli::set_example(*demo_cmd, "kintraj_gesture demo --report kintraj-demo --subjects 4 --protocol train:3");
+  add_demo_options(*demo_cmd, d, dt);
+
+  const std::vector<cli::alias> aliases = {{"--preset", "--feature-preset"},
+                                           {"--window", "--window-frames"},
+                                           {"--stride", "--track-stride"},
+                                           {"--length", "--track-length"}};
+  return cli::run(app, argc, argv, aliases, [&] {
+    if (demo_cmd->parsed()) {
+      finish_demo_options(d, dt);
+      return demo(d);
+    }
+    const CLI::App* parsed = eval_cmd->parsed() ? eval_cmd : train_cmd->parsed() ? train_cmd : predict_cmd;
+    finish_learning_options(*parsed, o, t);
+    if (eval_cmd->parsed()) {
+      o.command = "eval";
+      return eval(o);
+    }
+    if (train_cmd->parsed()) {
+      o.command = "train";
+      return train(o);
+    }
+    o.command = "predict";
+    if (o.tracks.empty() == o.sequence.empty()) throw cli::usage_error("predict needs exactly one of --tracks tracks.csv and --sequence DIR");
     return predict(o);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "kintraj_gesture: %s\n", e.what());
-    return 1;
-  }
+  });
 }

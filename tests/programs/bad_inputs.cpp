@@ -444,7 +444,7 @@ std::vector<bad_case> kintraj_gesture_cases(const inputs& in, const fs::path& ou
        dataset([=] { write_text(first, "track_id,frame,x,y,z,u,v\n0,0,0,0,inf,,\n"); })},
       {"codebook too large", with(eval, {"--codebook", "1e10"}), "--codebook", {}, 1, dataset()},
       {"seed negative", with(eval, {"--seed", "-1"}), "--seed", {}, 1, dataset()},
-      {"window not finite", with(eval, {"--window", "inf"}), "--window", {}, 1, dataset()},
+      {"window not finite", with(eval, {"--window-frames", "inf"}), "--window-frames", {}, 1, dataset()},
       {"fps NaN", with(eval, {"--fps", "nan"}), "--fps", {}, 1, dataset()},
       {"step Inf", with(eval, {"--step", "inf"}), "--step", {}, 1, dataset()},
       {"model missing", {"predict", "--model", (out / "none.yml").string(), "--tracks", first}, "none\\.yml: ", {}, 1, dataset()},

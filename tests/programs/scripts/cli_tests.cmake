@@ -3,7 +3,7 @@
 #     HELP_REGEX <regex>                       --help: exit 0, stdout matches (and shows "Example:")
 #     TYPO <args...>      TYPO_REGEX <regex>   a misspelt option: exit 2, one line naming it
 #     [ENUM <args...>     ENUM_REGEX <regex>]  a bad enum value: exit 2, one line listing the valid names
-#     MISSING <args...>   MISSING_REGEX <regex> [MISSING_RC 1|2]   a missing input path: named
+#     [MISSING <args...>  MISSING_REGEX <regex> [MISSING_RC 1|2]]  a missing input path: named
 #     [FAST_SECONDS <s>])                      the failures must come within s seconds (default 5)
 # and --version must print "<program> <PROJECT_VERSION>".  Tests: programs.<program>.cli.*.
 set(KINTRAJ_CLI_RUN_EXPECT "${CMAKE_CURRENT_LIST_DIR}/run_expect.cmake")
@@ -44,5 +44,7 @@ function(kintraj_cli_tests prog)
   if(C_ENUM)  # programs without an enumerated option have no such case
     _kintraj_cli_case(${prog} ${_p}bad_enum 2 "" "^${prog}: .*${C_ENUM_REGEX}" ${C_FAST_SECONDS} ${C_ENUM})
   endif()
-  _kintraj_cli_case(${prog} ${_p}missing_path ${C_MISSING_RC} "" "^${prog}: .*${C_MISSING_REGEX}" ${C_FAST_SECONDS} ${C_MISSING})
+  if(C_MISSING)  # a subcommand without input paths has no such case
+    _kintraj_cli_case(${prog} ${_p}missing_path ${C_MISSING_RC} "" "^${prog}: .*${C_MISSING_REGEX}" ${C_FAST_SECONDS} ${C_MISSING})
+  endif()
 endfunction()

@@ -8,6 +8,31 @@ function(run)
   set(OUT "${out}" PARENT_SCOPE)
 endfunction()
 run("${SYNTH}" --out "${WORK}/data" --subjects 2 --reps 2 --gestures ring,push --size 160x120 --seed 3)
+# Everything is validated before any work (issue 18): on this sequence manifest, whose scene
+# flow takes seconds, a bad enum value fails at parse time and a protocol the data cannot
+# serve fails after reading the manifest, before any descriptor.
+function(fails_within seconds rc_expected expect)
+  string(TIMESTAMP t0 "%s%f")
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(TIMESTAMP t1 "%s%f")
+  math(EXPR ms "(${t1} - ${t0}) / 1000")
+  message(STATUS "${ms} ms, exit ${rc}: ${err}")
+  if(NOT rc EQUAL rc_expected OR NOT err MATCHES "${expect}")
+    message(FATAL_ERROR "expected exit ${rc_expected} and '${expect}', got (${rc}): ${err}")
+  endif()
+  math(EXPR max_ms "${seconds} * 1000")
+  if(ms GREATER max_ms)
+    message(FATAL_ERROR "took ${ms} ms, more than ${seconds} s: ${ARGN}")
+  endif()
+endfunction()
+fails_within(1 2 "--kernel: unknown kernel 'poly' \\(expected chi2, rbf or linear\\)"
+             "${PROG}" eval --dataset "${WORK}/data/manifest.csv" --static-camera on --kernel poly)
+fails_within(1 2 "--protocol: unknown protocol 'lopo'" "${PROG}" eval --dataset "${WORK}/data/manifest.csv" --protocol lopo)
+fails_within(2 1 "subject 'nobody' is not in the dataset"
+             "${PROG}" eval --dataset "${WORK}/data/manifest.csv" --protocol subjects:nobody)
+if(EXISTS "${WORK}/cache")
+  message(FATAL_ERROR "a run that failed its checks computed descriptors")
+endif()
 run("${PROG}" eval --dataset "${WORK}/data/manifest.csv" --codebook 16 --static-camera on
     --report "${WORK}/report" --cache "${WORK}/cache")
 file(READ "${WORK}/report/report.json" json)
