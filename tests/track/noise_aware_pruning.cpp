@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "kintraj/core/camera.hpp"
+#include "track/steps.hpp"
 
 using namespace kintraj;
 using namespace kintraj::track;
@@ -37,12 +38,7 @@ TEST_CASE("noise_aware_pruning satisfies PruningPolicy and stops as trajectory_p
   STATIC_REQUIRE(PruningPolicy<noise_aware_pruning>);
   const noise_aware_pruning p;
   CHECK(p.max_steps() == trajectory_pruning{}.max_steps());
-  track_step s;
-  s.previous = {0, 0, 2};
-  s.predicted = {0.01, 0, 2.01};
-  s.next.point = s.predicted;
-  s.inside = true;
-  s.observed_depth_m = 2.012;
+  track_step s = kintraj::testing_support::good_step();
   CHECK(p.check(s) == stop_reason::none);
   s.observed_depth_m = std::numeric_limits<double>::quiet_NaN();
   CHECK(p.check(s) == stop_reason::missing_depth);

@@ -7,8 +7,11 @@
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 
+#include "track/steps.hpp"
+
 using namespace kintraj;
 using namespace kintraj::track;
+using kintraj::testing_support::good_step;
 
 namespace {
 trajectory helix(int n, double radius_m, double pitch_m) {
@@ -20,15 +23,6 @@ trajectory helix(int n, double radius_m, double pitch_m) {
   return t;
 }
 
-track_step good_step() {
-  track_step s;
-  s.previous = {0, 0, 2};
-  s.predicted = {0.01, 0, 2.01};
-  s.next.point = s.predicted;
-  s.inside = true;
-  s.observed_depth_m = 2.012;
-  return s;
-}
 }  // namespace
 
 TEST_CASE("trajectory_pruning judges the same after any rigid motion of the points", "[track]") {
