@@ -37,14 +37,17 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <kintraj/detail/progress.hpp>
 #include <kintraj/kintraj.hpp>
+#include <kintraj/pipeline/extraction.hpp>
 
 #include "cli.hpp"
 
@@ -56,6 +59,10 @@ namespace {
 
 struct options {
   std::string command, dataset, protocol = "loso", report, cache, model, tracks, sequence, preset = "paper";
+  std::string extracted;  ///< eval/train: an extraction folder (extract --out) instead of --dataset
+  std::string out;        ///< extract: the extraction folder
+  pipeline::shard_spec shard{};
+  int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));  ///< videos at a time
   std::string gestures, channels = "all", kernel = "chi2", encoding = "hard", c_grid;
   /// Per-window features, comma-separated: kin (the paper's 8 scalars, metres), and in the
   /// body frame (kinematics/body_frame.hpp): bkin (the 8 scalars), pos, disp, shape.
@@ -250,16 +257,29 @@ struct dataset {
   std::vector<std::pair<std::string, std::string>> failed;  ///< videos left out: (path, error)
 };
 
+/// The settings an extraction folder is made with (its settings.txt): the trajectory
+/// provider, everything the descriptors depend on and, for sequences, the tracker's settings.
+std::string extraction_settings(const options& o, const pipeline::trajectory_provider& p) {
+  std::string s = "kintraj_extraction=1|provider=" + p.name + "|" + descriptor_key(o);
+  if (p.name == "rgbd-sequence") s += "|" + o.tracking.key();
+  return s;
+}
+
 dataset load(const options& o) {
-  if (o.dataset.empty()) throw invalid_argument("--dataset manifest.csv is required");
-  const auto m = io::read_manifest(o.dataset);
+  const bool extracted = !o.extracted.empty();
+  if (!extracted && o.dataset.empty()) throw invalid_argument("--dataset manifest.csv is required");
+  // An extraction folder carries a copy of its manifest: the same checks, no frames read.
+  const std::string manifest_path = extracted ? (fs::path(o.extracted) / "manifest.csv").string() : o.dataset;
+  if (extracted && !fs::exists(manifest_path))
+    throw file_error(o.extracted, "not an extraction folder (no manifest.csv; made by kintraj_gesture extract)");
+  const auto m = io::read_manifest(manifest_path, !extracted);
   const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps);
   const auto provider = pipeline::provider_for(m, &sequences);
   std::set<std::string> wanted;
   for (const auto& g : split(o.gestures, ',')) wanted.insert(g);
   const auto all = m.gestures();
   for (const auto& g : wanted)
-    if (std::find(all.begin(), all.end(), g) == all.end()) throw file_error(o.dataset, "--gestures: gesture '" + g + "' is not in the manifest");
+    if (std::find(all.begin(), all.end(), g) == all.end()) throw file_error(manifest_path, "--gestures: gesture '" + g + "' is not in the manifest");
   std::vector<io::manifest_entry> entries;
   for (const auto& e : m.entries)
     if (wanted.empty() || wanted.count(e.gesture)) entries.push_back(e);
@@ -267,7 +287,7 @@ dataset load(const options& o) {
   for (const auto& e : entries) d.classes.push_back(e.gesture);
   std::sort(d.classes.begin(), d.classes.end());
   d.classes.erase(std::unique(d.classes.begin(), d.classes.end()), d.classes.end());
-  if (d.classes.size() < 2) throw file_error(o.dataset, "needs at least two gestures, found " + std::to_string(d.classes.size()));
+  if (d.classes.size() < 2) throw file_error(manifest_path, "needs at least two gestures, found " + std::to_string(d.classes.size()));
   std::map<std::string, int> per_class;
   for (const auto& e : entries) ++per_class[e.gesture];
   // Classes unevenly spread over the subjects bias per-subject folds: say which.
@@ -285,11 +305,11 @@ dataset load(const options& o) {
     }
     if (lo != hi && by_subject.size() > 1 && ++uneven <= 5)
       std::fprintf(stderr, "kintraj_gesture: warning: %s: gesture '%s' has %d to %d videos per subject (%s: %d); the classes are unbalanced across subjects\n",
-                   o.dataset.c_str(), g.c_str(), lo, hi, fewest.c_str(), lo);
+                   manifest_path.c_str(), g.c_str(), lo, hi, fewest.c_str(), lo);
   }
   if (o.command == "eval") {
     for (const auto& [g, n] : per_class)
-      if (n < 2) throw file_error(o.dataset, "gesture '" + g + "' has only one video: it cannot be both trained and tested");
+      if (n < 2) throw file_error(manifest_path, "gesture '" + g + "' has only one video: it cannot be both trained and tested");
     // The folds from the manifest alone, before any descriptor: a protocol the data cannot
     // serve (subjects:a+b naming an absent subject, train:K with too few subjects) fails at once.
     std::vector<int> labels;
@@ -301,55 +321,104 @@ dataset load(const options& o) {
     try {
       (void)learn::make_folds(learn::protocol::parse(o.protocol), subjects, labels, o.seed);
     } catch (const invalid_argument& e) {
-      throw file_error(o.dataset, e.what());
+      throw file_error(manifest_path, e.what());
     }
   }
-  std::optional<pipeline::descriptor_cache> cache;
-  if (!o.cache.empty()) cache.emplace(o.cache);
-  const std::string params = descriptor_key(o);
-  auto bar = kintraj::detail::progress_bar::on_stderr(entries.size(), "videos", "descriptors");
-  std::size_t hits = 0;
+  // Per entry: its descriptors, or why it failed.
+  std::vector<std::optional<learn::video_features>> got(entries.size());
+  std::vector<std::string> why(entries.size());
+  std::vector<std::string> names(entries.size());
+  if (extracted) {
+    auto x = pipeline::read_extracted(o.extracted, extraction_settings(o, provider));
+    std::map<std::string, std::size_t> ok, bad;
+    for (std::size_t i = 0; i < x.sources.size(); ++i) ok[x.sources[i]] = i;
+    for (std::size_t i = 0; i < x.failed.size(); ++i) bad[x.failed[i].video] = i;
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const std::string src = entries[i].source.string();
+      names[i] = src;
+      if (const auto it = ok.find(src); it != ok.end()) got[i] = std::move(x.videos[it->second]);
+      else if (const auto jt = bad.find(src); jt != bad.end()) why[i] = "extraction failed: " + x.failed[jt->second].error;
+      else why[i] = "not in the extraction's index";
+    }
+  } else {
+    std::optional<pipeline::descriptor_cache> cache;
+    if (!o.cache.empty()) cache.emplace(o.cache);
+    const std::string params = descriptor_key(o);
+    auto bar = kintraj::detail::progress_bar::on_stderr(entries.size(), "videos", "descriptors");
+    std::mutex mu;
+    std::size_t hits = 0, done = 0;
+    // Videos in parallel (--jobs), each on one thread: the same numbers for any --jobs.
+    pipeline::for_each_video(entries.size(), o.jobs, [&](std::size_t i) {
+      const auto path = m.resolve(entries[i]);
+      names[i] = path.string();
+      std::optional<learn::video_features> v;
+      bool hit = false;
+      try {
+        std::string key;
+        if (cache) {
+          key = provider.content_key(path) + "|" + params;
+          v = cache->load(key);
+          hit = v.has_value();
+        }
+        if (!v) {
+          v = describe(provider.tracks(path), o);
+          if (cache) cache->store(key, *v);
+        }
+        got[i] = std::move(v);
+      } catch (const kintraj::error& e) {
+        // One bad video (unreadable frames, a wrong frame rate, ...) is reported, not the end
+        // of the run: it is left out of the folds and listed in the report.
+        why[i] = e.what();
+      }
+      std::lock_guard lock(mu);
+      hits += hit;
+      bar.update(++done);
+    });
+    bar.finish();
+    if (cache) std::fprintf(stderr, "cache: %zu of %zu videos reused\n", hits, entries.size());
+  }
   for (std::size_t i = 0; i < entries.size(); ++i) {
-    const auto path = m.resolve(entries[i]);
-    std::optional<learn::video_features> v;
-    std::string key;
-    try {
-      if (cache) {
-        key = provider.content_key(path) + "|" + params;
-        v = cache->load(key);
-        hits += v.has_value();
-      }
-      if (!v) {
-        v = describe(provider.tracks(path), o);
-        if (cache) cache->store(key, *v);
-      }
-    } catch (const kintraj::error& e) {
-      // One bad video (unreadable frames, a wrong frame rate, ...) is reported, not the end
-      // of the run: it is left out of the folds and listed in the report.
-      std::string why = e.what();
-      std::replace(why.begin(), why.end(), '\n', ' ');
-      std::fprintf(stderr, "kintraj_gesture: warning: %s: left out: %s\n", path.string().c_str(), why.c_str());
-      d.failed.emplace_back(path.string(), why);
-      bar.update(i + 1);
+    if (!got[i]) {
+      std::replace(why[i].begin(), why[i].end(), '\n', ' ');
+      std::fprintf(stderr, "kintraj_gesture: warning: %s: left out: %s\n", names[i].c_str(), why[i].c_str());
+      d.failed.emplace_back(names[i], why[i]);
       continue;
     }
-    d.videos.push_back(std::move(*v));
+    d.videos.push_back(std::move(*got[i]));
     d.labels.push_back(static_cast<int>(std::lower_bound(d.classes.begin(), d.classes.end(), entries[i].gesture) - d.classes.begin()));
     d.subjects.push_back(entries[i].subject);
-    d.names.push_back(path.string());
-    bar.update(i + 1);
+    d.names.push_back(names[i]);
   }
-  bar.finish();
-  if (cache) std::fprintf(stderr, "cache: %zu of %zu videos reused\n", hits, entries.size());
   if (!d.failed.empty()) {
     std::vector<int> left(d.classes.size(), 0);
     for (const int l : d.labels) ++left[static_cast<std::size_t>(l)];
     for (std::size_t c = 0; c < d.classes.size(); ++c)
       if (left[c] < (o.command == "eval" ? 2 : 1))
-        throw file_error(o.dataset, std::to_string(d.failed.size()) + " videos failed; gesture '" + d.classes[c] + "' has " +
-                                        std::to_string(left[c]) + " left, too few to " + (o.command == "eval" ? "train and test" : "train"));
+        throw file_error(manifest_path, std::to_string(d.failed.size()) + " videos failed; gesture '" + d.classes[c] + "' has " +
+                                            std::to_string(left[c]) + " left, too few to " + (o.command == "eval" ? "train and test" : "train"));
   }
   return d;
+}
+
+/// extract: every video's descriptors into an extraction folder (pipeline/extraction.hpp),
+/// for the shard `--shard I/N`, `--jobs` videos at a time; exit 1 when some video failed.
+int extract(const options& o) {
+  const auto m = io::read_manifest(o.dataset);
+  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps);
+  const auto provider = pipeline::provider_for(m, &sequences);
+  if (fs::exists(o.out) && !fs::is_directory(o.out)) throw file_error(o.out, "extraction folder: exists and is not a folder");
+  pipeline::extraction_folder out(o.out, extraction_settings(o, provider));
+  const std::string shard = std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count);
+  auto bar = kintraj::detail::progress_bar::on_stderr(std::nullopt, "videos", "extract " + shard);
+  const auto s = pipeline::extract(m, provider, [&](const std::vector<trajectory>& t) { return describe(t, o); }, out, o.shard,
+                                   o.jobs, [&](std::size_t done, std::size_t) { bar.update(done); });
+  bar.finish();
+  for (const auto& [video, error] : s.failures)
+    std::fprintf(stderr, "kintraj_gesture: warning: %s: failed: %s\n", video.c_str(), error.c_str());
+  std::printf("shard %s: %zu videos: %zu extracted, %zu reused, %zu failed; %s\n", shard.c_str(), s.owned, s.computed, s.reused,
+              s.failed, s.index_written ? ("index written to " + (fs::path(o.out) / "index.csv").string()).c_str()
+                                        : "the index waits for the other shards");
+  return s.failed > 0 ? 1 : 0;
 }
 
 learn::classifier_params classifier(const options& o) {
@@ -474,7 +543,7 @@ int eval(const options& o) {
 int train(const options& o) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
   io::check_output_path(o.model);
-  io::refuse_output_equal_to_inputs({o.model}, {o.dataset});
+  if (!o.dataset.empty()) io::refuse_output_equal_to_inputs({o.model}, {o.dataset});
   const auto d = load(o);
   std::vector<const learn::video_features*> v;
   for (const auto& x : d.videos) v.push_back(&x);
@@ -752,8 +821,8 @@ CLI::Validator protocol_validator() {
 }
 
 /// The options of the kinematic words and the classifier (eval, train, predict).
-void add_learning_options(CLI::App& c, options& o, option_texts& t) {
-  c.add_option("--cache", o.cache, "Descriptor cache folder (reused across runs)");
+void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_classifier = true) {
+  if (with_classifier) c.add_option("--cache", o.cache, "Descriptor cache folder (reused across runs)");
   c.add_option("--feature-preset", t.feature_preset,
                "paper: whole trajectories, one channel, k = 250; skeleton: 30-frame windows, joint groups, body frame")
       ->check(cli::one_of({"paper", "skeleton"}));
@@ -791,6 +860,11 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t) {
                                                                   "(docs/results.md, MSRC-12)");
                                        },
                                        ""));
+  c.add_option("--fps", o.kin.fps, "Frame rate of the data, frames per second")->check(cli::positive());
+  c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
+                     ->check(window_validator());
+  c.add_option("--jobs", o.jobs, "Videos processed at a time (each on one thread)")->check(cli::integer(1, 4096));
+  if (!with_classifier) return;
   c.add_option("--kernel", o.kernel, "SVM kernel")->check(kernel_validator());
   c.add_option("--encoding", o.encoding, "Word assignment")->check(cli::one_of({"hard", "soft"}));
   c.add_option("--C", o.c_grid, "SVM C values to cross-validate, comma-separated (default: the library's grid)")
@@ -804,15 +878,15 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t) {
   c.add_option("--seed", o.seed, "Seed of k-means and of the folds")->check(cli::integer(0, 4294967295LL));
   c.add_option("--step", o.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
   c.add_option("--sigma", o.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
-  c.add_option("--fps", o.kin.fps, "Frame rate of the data, frames per second")->check(cli::positive());
-  c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
-                     ->check(window_validator());
 }
 
 /// Applies the option texts of the parsed subcommand `c` in the order the pipeline needs;
 /// `invalid_argument` from contradicting options becomes a usage error.
 void finish_learning_options(const CLI::App& c, options& o, const option_texts& t) {
-  const auto given = [&](const char* name) { return c.get_option(name)->count() > 0; };
+  const auto given = [&](const char* name) {
+    const CLI::Option* opt = c.get_option_no_throw(name);  // extract has no classifier options
+    return opt && opt->count() > 0;
+  };
   try {
     if (t.feature_preset == "skeleton") {  // skeleton joints (docs/learning.md); explicit flags win
       if (!given("--window-frames")) {
@@ -921,6 +995,8 @@ int main(int argc, char** argv) {
              "kintraj_gesture demo --report kintraj-demo\n"
              "kintraj_gesture eval --dataset manifest.csv --protocol loso --report report/\n"
              "kintraj_gesture train --dataset manifest.csv --model model.yml\n"
+             "kintraj_gesture extract --dataset manifest.csv --out features/ --shard 0/4\n"
+             "kintraj_gesture eval --extracted features/ --report report/\n"
              "kintraj_gesture predict --model model.yml --sequence recording/");
   app.require_subcommand(1);
   options o;
@@ -931,7 +1007,10 @@ int main(int argc, char** argv) {
 
   CLI::App* eval_cmd = app.add_subcommand("eval", "Cross-validate on a dataset manifest and print (and write) the report");
   cli::set_example(*eval_cmd, "kintraj_gesture eval --dataset manifest.csv --protocol train:3 --report report/ --cache cache/");
-  eval_cmd->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->required()->check(cli::existing_file());
+  auto* eval_dataset = eval_cmd->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->check(cli::existing_file());
+  eval_cmd->add_option("--extracted", o.extracted, "Extraction folder (kintraj_gesture extract) instead of --dataset: no frames read")
+      ->check(cli::existing_folder("extraction folder"))
+      ->excludes(eval_dataset);
   eval_cmd->add_option("--protocol", o.protocol,
                        "loso (leave one subject out), kfold:K, subjects:a+b (test on those), train:K (every K-subject training set)")
       ->check(protocol_validator());
@@ -941,7 +1020,10 @@ int main(int argc, char** argv) {
 
   CLI::App* train_cmd = app.add_subcommand("train", "Train on a dataset manifest and write the model");
   cli::set_example(*train_cmd, "kintraj_gesture train --dataset manifest.csv --model model.yml");
-  train_cmd->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->required()->check(cli::existing_file());
+  auto* train_dataset = train_cmd->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->check(cli::existing_file());
+  train_cmd->add_option("--extracted", o.extracted, "Extraction folder (kintraj_gesture extract) instead of --dataset: no frames read")
+      ->check(cli::existing_folder("extraction folder"))
+      ->excludes(train_dataset);
   train_cmd->add_option("--model", o.model, "Model to write (YAML)")->required();
   train_cmd->add_option("--gestures", o.gestures, "Only these gestures of the manifest, comma-separated");
 
@@ -953,6 +1035,15 @@ int main(int argc, char** argv) {
                        ->check(cli::existing_folder("sequence folder"))
                        ->excludes(tracks);
   for (CLI::App* c : {eval_cmd, train_cmd, predict_cmd}) add_learning_options(*c, o, t);
+
+  CLI::App* extract_cmd = app.add_subcommand("extract", "Compute every video's trajectories and descriptors into a folder (one shard of it)");
+  cli::set_example(*extract_cmd, "kintraj_gesture extract --dataset manifest.csv --out features/ --shard 0/4 --jobs 2");
+  extract_cmd->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->required()->check(cli::existing_file());
+  extract_cmd->add_option("--out", o.out, "Extraction folder (created; shared by all shards)")->required();
+  std::string shard_text = "0/1";
+  extract_cmd->add_option("--shard", shard_text, "This process's part I/N of the manifest (entries i with i % N == I)")
+      ->check(cli::parsed_by([](const std::string& v) { (void)pipeline::shard_spec::parse(v); }, "I/N"));
+  add_learning_options(*extract_cmd, o, t, /*with_classifier=*/false);
 
   demo_options d;
   d.learning.command = "eval";
@@ -971,8 +1062,18 @@ int main(int argc, char** argv) {
       finish_demo_options(d, dt);
       return demo(d);
     }
-    const CLI::App* parsed = eval_cmd->parsed() ? eval_cmd : train_cmd->parsed() ? train_cmd : predict_cmd;
+    const CLI::App* parsed = eval_cmd->parsed()      ? eval_cmd
+                             : train_cmd->parsed()   ? train_cmd
+                             : extract_cmd->parsed() ? extract_cmd
+                                                     : predict_cmd;
     finish_learning_options(*parsed, o, t);
+    if (extract_cmd->parsed()) {
+      o.command = "extract";
+      o.shard = pipeline::shard_spec::parse(shard_text);
+      return extract(o);
+    }
+    if ((eval_cmd->parsed() || train_cmd->parsed()) && o.dataset.empty() == o.extracted.empty())
+      throw cli::usage_error(std::string(eval_cmd->parsed() ? "eval" : "train") + " needs exactly one of --dataset manifest.csv and --extracted DIR");
     if (eval_cmd->parsed()) {
       o.command = "eval";
       return eval(o);

@@ -17,6 +17,7 @@
 #include <kintraj/kintraj.hpp>
 
 #include "cli.hpp"
+#include "sequence_options.hpp"
 
 using namespace kintraj;
 
@@ -27,6 +28,7 @@ struct options {
   pipeline::online_params online{};
   std::string flow_preset;
   int smooth = 2;
+  kintraj::cli::sequence_texts seq;  ///< --camera, --sensor, --fps
 };
 
 int run(const options& o) {
@@ -35,9 +37,8 @@ int run(const options& o) {
   std::FILE* human = io::is_standard_output(o.out) ? stderr : stdout;
   const pipeline::online_model model = pipeline::load_online_model(o.model);
   pipeline::online_recognizer<> r(model, o.online);
-  io::rgbd_sequence seq(o.sequence);
+  io::rgbd_sequence seq(o.sequence, o.seq.options());
   seq.require_frames(2, "online recognition");
-  std::fprintf(stderr, "kintraj_online: %s: %s\n", o.sequence.c_str(), seq.setup().c_str());
   pipeline::check_sequence_fps(seq, model.descriptors.kin.fps);  // windows and speeds are per second
   std::vector<std::filesystem::path> inputs = {o.model};
   for (std::size_t i = 0; i < seq.size(); ++i) {
@@ -45,6 +46,7 @@ int run(const options& o) {
     inputs.push_back(seq.files(i).depth);
   }
   io::refuse_output_equal_to_inputs({o.out}, inputs);
+  std::fprintf(stderr, "kintraj_online: %s: %s\n", o.sequence.c_str(), seq.setup().c_str());
   const auto& names = r.class_names();
   std::vector<pipeline::online_decision> decisions;
   std::vector<double> ms;
@@ -92,6 +94,7 @@ int main(int argc, char** argv) {
   app.add_option("--sequence", o.sequence, "RGB-D sequence folder (docs/formats.md)")
       ->required()
       ->check(cli::existing_folder("sequence folder"));
+  cli::add_sequence_options(app, o.seq);
   app.add_option("--out", o.out, "Decisions as CSV ('-': standard output)");
   app.add_option("--every", o.online.every_frames, "A decision after every N-th frame")->check(cli::integer(1, 1000000));
   app.add_option("--window-s", o.online.window_s, "Sliding window, seconds")->check(cli::positive());

@@ -27,6 +27,7 @@
 #include <kintraj/kintraj.hpp>
 
 #include "cli.hpp"
+#include "sequence_options.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -37,6 +38,7 @@ struct arguments {
   int stride = 5;
   int length = 15;
   std::string preset = "balanced";
+  kintraj::cli::sequence_texts seq;  ///< --sensor, --fps (--camera is `camera`)
 };
 
 /// The .pfm files of a folder in natural order.
@@ -63,10 +65,9 @@ std::pair<double, double> frame_depth_range(const rgbd_frame& f) {
 }
 
 int run(const arguments& a) {
-  io::sequence_options options;
+  io::sequence_options options = a.seq.options();
   if (!a.camera.empty()) options.camera = io::read_camera(a.camera);
   io::rgbd_sequence sequence(a.sequence, options);
-  std::fprintf(stderr, "kintraj_track: %s: %s\n", a.sequence.string().c_str(), sequence.setup().c_str());
   const std::size_t n = sequence.size();
   sequence.require_frames(2, "tracking");
   io::check_output_path(a.out, io::standard_output::allowed);
@@ -88,6 +89,8 @@ int run(const arguments& a) {
   }
   io::refuse_output_equal_to_inputs({a.out, a.visualize, a.video}, inputs);
   const flow::preset preset = flow::preset_from_string(a.preset);
+  // Every check passed: say what the work runs with (camera, depth units, frame rate).
+  std::fprintf(stderr, "kintraj_track: %s: %s\n", a.sequence.string().c_str(), sequence.setup().c_str());
 
   track::grid_sampling sampling;
   sampling.stride_px = a.stride;
@@ -185,7 +188,9 @@ int main(int argc, char** argv) {
   app.add_option("--sequence", sequence, "RGB-D sequence folder: rgb/ + depth/, or the TUM layout (docs/formats.md)")
       ->required()
       ->check(cli::existing_folder("sequence folder"));
-  app.add_option("--camera", camera, "camera.yaml (default: the sequence's own)")->check(cli::existing_file("camera file"));
+  app.add_option("--camera", camera, "camera.yaml (default: the nearest one in the sequence folder or above it)")
+      ->check(cli::existing_file("camera file"));
+  cli::add_sequence_options(app, a.seq, /*with_camera=*/false);
   app.add_option("--out", out, "Trajectories as CSV, track_id,frame,x,y,z,u,v ('-': standard output)")->required();
   cli::add_track_stride(app, a.stride);
   cli::add_track_length(app, a.length);

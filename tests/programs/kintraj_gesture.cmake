@@ -32,3 +32,29 @@ kintraj_cli_tests(kintraj_gesture SUBCOMMAND predict
   ENUM_REGEX "--flow-preset: unknown preset 'slow' \\(expected fast, realtime, balanced or accurate\\)"
   MISSING predict --model ${CMAKE_CURRENT_BINARY_DIR}/no_model.yml --tracks ${_kg_manifest}
   MISSING_REGEX "--model: .*no_model.yml: model file not found")
+
+kintraj_cli_tests(kintraj_gesture SUBCOMMAND extract
+  HELP_REGEX "--dataset TEXT REQUIRED.*--out TEXT REQUIRED.*--shard TEXT=0/1.*--jobs"
+  TYPO extract --dataset ${_kg_manifest} --out ${CMAKE_CURRENT_BINARY_DIR}/x --shrd 0/1  TYPO_REGEX "unknown option '--shrd'"
+  ENUM extract --dataset ${_kg_manifest} --out ${CMAKE_CURRENT_BINARY_DIR}/x --flow-preset slow
+  ENUM_REGEX "--flow-preset: unknown preset 'slow' \\(expected fast, realtime, balanced or accurate\\)"
+  MISSING extract --dataset ${CMAKE_CURRENT_BINARY_DIR}/no_such_manifest.csv --out ${CMAKE_CURRENT_BINARY_DIR}/x
+  MISSING_REGEX "--dataset: .*no_such_manifest.csv: file not found"
+  FAST_SECONDS 1)
+
+# Extraction as its own step: one process, three concurrent shards, GNU parallel, the Slurm
+# array script, a SIGKILL and resume (all byte for byte), eval/train on the folder, bad input,
+# and the numpy loader of docs/formats.md.
+find_program(KINTRAJ_PYTHON_FOR_TESTS NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+set(_kg_py "")
+if(KINTRAJ_PYTHON_FOR_TESTS)
+  execute_process(COMMAND "${KINTRAJ_PYTHON_FOR_TESTS}" -c "import numpy" RESULT_VARIABLE _np OUTPUT_QUIET ERROR_QUIET)
+  if(_np EQUAL 0)
+    set(_kg_py "${KINTRAJ_PYTHON_FOR_TESTS}")
+  endif()
+endif()
+add_test(NAME programs.kintraj_gesture.extract
+  COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_gesture> -DMAKE_DATA=$<TARGET_FILE:make_synthetic_gestures>
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/kintraj_gesture_extract -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DPYTHON=${_kg_py}
+          -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_gesture_extract_run.cmake")
+set_tests_properties(programs.kintraj_gesture.extract PROPERTIES TIMEOUT 400 LABELS programs)

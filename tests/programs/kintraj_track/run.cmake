@@ -135,3 +135,48 @@ endif()
 expect_failure("image to stdout" "-: standard output is not available" --sequence "${seq}" --camera "${teddy}/camera.yaml"
                --flows "${WORK_DIR}/flows"
                --out "${WORK_DIR}/x.csv" --visualize -)
+
+# Cameras and units (issue 18): a folder without camera.yaml needs a camera or a named sensor;
+# the sensor's intrinsics only fit frames of its aspect ratio (Teddy is 450x375).
+expect_failure("sensor for another aspect" "450x375 are not a scaled 640x480 image" --sequence "${seq}" --sensor kinect-v1
+               --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/flows")
+expect_failure("unknown sensor" "--sensor: unknown sensor 'kinect'" --sequence "${seq}" --sensor kinect --out "${WORK_DIR}/x.csv")
+# Real TUM frames (depth in 1/5000 m) in the folder layout: named as TUM they read at their true
+# depth (the desk at about 1-2 m), and the line that says what was used names the sensor.
+set(tum "${DATA_DIR}/tum-fr2-desk-pair")
+if(EXISTS "${tum}/rgb1.png")
+  set(tseq "${WORK_DIR}/tum")
+  file(MAKE_DIRECTORY "${tseq}/rgb" "${tseq}/depth")
+  file(COPY_FILE "${tum}/rgb1.png" "${tseq}/rgb/0.png")
+  file(COPY_FILE "${tum}/rgb2.png" "${tseq}/rgb/1.png")
+  file(COPY_FILE "${tum}/depth1.png" "${tseq}/depth/0.png")
+  file(COPY_FILE "${tum}/depth2.png" "${tseq}/depth/1.png")
+  expect_failure("TUM frames without a camera" "no camera.yaml in this folder or any folder above it" --sequence "${tseq}"
+                 --out "${WORK_DIR}/x.csv")
+  execute_process(
+    COMMAND "${PROGRAM}" --sequence "${tseq}" --sensor tum --fps 30 --flow-preset fast --track-length 1 --track-stride 16
+            --out "${WORK_DIR}/tum.csv"
+    RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT err MATCHES "640x480; camera fx 525 fy 525 cx 319.5 cy 239.5, depth 5000 units/m \\(sensor tum\\); 30 fps \\(given\\)")
+    message(FATAL_ERROR "kintraj_track --sensor tum (${rc}): ${err}")
+  endif()
+  file(STRINGS "${WORK_DIR}/tum.csv" rows)
+  list(LENGTH rows n_rows)
+  if(n_rows LESS 101)
+    message(FATAL_ERROR "expected at least 50 tracks on the TUM pair, got ${n_rows} rows")
+  endif()
+  # Median depth of the tracked points: the desk scene, not 5 times too far.
+  set(z "")
+  foreach(r IN LISTS rows)
+    if(r MATCHES "^[0-9]+,0,[^,]+,[^,]+,([^,]+),")
+      list(APPEND z "${CMAKE_MATCH_1}")
+    endif()
+  endforeach()
+  list(SORT z COMPARE NATURAL)
+  list(LENGTH z nz)
+  math(EXPR mid "${nz} / 2")
+  list(GET z ${mid} zmed)
+  if(zmed LESS 0.5 OR zmed GREATER 3.5)
+    message(FATAL_ERROR "median depth of the TUM tracks is ${zmed} m, expected the desk at 0.5-3.5 m")
+  endif()
+endif()

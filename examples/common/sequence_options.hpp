@@ -1,0 +1,50 @@
+#ifndef KINTRAJ_EXAMPLES_COMMON_SEQUENCE_OPTIONS_HPP
+#define KINTRAJ_EXAMPLES_COMMON_SEQUENCE_OPTIONS_HPP
+
+/// \file
+/// The options every program that reads RGB-D sequence folders shares: where the camera
+/// and the frame rate come from when the folder's camera.yaml is missing or wrong
+/// (`io::rgbd_sequence`, docs/formats.md): `--camera FILE`, `--sensor NAME`, `--fps F`.
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include <kintraj/io/camera_io.hpp>
+#include <kintraj/io/sequence.hpp>
+
+#include "cli.hpp"
+
+namespace kintraj::cli {
+
+/// The values of `add_sequence_options`.
+struct sequence_texts {
+  std::string camera, sensor;
+  double fps = 0;  ///< 0: from the sequence (camera.yaml, TUM timestamps or the sensor)
+
+  /// The options of `io::rgbd_sequence` (reads the camera file).
+  io::sequence_options options() const {
+    io::sequence_options o;
+    if (!camera.empty()) o.camera = io::read_camera(camera);
+    if (!sensor.empty()) o.sensor = sensor;
+    if (fps > 0) o.fps = fps;
+    return o;
+  }
+};
+
+/// Adds --camera (unless `with_camera` is false: the program has its own), --sensor, --fps.
+inline void add_sequence_options(CLI::App& app, sequence_texts& t, bool with_camera = true) {
+  if (with_camera)
+    app.add_option("--camera", t.camera, "camera.yaml to use (default: the nearest one in the sequence folder or above it)")
+        ->check(existing_file("camera file"));
+  app.add_option("--sensor", t.sensor,
+                 "Without camera.yaml: the sensor's intrinsics (scaled to the frame size), depth units and frame rate")
+      ->check(parsed_by([](const std::string& v) { (void)io::sensor_model_named(v); }, "{" + io::sensor_model_names() + "}"));
+  app.add_option("--fps", t.fps, "Frame rate of the sequence, frames per second (default: camera.yaml's, the TUM timestamps' or the sensor's)")
+      ->check(positive());
+}
+
+}  // namespace kintraj::cli
+
+#endif  // KINTRAJ_EXAMPLES_COMMON_SEQUENCE_OPTIONS_HPP
