@@ -1,6 +1,8 @@
 #include "kintraj/pipeline/extraction.hpp"
 
 #include <atomic>
+#include <chrono>
+#include <cmath>
 #include <set>
 #include <thread>
 
@@ -185,6 +187,9 @@ TEST_CASE("video stamps change with a frame's size or time and skip temporaries"
   write_text(tmp / "seq" / "camera.yaml", "xy");
   const auto a = pipeline::stamp_of(tmp / "seq");
   CHECK(a.bytes == 5);
+  // Unix time in nanoseconds: within a day of now.
+  const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  CHECK(std::abs(static_cast<double>(now_ns - a.mtime_ns)) < 86400e9);
   write_text(tmp / "seq" / "rgb" / ".0.png.kintraj-tmp-0123456789abcdef", "junk junk");
   CHECK(pipeline::stamp_of(tmp / "seq") == a);
   write_text(tmp / "seq" / "rgb" / "0.png", "abcd");

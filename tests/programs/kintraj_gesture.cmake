@@ -34,7 +34,7 @@ kintraj_cli_tests(kintraj_gesture SUBCOMMAND predict
   MISSING_REGEX "--model: .*no_model.yml: model file not found")
 
 kintraj_cli_tests(kintraj_gesture SUBCOMMAND extract
-  HELP_REGEX "--dataset TEXT REQUIRED.*--out TEXT REQUIRED.*--shard TEXT=0/1.*--jobs"
+  HELP_REGEX "--dataset TEXT REQUIRED.*--out TEXT REQUIRED.*--shard TEXT:I/N=0/1.*--jobs"
   TYPO extract --dataset ${_kg_manifest} --out ${CMAKE_CURRENT_BINARY_DIR}/x --shrd 0/1  TYPO_REGEX "unknown option '--shrd'"
   ENUM extract --dataset ${_kg_manifest} --out ${CMAKE_CURRENT_BINARY_DIR}/x --flow-preset slow
   ENUM_REGEX "--flow-preset: unknown preset 'slow' \\(expected fast, realtime, balanced or accurate\\)"

@@ -97,8 +97,9 @@ inline video_stamp stamp_of(const std::filesystem::path& p) {
     std::error_code e;
     s.bytes += fs::file_size(f, e);
     const auto t = fs::last_write_time(f, e);
-    if (!e)
-      s.mtime_ns = std::max<std::int64_t>(s.mtime_ns, std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count());
+    if (!e)  // as Unix time: the file clock's own epoch is not 1970 (libstdc++: 2174)
+      s.mtime_ns = std::max<std::int64_t>(
+          s.mtime_ns, std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::file_clock::to_sys(t).time_since_epoch()).count());
   };
   video_stamp s;
   if (fs::is_regular_file(p, ec)) {
