@@ -1,6 +1,7 @@
 // kintraj_capture: RGB-D capture from an OpenNI2 device (Kinect v1, Xtion) or an .oni file.
 //   kintraj_capture [--oni FILE] [--record DIR] [--model model.yml] [--show] [--frames N]
-//                   [--timeout-ms MS] [--every N] [--window S] [--min-parts N] [--min-score X]
+//                   [--timeout-ms MS] [--every N] [--window-s S] [--min-parts N] [--min-score X]
+// (--help lists every option with its default.)
 // --record writes the folder layout (rgb/, depth/, camera.yaml from the device);
 // --model runs online gesture recognition and prints "frame time label score";
 // --show opens a window with the tracks and the label (needs a display).
@@ -8,7 +9,6 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <map>
 #include <optional>
 #include <string>
 
@@ -17,6 +17,8 @@
 
 #include <kintraj/io/openni2.hpp>
 #include <kintraj/kintraj.hpp>
+
+#include "cli.hpp"
 
 using namespace kintraj;
 
@@ -34,42 +36,6 @@ struct options {
   int timeout_ms = 2000;
   pipeline::online_params online{};
 };
-
-double number(const std::string& flag, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const double x = std::stod(v, &used);
-    if (used == v.size()) return x;
-  } catch (...) {
-  }
-  throw invalid_argument(flag + ": '" + v + "' is not a number");
-}
-
-options parse(int argc, char** argv) {
-  options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--show") {
-      o.show = true;
-      continue;
-    }
-    if (a.rfind("--", 0) != 0 || i + 1 >= argc) throw invalid_argument("expected '--option value', got '" + a + "'");
-    const std::string v = argv[++i];
-    if (a == "--oni") o.oni = v;
-    else if (a == "--record") o.record = v;
-    else if (a == "--model") o.model = v;
-    else if (a == "--frames") o.frames = static_cast<long long>(number(a, v));
-    else if (a == "--timeout-ms") o.timeout_ms = static_cast<int>(number(a, v));
-    else if (a == "--every") o.online.every_frames = static_cast<int>(number(a, v));
-    else if (a == "--window") o.online.window_s = number(a, v);
-    else if (a == "--min-parts") o.online.min_parts = static_cast<int>(number(a, v));
-    else if (a == "--min-score") o.online.min_score = number(a, v);
-    else throw invalid_argument("unknown option '" + a + "'");
-  }
-  if (o.timeout_ms < 1 || o.timeout_ms > 60000) throw invalid_argument("--timeout-ms must lie in [1, 60000]");
-  o.online.validate();
-  return o;
-}
 
 /// `s` with runs of whitespace (OpenNI2's messages hold newlines and tabs) as one space, trimmed.
 std::string one_line(const std::string& s) {
@@ -153,11 +119,31 @@ int run(const options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = kintraj::cli;
   kintraj::io::remove_temporaries_on_signals();
-  try {
-    return run(parse(argc, argv));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "kintraj_capture: %s\n", e.what());
-    return 1;
-  }
+  CLI::App app{"RGB-D capture from an OpenNI2 device (Kinect v1, Xtion) or an .oni file; optional online recognition.",
+               "kintraj_capture"};
+  cli::setup(app, "kintraj_capture --record recording/ --frames 300\n"
+                  "kintraj_capture --model model.yml --show --every 10 --window-s 2");
+  options o;
+  app.add_option("--oni", o.oni, "Play an .oni recording instead of a device")->check(cli::existing_file());
+  app.add_option("--record", o.record, "Write the frames as a sequence folder (rgb/, depth/, camera.yaml)");
+  app.add_option("--model", o.model, "Online model (kintraj_gesture train): recognise gestures")->check(cli::existing_file("model file"));
+  app.add_flag("--show", o.show, "Show the tracks and the label in a window (needs a display)");
+  app.add_option("--frames", o.frames, "Stop after N frames (-1: until interrupted)")->check(cli::integer(-1, 1LL << 53));
+  app.add_option("--timeout-ms", o.timeout_ms, "Wait at most this long for a frame, milliseconds")->check(cli::integer(1, 60000));
+  app.add_option("--every", o.online.every_frames, "A decision after every N-th frame")->check(cli::integer(1, 1000000));
+  app.add_option("--window-s", o.online.window_s, "Sliding window, seconds")->check(cli::positive());
+  app.add_option("--min-parts", o.online.min_parts, "Fewer counting track parts in the window: no gesture")
+      ->check(cli::integer(1, 1000000));
+  app.add_option("--min-score", o.online.min_score, "Decisions scoring lower are 'no gesture'")
+      ->check(cli::in_range(-HUGE_VAL, HUGE_VAL, "finite"));
+  return cli::run(app, argc, argv, {{"--window", "--window-s"}}, [&] {
+    try {
+      o.online.validate();
+    } catch (const invalid_argument& e) {
+      throw cli::usage_error(e.what());
+    }
+    return run(o);
+  });
 }

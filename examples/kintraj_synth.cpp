@@ -2,6 +2,7 @@
 // manifest layout of docs/formats.md.
 //   kintraj_synth --out DIR [--subjects 5] [--reps 5] [--gestures ring,triangle,flexion,rotation,push]
 //                 [--size 320x240] [--fps 30] [--seed N] [--difficulty 1] [--ground-truth]
+// (--help lists every option with its default.)
 #include <atomic>
 #include <charconv>
 #include <cstdio>
@@ -9,20 +10,20 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
 
 #include <kintraj/kintraj.hpp>
 
+#include "cli.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using kintraj::invalid_argument;
-
-constexpr const char* usage =
-    "usage: kintraj_synth --out DIR [--subjects 5] [--reps 5] [--gestures ring,triangle,flexion,rotation,push] "
-    "[--size 320x240] [--fps 30] [--seed N] [--difficulty 1] [--ground-truth]";
 
 template <class T>
 T parse_number(std::string_view flag, std::string_view text) {
@@ -39,47 +40,26 @@ struct options {
   bool ground_truth = false;
 };
 
-options parse(int argc, char** argv) {
-  options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--help" || a == "-h") throw invalid_argument(usage);
-    if (a == "--ground-truth") {
-      o.ground_truth = true;
-      continue;
-    }
-    if (i + 1 >= argc) throw invalid_argument(std::string(a) + ": missing value (" + usage + ")");
-    const std::string_view v = argv[++i];
-    if (a == "--out") o.out = std::string(v);
-    else if (a == "--subjects") o.data.subjects = parse_number<int>(a, v);
-    else if (a == "--reps") o.data.repetitions = parse_number<int>(a, v);
-    else if (a == "--seed") o.data.seed = parse_number<std::uint64_t>(a, v);
-    else if (a == "--difficulty") o.data.difficulty = parse_number<double>(a, v);
-    else if (a == "--fps") o.data.fps = parse_number<double>(a, v);
-    else if (a == "--size") {
-      const auto x = v.find('x');
-      if (x == std::string_view::npos) throw invalid_argument("--size: expected WxH, got '" + std::string(v) + "'");
-      o.data.width = parse_number<int>(a, v.substr(0, x));
-      o.data.height = parse_number<int>(a, v.substr(x + 1));
-    } else if (a == "--gestures") {
-      o.data.gestures.clear();
-      std::size_t start = 0;
-      while (start <= v.size()) {
-        const std::size_t comma = std::min(v.find(',', start), v.size());
-        const std::string_view name = v.substr(start, comma - start);
-        const auto g = kintraj::synth::parse_gesture(name);
-        if (!g)
-          throw invalid_argument("--gestures: unknown gesture '" + std::string(name) +
-                                 "' (known: ring, triangle, flexion, rotation, push)");
-        o.data.gestures.push_back(*g);
-        start = comma + 1;
-      }
-    } else
-      throw invalid_argument("unknown argument '" + std::string(a) + "' (" + usage + ")");
+/// --gestures a,b: the library's gesture names.
+std::vector<kintraj::synth::gesture> parse_gestures(std::string_view v) {
+  std::vector<kintraj::synth::gesture> out;
+  std::size_t start = 0;
+  while (start <= v.size()) {
+    const std::size_t comma = std::min(v.find(',', start), v.size());
+    const std::string_view name = v.substr(start, comma - start);
+    const auto g = kintraj::synth::parse_gesture(name);
+    if (!g) throw invalid_argument("unknown gesture '" + std::string(name) + "' (known: ring, triangle, flexion, rotation, push)");
+    out.push_back(*g);
+    start = comma + 1;
   }
-  if (o.out.empty()) throw invalid_argument(std::string("--out DIR is required (") + usage + ")");
-  o.data.validate();
-  return o;
+  return out;
+}
+
+/// --size WxH, pixels.
+std::pair<int, int> parse_size(std::string_view v) {
+  const auto x = v.find('x');
+  if (x == std::string_view::npos) throw invalid_argument("expected WxH, got '" + std::string(v) + "'");
+  return {parse_number<int>("W", v.substr(0, x)), parse_number<int>("H", v.substr(x + 1))};
 }
 
 std::string frame_name(int i, const char* ext) {
@@ -108,48 +88,76 @@ void write_sequence(const fs::path& dir, const kintraj::synth::video& v, bool gr
   if (ground_truth) kintraj::io::write_trajectories(dir / "hands.csv", v.hand_paths());
 }
 
+int run(const options& o) {
+  if (fs::exists(o.out) && !fs::is_directory(o.out)) throw kintraj::file_error(o.out, "exists and is not a folder");
+  make_dir(o.out);
+  const std::vector<kintraj::synth::sequence_spec> specs = kintraj::synth::make_dataset(o.data);
+  kintraj::io::write_camera(o.out / "camera.yaml", specs.front().camera());
+
+  const bool tty = ::isatty(2) != 0;
+  std::atomic<int> done{0};
+  std::atomic<bool> failed{false};
+  std::string failure;
+  const int n = static_cast<int>(specs.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int s = 0; s < n; ++s) {
+    if (failed) continue;
+    try {
+      write_sequence(o.out / specs[static_cast<std::size_t>(s)].name, kintraj::synth::video(specs[static_cast<std::size_t>(s)]),
+                     o.ground_truth);
+    } catch (const std::exception& e) {
+#pragma omp critical(kintraj_synth_failure)
+      if (!failed.exchange(true)) failure = e.what();
+    }
+    const int k = ++done;
+    if (tty) {
+#pragma omp critical(kintraj_synth_progress)
+      std::fprintf(stderr, "\rkintraj_synth: %d/%d videos", k, n);
+    }
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  if (failed) throw kintraj::error(failure);
+
+  kintraj::io::manifest m;
+  m.root = o.out;
+  for (const auto& q : specs) m.entries.push_back({q.name, q.subject, std::string(kintraj::synth::to_string(q.motion.kind))});
+  kintraj::io::write_manifest(o.out / "manifest.csv", m);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = kintraj::cli;
   kintraj::io::remove_temporaries_on_signals();
-  try {
-    const options o = parse(argc, argv);
-    if (fs::exists(o.out) && !fs::is_directory(o.out)) throw kintraj::file_error(o.out, "exists and is not a folder");
-    make_dir(o.out);
-    const std::vector<kintraj::synth::sequence_spec> specs = kintraj::synth::make_dataset(o.data);
-    kintraj::io::write_camera(o.out / "camera.yaml", specs.front().camera());
-
-    const bool tty = ::isatty(2) != 0;
-    std::atomic<int> done{0};
-    std::atomic<bool> failed{false};
-    std::string failure;
-    const int n = static_cast<int>(specs.size());
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int s = 0; s < n; ++s) {
-      if (failed) continue;
-      try {
-        write_sequence(o.out / specs[static_cast<std::size_t>(s)].name, kintraj::synth::video(specs[static_cast<std::size_t>(s)]),
-                       o.ground_truth);
-      } catch (const std::exception& e) {
-#pragma omp critical(kintraj_synth_failure)
-        if (!failed.exchange(true)) failure = e.what();
-      }
-      const int k = ++done;
-      if (tty) {
-#pragma omp critical(kintraj_synth_progress)
-        std::fprintf(stderr, "\rkintraj_synth: %d/%d videos", k, n);
-      }
+  CLI::App app{"Renders the synthetic RGB-D gesture dataset (docs/synth.md) as a sequence manifest (docs/formats.md).",
+               "kintraj_synth"};
+  cli::setup(app, "kintraj_synth --out synthetic/ --subjects 4 --reps 3 --gestures ring,push --size 160x120");
+  options o;
+  std::string out, size, gestures;
+  app.add_option("--out", out, "Dataset folder to write (created)")->required();
+  app.add_option("--subjects", o.data.subjects, "Subjects (1..99)")->check(cli::integer(-1000000, 1000000));
+  app.add_option("--reps", o.data.repetitions, "Repetitions of each gesture per subject (1..999)")->check(cli::integer(-1000000, 1000000));
+  app.add_option("--gestures", gestures, "Gestures, comma-separated")
+      ->default_str("ring,triangle,flexion,rotation,push")
+      ->check(cli::parsed_by(parse_gestures, "ring,triangle,flexion,rotation,push"));
+  app.add_option("--size", size, "Frame size WxH, pixels (4:3)")
+      ->default_str(std::to_string(o.data.width) + "x" + std::to_string(o.data.height))
+      ->check(cli::parsed_by(parse_size, "WxH"));
+  app.add_option("--fps", o.data.fps, "Frame rate, frames per second")->check(cli::positive());
+  app.add_option("--seed", o.data.seed, "Seed of the whole dataset")->check(cli::integer(0, 1LL << 53));
+  app.add_option("--difficulty", o.data.difficulty, "Person-to-person variation and sensor noise (0..4)")
+      ->check(cli::in_range(-HUGE_VAL, HUGE_VAL, "finite"));
+  app.add_flag("--ground-truth", o.ground_truth, "Also write the exact scene flow (flow/*.pfm) and hand paths (hands.csv)");
+  return cli::run(app, argc, argv, {}, [&] {
+    o.out = out;
+    if (!gestures.empty()) o.data.gestures = parse_gestures(gestures);
+    if (!size.empty()) std::tie(o.data.width, o.data.height) = parse_size(size);
+    try {
+      o.data.validate();
+    } catch (const invalid_argument& e) {
+      throw cli::usage_error(e.what());
     }
-    if (tty) std::fprintf(stderr, "\n");
-    if (failed) throw kintraj::error(failure);
-
-    kintraj::io::manifest m;
-    m.root = o.out;
-    for (const auto& q : specs) m.entries.push_back({q.name, q.subject, std::string(kintraj::synth::to_string(q.motion.kind))});
-    kintraj::io::write_manifest(o.out / "manifest.csv", m);
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "kintraj_synth: %s\n", e.what());
-    return 1;
-  }
+    return run(o);
+  });
 }

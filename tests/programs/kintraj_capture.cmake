@@ -15,3 +15,11 @@ set_tests_properties(programs.kintraj_capture.no_device programs.kintraj_capture
 add_test(NAME programs.kintraj_capture.rejects_bad_flag COMMAND $<TARGET_FILE:kintraj_capture> --colour red)
 set_tests_properties(programs.kintraj_capture.rejects_bad_flag PROPERTIES
   PASS_REGULAR_EXPRESSION "^kintraj_capture: unknown option '--colour'" TIMEOUT 30)
+# The command line (examples/common/cli.hpp).  kintraj_capture has no enumerated option; its
+# bad-value case is a fractional --every (it used to run as --every 2).
+include("${CMAKE_CURRENT_LIST_DIR}/scripts/cli_tests.cmake")
+kintraj_cli_tests(kintraj_capture
+  HELP_REGEX "--timeout-ms INT=2000.*--every INT=10.*--window-s FLOAT=2"
+  TYPO --shwo  TYPO_REGEX "unknown option '--shwo'"
+  MISSING --model ${CMAKE_CURRENT_BINARY_DIR}/no_model.yml  MISSING_REGEX "--model: .*no_model.yml: model file not found")
+_kintraj_cli_case(kintraj_capture every_fractional 2 "" "^kintraj_capture: --every: '2.5' is not an integer" 5 --every 2.5)

@@ -31,3 +31,11 @@ if(TARGET kintraj_synth AND TARGET kintraj_tests_synth)
   set_tests_properties(programs.kintraj_synth.names_the_problem PROPERTIES
     PASS_REGULAR_EXPRESSION "^kintraj_synth: --gestures: unknown gesture 'wave'" TIMEOUT 30)
 endif()
+# The command line (examples/common/cli.hpp).  kintraj_synth reads no input, so it has no
+# missing-path case.
+include("${CMAKE_CURRENT_LIST_DIR}/scripts/cli_tests.cmake")
+kintraj_cli_tests(kintraj_synth
+  HELP_REGEX "--subjects INT=5.*--size TEXT:WxH=320x240.*--fps FLOAT=30"
+  TYPO --out ${CMAKE_CURRENT_BINARY_DIR}/programs/kintraj_synth_typo --subject 2  TYPO_REGEX "unknown option '--subject'"
+  ENUM --out ${CMAKE_CURRENT_BINARY_DIR}/programs/kintraj_synth_enum --gestures ring,wave
+  ENUM_REGEX "--gestures: unknown gesture 'wave' \\(known: ring, triangle, flexion, rotation, push\\)")

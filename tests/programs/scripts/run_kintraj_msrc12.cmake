@@ -11,10 +11,10 @@ if(MODE STREQUAL "bad")
   if(rc EQUAL 0 OR NOT err MATCHES "P1_1_1_p01.csv: no matching P1_1_1_p01.tagstream" OR EXISTS "${WORK_DIR}/out")
     message(FATAL_ERROR "expected a failure naming the unpaired csv; rc=${rc}\n${err}")
   endif()
-  execute_process(COMMAND "${PROG}" --data "${WORK_DIR}/data" --out "${WORK_DIR}/out" --window 10
+  execute_process(COMMAND "${PROG}" --data "${WORK_DIR}/data" --out "${WORK_DIR}/out" --cut-frames 10
                   RESULT_VARIABLE rc ERROR_VARIABLE err)
-  if(rc EQUAL 0 OR NOT err MATCHES "--window")
-    message(FATAL_ERROR "expected a failure naming --window; rc=${rc}\n${err}")
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "^kintraj_msrc12: --cut-frames: expected BEFORE,AFTER")
+    message(FATAL_ERROR "expected a usage error naming --cut-frames; rc=${rc}\n${err}")
   endif()
   execute_process(COMMAND "${PROG}" --data "${WORK_DIR}/none" --out "${WORK_DIR}/out" RESULT_VARIABLE rc ERROR_VARIABLE err)
   if(rc EQUAL 0 OR NOT err MATCHES "none: data folder not found")
