@@ -16,7 +16,7 @@ TEST_CASE(".npy files round trip 2-D float64 arrays with a 64-byte aligned heade
   temp_dir tmp;
   std::mt19937 rng(7);
   std::normal_distribution<double> n;
-  for (const auto [r, c] : {std::pair{5, 9}, std::pair{0, 9}, std::pair{1, 1}, std::pair{37, 3}}) {
+  for (const auto& [r, c] : {std::pair{5, 9}, std::pair{0, 9}, std::pair{1, 1}, std::pair{37, 3}}) {
     Eigen::MatrixXd m(r, c);
     for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
     const auto p = tmp / "a.npy";

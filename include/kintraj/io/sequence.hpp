@@ -283,7 +283,7 @@ class rgbd_sequence {
   /// "TUM defaults".
   const std::string& camera_source() const noexcept { return camera_source_; }
   /// Where the frame rate came from: "given", "camera.yaml", "timestamps", "sensor <name>"
-  /// or "assumed (camera.yaml has no fps)".
+  /// or "assumed[: camera.yaml has no fps]" (30).
   const std::string& fps_source() const noexcept { return fps_source_; }
   /// One line for programs to print: frames, size, intrinsics, depth scale, frame rate and
   /// where each came from.

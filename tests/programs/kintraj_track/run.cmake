@@ -39,8 +39,11 @@ execute_process(
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "kintraj_track failed (${rc}): ${err}")
 endif()
-if(NOT err STREQUAL "")
-  message(FATAL_ERROR "stderr is not a terminal, the program must be quiet there, got: ${err}")
+# stderr is not a terminal: one line saying the camera, units and frame rate in use, then
+# progress as plain lines (never a bar redrawn with carriage returns), ending with 2/2.
+if(NOT err MATCHES "^kintraj_track: [^\n]*seq: 2 frames of 450x375; camera fx 450 fy 450 cx 224.5 cy 187, depth 1000 units/m \\(given\\); 30 fps \\(assumed\\)\n"
+   OR NOT err MATCHES "2/2 frames, elapsed [0-9]+:[0-9][0-9]" OR err MATCHES "\r")
+  message(FATAL_ERROR "stderr is not a terminal: expected the setup line and plain progress lines, got: ${err}")
 endif()
 
 file(STRINGS "${WORK_DIR}/tracks.csv" rows)

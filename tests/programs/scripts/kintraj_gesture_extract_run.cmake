@@ -39,11 +39,13 @@ if(NOT n EQUAL 37)
 endif()
 folder_digest("${WORK}/one" one)
 
-# Three shards at once (execute_process runs its COMMANDs concurrently, as a pipeline).
+# Three shards at once (execute_process runs its COMMANDs concurrently, as a pipeline; each
+# writes its summary to /dev/null, so none can be killed by a closed pipe).
+set(shard_cmd "exec \"$0\" extract --dataset \"$1\" --out \"$2\" --shard \"$3\" --jobs \"$4\" > /dev/null")
 execute_process(
-  COMMAND "${PROG}" extract --dataset "${manifest}" --out "${WORK}/three" --shard 0/3 --jobs 1
-  COMMAND "${PROG}" extract --dataset "${manifest}" --out "${WORK}/three" --shard 1/3 --jobs 1
-  COMMAND "${PROG}" extract --dataset "${manifest}" --out "${WORK}/three" --shard 2/3 --jobs 2
+  COMMAND sh -c "${shard_cmd}" "${PROG}" "${manifest}" "${WORK}/three" 0/3 1
+  COMMAND sh -c "${shard_cmd}" "${PROG}" "${manifest}" "${WORK}/three" 1/3 1
+  COMMAND sh -c "${shard_cmd}" "${PROG}" "${manifest}" "${WORK}/three" 2/3 2
   RESULTS_VARIABLE rcs OUTPUT_QUIET ERROR_VARIABLE err)
 if(NOT rcs STREQUAL "0;0;0")
   message(FATAL_ERROR "concurrent shards exited ${rcs}: ${err}")
