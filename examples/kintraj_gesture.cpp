@@ -10,7 +10,7 @@
 //   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
 //                           [--track-stride PX] [--track-length FRAMES] [--min-spread METRES]
 //                           [--difficulty X] [--noise X] [--variation X] [--protocol loso|train:K|...]
-//                           [--flow-preset fast|realtime|balanced|accurate] [--roi on|off]
+//                           [--flow-preset fast|realtime|balanced|accurate] [--static-camera on|off]
 //                           [--static-test noise|spread] [--region-noise on|off] [--normalise on|off] [--strict on|off]
 // Protocols: loso (leave one subject out), kfold:K, subjects:a+b (test on those), train:K (every
 //   K-subject training set, testing on the other subjects: the paper's Table 4 is train:3 of 4);
@@ -95,7 +95,7 @@ void set_static_test(pipeline::video_tracking_params& t, const std::string& v) {
 /// sensor noise (flow/motion_region.hpp) or the absolute 3 cm; needs the static camera.
 void set_region_noise(pipeline::video_tracking_params& t, const std::string& v) {
   const bool on = on_off("--region-noise", v);
-  if (on && !t.static_camera) throw invalid_argument("--region-noise on needs --static-camera on (or --roi on)");
+  if (on && !t.static_camera) throw invalid_argument("--region-noise on needs --static-camera on");
   if (t.static_camera) t.static_camera->noise = on ? std::optional<sensor_noise>(sensor_noise{}) : std::nullopt;
 }
 
@@ -846,7 +846,7 @@ void add_demo_options(CLI::App& c, demo_options& d, demo_texts& t) {
   cli::add_track_stride(c, d.stride);
   cli::add_track_length(c, d.length);
   cli::add_min_spread(c, d.min_spread_m);
-  c.add_option("--roi", t.roi, "Static-camera motion region (solve only where the frames change)")->check(on_off_values);
+  c.add_option("--static-camera", t.roi, "Solve the flow only where the frames change (the motion region)")->check(on_off_values);
   c.add_option("--static-test", d.static_test, "noise: relative to the sensor noise; spread: the absolute --min-spread")
       ->check(cli::one_of({"noise", "spread"}));
   c.add_option("--region-noise", t.region_noise, "Motion-region threshold relative to the sensor noise")->check(on_off_values);
@@ -873,7 +873,7 @@ void finish_demo_options(demo_options& d, const demo_texts& t) {
     d.region_noise = t.region_noise == "on";
     d.strict = t.strict == "on";
     d.learning.normalise = t.normalise == "on";
-    if (d.region_noise && !d.roi) throw invalid_argument("--region-noise on needs --roi on");
+    if (d.region_noise && !d.roi) throw invalid_argument("--region-noise on needs --static-camera on");
     d.data.validate();
     learn::protocol::parse(d.protocol);
   } catch (const invalid_argument& e) {
@@ -935,7 +935,8 @@ int main(int argc, char** argv) {
   const std::vector<cli::alias> aliases = {{"--preset", "--feature-preset"},
                                            {"--window", "--window-frames"},
                                            {"--stride", "--track-stride"},
-                                           {"--length", "--track-length"}};
+                                           {"--length", "--track-length"},
+                                           {"--roi", "--static-camera"}};
   return cli::run(app, argc, argv, aliases, [&] {
     if (demo_cmd->parsed()) {
       finish_demo_options(d, dt);

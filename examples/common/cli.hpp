@@ -10,7 +10,8 @@
 ///   - `--opt value` and `--opt=value`; an unknown option, a bad value or a missing required
 ///     option is a usage error: one line "<program>: <message naming the option>", exit 2;
 ///   - a runtime error (a file that cannot be read, ...) is one line, exit 1;
-///   - renamed options keep their old spelling as a hidden alias that warns once.
+///   - renamed options keep their old spelling as a hidden alias that warns once;
+///   - an option given twice takes its last value.
 /// Validators check every value before any work (README.md, "Options").
 
 #include <algorithm>
@@ -49,7 +50,8 @@ struct alias {
 /// Sets up `app` the kintraj way: defaults shown in the help, `--version`, the example
 /// command(s) as the footer.  `examples` holds one command per line, without indentation.
 inline void setup(CLI::App& app, const std::string& examples) {
-  app.option_defaults()->always_capture_default();
+  // An option given twice takes its last value, so a script can append an override.
+  app.option_defaults()->always_capture_default()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.set_version_flag("--version", app.get_name() + " " + version_string, "Print the program name and version, then exit");
   std::string footer = "Example:";
   std::string line;

@@ -10,7 +10,8 @@ endfunction()
 run("${SYNTH}" --out "${WORK}/data" --subjects 2 --reps 2 --gestures ring,push --size 160x120 --seed 3)
 # Everything is validated before any work (issue 18): on this sequence manifest, whose scene
 # flow takes seconds, a bad enum value fails at parse time and a protocol the data cannot
-# serve fails after reading the manifest, before any descriptor.
+# serve fails after reading the manifest, before any descriptor.  The bounds (3 s) allow for
+# a loaded machine; on an idle one these fail in about 0.3 s, the descriptors take > 10 s.
 function(fails_within seconds rc_expected expect)
   string(TIMESTAMP t0 "%s%f")
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -25,10 +26,10 @@ function(fails_within seconds rc_expected expect)
     message(FATAL_ERROR "took ${ms} ms, more than ${seconds} s: ${ARGN}")
   endif()
 endfunction()
-fails_within(1 2 "--kernel: unknown kernel 'poly' \\(expected chi2, rbf or linear\\)"
+fails_within(3 2 "--kernel: unknown kernel 'poly' \\(expected chi2, rbf or linear\\)"
              "${PROG}" eval --dataset "${WORK}/data/manifest.csv" --static-camera on --kernel poly)
-fails_within(1 2 "--protocol: unknown protocol 'lopo'" "${PROG}" eval --dataset "${WORK}/data/manifest.csv" --protocol lopo)
-fails_within(2 1 "subject 'nobody' is not in the dataset"
+fails_within(3 2 "--protocol: unknown protocol 'lopo'" "${PROG}" eval --dataset "${WORK}/data/manifest.csv" --protocol lopo)
+fails_within(3 1 "subject 'nobody' is not in the dataset"
              "${PROG}" eval --dataset "${WORK}/data/manifest.csv" --protocol subjects:nobody)
 if(EXISTS "${WORK}/cache")
   message(FATAL_ERROR "a run that failed its checks computed descriptors")
