@@ -380,7 +380,8 @@ dataset load(const options& o) {
   for (std::size_t i = 0; i < entries.size(); ++i) {
     if (!got[i]) {
       std::replace(why[i].begin(), why[i].end(), '\n', ' ');
-      std::fprintf(stderr, "kintraj_gesture: warning: %s: left out: %s\n", names[i].c_str(), why[i].c_str());
+      // Under --strict on a failed video is an error (the run still ends with its report).
+      std::fprintf(stderr, "kintraj_gesture: %s%s: left out: %s\n", o.strict ? "" : "warning: ", names[i].c_str(), why[i].c_str());
       d.failed.emplace_back(names[i], why[i]);
       continue;
     }

@@ -6,7 +6,8 @@
 // Every bad input is generated here, in WORK_DIR (nothing big is committed).  Rule checked
 // for each case: the program exits with a non-zero status (a signal is a failure), within
 // 30 s (a timeout is a failure), and its stderr is ONE line (programs with several bad files
-// may print one line per file and a summary; `max_lines`) that names the offending file or
+// may print one line per file and a summary; `max_lines`; the informational lines of a run,
+// progress, warnings and the camera/units line, are not counted) that names the offending file or
 // option and the problem (`expect`, a regular expression), with no sanitizer report, no
 // "terminate called" and no stack trace.  Cases may also require that no output appeared.
 #include <fcntl.h>
@@ -419,6 +420,8 @@ std::vector<bad_case> kintraj_gesture_cases(const inputs& in, const fs::path& ou
   };
   const std::string first = (data / "p0_circle0.csv").string();
   const std::vector<std::string> eval = {"eval", "--dataset", manifest, "--codebook", "4", "--protocol", "loso"};
+  // A bad video is left out with a warning and the run goes on (issue 18); with --strict on it
+  // is an error: its line names the file, and the run ends with exit 1 and a count (2 lines).
   auto with = [](std::vector<std::string> a, std::initializer_list<std::string> more) {
     a.insert(a.end(), more);
     return a;
@@ -432,15 +435,15 @@ std::vector<bad_case> kintraj_gesture_cases(const inputs& in, const fs::path& ou
        dataset([=] { write_text(manifest, "tracks,subject,gesture\ngone.csv,p0,circle\n"); })},
       {"manifest with one gesture", eval, "manifest\\.csv: needs at least two gestures", {}, 1,
        dataset([=] { write_text(manifest, "tracks,subject,gesture\np0_circle0.csv,p0,circle\np1_circle0.csv,p1,circle\n"); })},
-      {"tracks file truncated", eval, "p0_circle0\\.csv, line [0-9]+: expected 7 fields", {}, 1,
+      {"tracks file truncated", with(eval, {"--strict", "on"}), "p0_circle0\\.csv, line [0-9]+: expected 7 fields", {}, 2,
        dataset([=] {
          const std::string t = slurp(first);
          write_text(first, t.substr(0, t.size() / 2 + 3));
        })},
-      {"tracks file empty", eval, "p0_circle0\\.csv: empty file", {}, 1, dataset([=] { write_text(first, ""); })},
-      {"tracks with NaN", eval, "p0_circle0\\.csv, line 2: column 'x': 'nan' is not a finite number", {}, 1,
+      {"tracks file empty", with(eval, {"--strict", "on"}), "p0_circle0\\.csv: empty file", {}, 2, dataset([=] { write_text(first, ""); })},
+      {"tracks with NaN", with(eval, {"--strict", "on"}), "p0_circle0\\.csv, line 2: column 'x': 'nan' is not a finite number", {}, 2,
        dataset([=] { write_text(first, "track_id,frame,x,y,z,u,v\n0,0,nan,0,1,,\n"); })},
-      {"tracks with Inf", eval, "p0_circle0\\.csv, line 2: column 'z': 'inf' is not a finite number", {}, 1,
+      {"tracks with Inf", with(eval, {"--strict", "on"}), "p0_circle0\\.csv, line 2: column 'z': 'inf' is not a finite number", {}, 2,
        dataset([=] { write_text(first, "track_id,frame,x,y,z,u,v\n0,0,0,0,inf,,\n"); })},
       {"codebook too large", with(eval, {"--codebook", "1e10"}), "--codebook", {}, 1, dataset()},
       {"seed negative", with(eval, {"--seed", "-1"}), "--seed", {}, 1, dataset()},
@@ -511,7 +514,13 @@ int run_cases(const std::string& program, const std::string& path, const std::ve
     if (r.timed_out) problems.push_back("no exit within 30 s (hang)");
     else if (r.signalled) problems.push_back("killed by signal " + std::to_string(r.status) + " (" + strsignal(r.status) + ")");
     else if (r.status == 0) problems.push_back("exit status 0");
-    const auto ls = lines_of(r.err);
+    // The rule counts the error's lines: what a program says while it works (the line naming
+    // the camera, units and frame rate in use, warnings, progress lines in a log) is not an error.
+    static const std::regex informational("^(.*: warning: .*|[^ ]+: .*: [0-9]+ frames of [0-9]+x[0-9]+; camera .*|"
+                                          "([^:]+: )?[0-9]+(/[0-9]+)? [a-z]+, elapsed .*)$");
+    std::vector<std::string> ls;
+    for (const auto& l : lines_of(r.err))
+      if (!std::regex_match(l, informational)) ls.push_back(l);
     if (ls.empty()) problems.push_back("nothing on stderr");
     if (static_cast<int>(ls.size()) > c.max_lines)
       problems.push_back(std::to_string(ls.size()) + " lines on stderr (at most " + std::to_string(c.max_lines) + ")");

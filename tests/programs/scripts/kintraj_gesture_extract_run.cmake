@@ -15,9 +15,12 @@ function(run expect_rc)
   set(OUT "${out}" PARENT_SCOPE)
   set(ERR "${err}" PARENT_SCOPE)
 endfunction()
-# The files of an extraction folder and their hashes, as one sorted text.
+# The files of an extraction folder and their hashes, as one sorted text.  A writer killed by
+# SIGKILL may leave its hidden temporary (.<name>.kintraj-tmp-<hex>, which every reader skips):
+# not part of the result.
 function(folder_digest dir out_var)
   file(GLOB files RELATIVE "${dir}" "${dir}/*")
+  list(FILTER files EXCLUDE REGEX "\\.kintraj-tmp-")
   list(SORT files)
   set(text "")
   foreach(f IN LISTS files)
