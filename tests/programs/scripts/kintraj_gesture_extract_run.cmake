@@ -80,6 +80,26 @@ else()
   message(STATUS "GNU parallel not installed: extract-parallel.sh not run")
 endif()
 
+# Dask (examples/python/dask_extract.py): a LocalCluster of 2 worker processes, one task per
+# shard, when python3 has dask.distributed (Debian python3-distributed).
+if(PYTHON)
+  execute_process(COMMAND "${PYTHON}" -c "import distributed" RESULT_VARIABLE no_dask OUTPUT_QUIET ERROR_QUIET)
+  if(no_dask EQUAL 0)
+    execute_process(COMMAND ${CMAKE_COMMAND} -E env "KINTRAJ_GESTURE=${PROG}"
+                    "${PYTHON}" "${SOURCE_DIR}/examples/python/dask_extract.py" "${manifest}" "${WORK}/dask" --workers 2 --shards 6
+                    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(NOT rc EQUAL 0 OR NOT out MATCHES "shard 5/6: exit 0")
+      message(FATAL_ERROR "dask_extract.py (${rc}): ${out}\n${err}")
+    endif()
+    folder_digest("${WORK}/dask" dask)
+    if(NOT one STREQUAL dask)
+      message(FATAL_ERROR "the Dask cluster's shards differ from one process")
+    endif()
+  else()
+    message(STATUS "python3 has no dask.distributed: dask_extract.py not run")
+  endif()
+endif()
+
 # The Slurm array script's shard arithmetic: tasks 1-3 of an array that starts at 1.
 foreach(task 1 2 3)
   execute_process(COMMAND ${CMAKE_COMMAND} -E env "KINTRAJ_GESTURE=${PROG}" SLURM_ARRAY_TASK_ID=${task} SLURM_ARRAY_TASK_MIN=1
