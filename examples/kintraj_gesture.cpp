@@ -857,7 +857,7 @@ void add_demo_options(CLI::App& c, demo_options& d, demo_texts& t) {
   c.add_option("--codebook", d.learning.codebook, "Codebook size k (words)")->check(cli::integer(1, 1000000));
   c.add_option("--step", d.learning.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
   c.add_option("--sigma", d.learning.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
-  c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
+  t.window_opt = c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
                      ->check(window_validator());
 }
 
