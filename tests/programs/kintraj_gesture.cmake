@@ -19,12 +19,12 @@ kintraj_cli_tests(kintraj_gesture
   TYPO eval --dataset ${_kg_manifest} --codebok 8  TYPO_REGEX "unknown option '--codebok'"
   ENUM eval --dataset ${_kg_manifest} --kernel poly  ENUM_REGEX "--kernel: unknown kernel 'poly' \\(expected chi2, rbf or linear\\)"
   MISSING eval --dataset ${CMAKE_CURRENT_BINARY_DIR}/no_such_manifest.csv  MISSING_REGEX "--dataset: .*no_such_manifest.csv: file not found"
-  FAST_SECONDS 10)
+  FAST_SECONDS 30)
 kintraj_cli_tests(kintraj_gesture SUBCOMMAND demo
   HELP_REGEX "--track-stride INT=5.*--track-length INT=15.*--min-spread FLOAT=0.03.*--window-frames"
   TYPO demo --subject 2  TYPO_REGEX "unknown option '--subject'"
   ENUM demo --static-test absolute  ENUM_REGEX "--static-test: 'absolute' is not one of \\{noise,spread\\}"
-  FAST_SECONDS 10)
+  FAST_SECONDS 30)
 kintraj_cli_tests(kintraj_gesture SUBCOMMAND predict
   HELP_REGEX "--model TEXT REQUIRED.*--tracks TEXT.*--sequence TEXT"
   TYPO predict --model ${_kg_manifest} --track ${_kg_manifest}  TYPO_REGEX "unknown option '--track'"

@@ -4,7 +4,7 @@
 #     TYPO <args...>      TYPO_REGEX <regex>   a misspelt option: exit 2, one line naming it
 #     [ENUM <args...>     ENUM_REGEX <regex>]  a bad enum value: exit 2, one line listing the valid names
 #     [MISSING <args...>  MISSING_REGEX <regex> [MISSING_RC 1|2]]  a missing input path: named
-#     [FAST_SECONDS <s>])                      the failures must come within s seconds (default 10: a hang guard on a loaded machine)
+#     [FAST_SECONDS <s>])                      the failures must come within s seconds (default 30: a hang guard; on a machine at load 7 on 2 cores a 0.2 s-CPU usage error took 7-23 s of wall time)
 # and --version must print "<program> <PROJECT_VERSION>".  Tests: programs.<program>.cli.*.
 set(KINTRAJ_CLI_RUN_EXPECT "${CMAKE_CURRENT_LIST_DIR}/run_expect.cmake")
 
@@ -27,7 +27,7 @@ function(kintraj_cli_tests prog)
     set(C_MISSING_RC 2)
   endif()
   if(NOT C_FAST_SECONDS)
-    set(C_FAST_SECONDS 10)
+    set(C_FAST_SECONDS 30)
   endif()
   set(_p "")
   set(_sub "")
