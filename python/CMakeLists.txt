@@ -60,7 +60,7 @@ set_target_properties(kintraj_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/kintraj")
 
 # The pure Python part, copied next to the extension (re-copied when it changes).
-set(KINTRAJ_PYTHON_SOURCES __init__.py)
+set(KINTRAJ_PYTHON_SOURCES __init__.py features.py)
 foreach(f IN LISTS KINTRAJ_PYTHON_SOURCES)
   configure_file(kintraj/${f} "${CMAKE_CURRENT_BINARY_DIR}/kintraj/${f}" COPYONLY)
 endforeach()

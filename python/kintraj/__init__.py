@@ -34,6 +34,8 @@ from ._kintraj import (  # noqa: F401  (the public API)
     write_camera,
 )
 
+from .features import read_extracted  # noqa: E402,F401  (numpy only)
+
 __version__ = "0.1.0"
 
 for _cls in (BowClassifier, Camera, FileError, Frame, KinematicParams, Sequence, Trajectory):
@@ -57,6 +59,6 @@ def read_sequence(folder, camera=None, sensor=None, fps=None):
 __all__ = [
     "DESCRIPTOR_COLUMNS", "FLOW_PRESETS", "BowClassifier", "Camera", "FileError", "Frame",
     "KinematicParams", "Sequence", "Trajectory", "descriptors", "pyramid_descriptors",
-    "read_camera", "read_frame", "read_image", "read_sequence", "scene_flow", "track",
+    "read_camera", "read_extracted", "read_frame", "read_image", "read_sequence", "scene_flow", "track",
     "write_camera",
 ]

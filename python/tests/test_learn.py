@@ -88,12 +88,17 @@ def test_classifier_errors_are_value_errors():
 
 
 def test_fit_and_predict_release_the_gil():
-    X, y = two_classes(0, 60)
-    model = kintraj.BowClassifier(k=64, seed=1)
-    elapsed, inside = python_progress_during(lambda: model.fit(X, y))
+    # The calls must last long enough (> 0.3 s) for the other thread to show progress: the
+    # training set doubles until the fit does, however fast the machine.
+    for per_class in (60, 120, 240, 480):
+        X, y = two_classes(0, per_class)
+        model = kintraj.BowClassifier(k=64, seed=1)
+        elapsed, inside = python_progress_during(lambda: model.fit(X, y))
+        if elapsed > 0.3:
+            break
     print(f"another thread made {inside} progress stamps during a {elapsed * 1000:.0f} ms fit")
     assert elapsed > 0.3 and inside > 5
-    Xt = X * 20  # the 120 videos 20 times over
+    Xt = X * 20  # the videos 20 times over
     elapsed, inside = python_progress_during(lambda: model.predict(Xt))
     print(f"another thread made {inside} progress stamps during a {elapsed * 1000:.0f} ms predict")
     assert elapsed > 0.3 and inside > 5
