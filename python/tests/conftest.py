@@ -100,3 +100,18 @@ def python_progress_during(fn, margin_s=0.1):
         th.join()
     inside = sum(1 for s in stamps if start + margin_s < s < end - margin_s)
     return end - start, inside
+
+
+def teddy_sequence(folder, teddy_dir, camera=True):
+    """The two Teddy frames as a folder-layout sequence in `folder` (rgb/, depth/ and, when
+    `camera`, the Teddy camera.yaml); returns `folder`."""
+    import shutil
+    for sub in ("rgb", "depth"):
+        (folder / sub).mkdir(parents=True)
+    for i in (1, 2):
+        shutil.copy(teddy_dir / f"rgb{i}.png", folder / "rgb" / f"{i - 1:06d}.png")
+        shutil.copy(teddy_dir / f"depth{i}.png", folder / "depth" / f"{i - 1:06d}.png")
+    if camera:
+        shutil.copy(teddy_dir / "camera.yaml", folder / "camera.yaml")
+    return folder
+

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import kintraj
+from conftest import teddy_sequence
 
 
 def test_camera_validates_and_round_trips(tmp_path):
@@ -126,12 +127,7 @@ def test_missing_files_raise_os_error_naming_the_file(teddy_dir):
 
 def test_read_sequence_reads_frames_on_demand(tmp_path, teddy_dir, teddy):
     _, t, t1 = teddy
-    for sub in ("rgb", "depth"):
-        (tmp_path / sub).mkdir()
-    for i in (1, 2):
-        shutil.copy(teddy_dir / f"rgb{i}.png", tmp_path / "rgb" / f"{i - 1:06d}.png")
-        shutil.copy(teddy_dir / f"depth{i}.png", tmp_path / "depth" / f"{i - 1:06d}.png")
-    shutil.copy(teddy_dir / "camera.yaml", tmp_path / "camera.yaml")
+    teddy_sequence(tmp_path, teddy_dir)
     seq = kintraj.read_sequence(tmp_path, fps=10.0)
     assert len(seq) == 2 and seq.camera == t.camera
     assert seq.timestamps == [0.0, 0.1]
@@ -143,12 +139,7 @@ def test_read_sequence_reads_frames_on_demand(tmp_path, teddy_dir, teddy):
 
 
 def test_a_sequence_without_camera_yaml_needs_a_camera_or_a_sensor(tmp_path, teddy_dir):
-    seq_dir = tmp_path / "data" / "s1" / "r0"
-    for sub in ("rgb", "depth"):
-        (seq_dir / sub).mkdir(parents=True)
-    for i in (1, 2):
-        shutil.copy(teddy_dir / f"rgb{i}.png", seq_dir / "rgb" / f"{i - 1:06d}.png")
-        shutil.copy(teddy_dir / f"depth{i}.png", seq_dir / "depth" / f"{i - 1:06d}.png")
+    seq_dir = teddy_sequence(tmp_path / "data" / "s1" / "r0", teddy_dir, camera=False)
     if not any((p / "camera.yaml").exists() for p in seq_dir.parents):
         with pytest.raises(kintraj.FileError, match="no camera.yaml"):
             kintraj.read_sequence(seq_dir)

@@ -98,8 +98,11 @@ def test_fit_and_predict_release_the_gil():
             break
     print(f"another thread made {inside} progress stamps during a {elapsed * 1000:.0f} ms fit")
     assert elapsed > 0.3 and inside > 5
-    Xt = X * 20  # the videos 20 times over
-    elapsed, inside = python_progress_during(lambda: model.predict(Xt))
+    for times in (20, 40, 80, 160):  # the videos `times` times over, until the predict lasts long enough
+        Xt = X * times
+        elapsed, inside = python_progress_during(lambda: model.predict(Xt))
+        if elapsed > 0.3:
+            break
     print(f"another thread made {inside} progress stamps during a {elapsed * 1000:.0f} ms predict")
     assert elapsed > 0.3 and inside > 5
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import kintraj
-from conftest import smooth_texture, translating_plane
+from conftest import smooth_texture, teddy_sequence, translating_plane
 
 
 def test_tracks_of_a_translating_plane_move_by_the_known_amount():
@@ -42,12 +42,7 @@ def test_trajectory_views_share_memory_and_outlive_the_list():
 
 
 def test_track_a_teddy_sequence_follows_the_baseline(tmp_path, teddy_dir):
-    for sub in ("rgb", "depth"):
-        (tmp_path / sub).mkdir()
-    for i in (1, 2):
-        shutil.copy(teddy_dir / f"rgb{i}.png", tmp_path / "rgb" / f"{i - 1:06d}.png")
-        shutil.copy(teddy_dir / f"depth{i}.png", tmp_path / "depth" / f"{i - 1:06d}.png")
-    shutil.copy(teddy_dir / "camera.yaml", tmp_path / "camera.yaml")
+    teddy_sequence(tmp_path, teddy_dir)
     seq = kintraj.read_sequence(tmp_path)
     tracks = kintraj.track(seq, flow_preset="balanced", length=1, stride_px=10)
     assert len(tracks) > 100 and all(tr.start_frame == 0 and len(tr) == 2 for tr in tracks)

@@ -63,19 +63,25 @@ if(NOT one STREQUAL three)
   message(FATAL_ERROR "three concurrent shards differ from one process:\n${one}\nvs\n${three}")
 endif()
 
+# An engine's run (`what`, the command after --) into DIR: exit 0, stdout matching `expect`,
+# and the same bytes as one process.
+function(engine_run what dir expect)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env "KINTRAJ_GESTURE=${PROG}" ${ARGN}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT out MATCHES "${expect}")
+    message(FATAL_ERROR "${what} (${rc}): ${out}\n${err}")
+  endif()
+  folder_digest("${dir}" got)
+  if(NOT one STREQUAL got)
+    message(FATAL_ERROR "${what}: the shards differ from one process")
+  endif()
+endfunction()
+
 # GNU parallel over 4 shards (scripts/extract-parallel.sh), when parallel is installed.
 find_program(PARALLEL parallel)
 if(PARALLEL)
-  execute_process(COMMAND ${CMAKE_COMMAND} -E env "KINTRAJ_GESTURE=${PROG}"
-                  bash "${SOURCE_DIR}/scripts/extract-parallel.sh" "${manifest}" "${WORK}/par" 4 1 -- -j 2
-                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0 OR NOT out MATCHES "extracted 36 videos")
-    message(FATAL_ERROR "extract-parallel.sh (${rc}): ${out}\n${err}")
-  endif()
-  folder_digest("${WORK}/par" par)
-  if(NOT one STREQUAL par)
-    message(FATAL_ERROR "GNU parallel's shards differ from one process")
-  endif()
+  engine_run("GNU parallel" "${WORK}/par" "extracted 36 videos"
+             bash "${SOURCE_DIR}/scripts/extract-parallel.sh" "${manifest}" "${WORK}/par" 4 1 -- -j 2)
 else()
   message(STATUS "GNU parallel not installed: extract-parallel.sh not run")
 endif()
@@ -85,16 +91,8 @@ endif()
 if(PYTHON)
   execute_process(COMMAND "${PYTHON}" -c "import distributed" RESULT_VARIABLE no_dask OUTPUT_QUIET ERROR_QUIET)
   if(no_dask EQUAL 0)
-    execute_process(COMMAND ${CMAKE_COMMAND} -E env "KINTRAJ_GESTURE=${PROG}"
-                    "${PYTHON}" "${SOURCE_DIR}/examples/python/dask_extract.py" "${manifest}" "${WORK}/dask" --workers 2 --shards 6
-                    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-    if(NOT rc EQUAL 0 OR NOT out MATCHES "shard 5/6: exit 0")
-      message(FATAL_ERROR "dask_extract.py (${rc}): ${out}\n${err}")
-    endif()
-    folder_digest("${WORK}/dask" dask)
-    if(NOT one STREQUAL dask)
-      message(FATAL_ERROR "the Dask cluster's shards differ from one process")
-    endif()
+    engine_run("Dask" "${WORK}/dask" "shard 5/6: exit 0"
+               "${PYTHON}" "${SOURCE_DIR}/examples/python/dask_extract.py" "${manifest}" "${WORK}/dask" --workers 2 --shards 6)
   else()
     message(STATUS "python3 has no dask.distributed: dask_extract.py not run")
   endif()
