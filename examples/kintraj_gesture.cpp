@@ -568,7 +568,8 @@ int train(const options& o) {
 
 int predict(options o) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
-  if (o.tracks.empty() == o.sequence.empty()) throw invalid_argument("predict needs exactly one of --tracks tracks.csv and --sequence DIR");
+  const int inputs = !o.tracks.empty() + !o.sequence.empty() + !o.extracted.empty();
+  if (inputs != 1) throw invalid_argument("predict needs exactly one of --tracks tracks.csv, --sequence DIR and --extracted DIR");
   const auto m = learn::bow_classifier::load(o.model, [&](const cv::FileStorage& fs) {
     const auto n = fs["descriptor"];
     if (n.empty()) throw file_error(o.model, "no 'descriptor' section");
@@ -596,6 +597,24 @@ int predict(options o) {
         set_region_noise(o.tracking, !t["region_noise"].empty() && static_cast<int>(t["region_noise"]) ? "on" : "off");
     }
   });
+  if (!o.extracted.empty()) {
+    // Every video of an extraction folder made with the model's descriptor settings: one
+    // line per video (video, truth, prediction), then the accuracy; no frames read.
+    const auto man = io::read_manifest(fs::path(o.extracted) / "manifest.csv", false);
+    const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps);
+    const auto x = pipeline::read_extracted(o.extracted, extraction_settings(o, pipeline::provider_for(man, &sequences)));
+    std::size_t right = 0;
+    std::printf("video,gesture,predicted\n");
+    for (std::size_t i = 0; i < x.videos.size(); ++i) {
+      const auto& name = m.class_names()[static_cast<std::size_t>(m.predict(x.videos[i]).label)];
+      right += name == x.gestures[i];
+      std::printf("%s,%s,%s\n", x.sources[i].c_str(), x.gestures[i].c_str(), name.c_str());
+    }
+    for (const auto& f : x.failed) std::fprintf(stderr, "kintraj_gesture: warning: %s: not predicted (extraction failed: %s)\n", f.video.c_str(), f.error.c_str());
+    std::fprintf(stderr, "kintraj_gesture: %zu of %zu videos predicted as their gesture (%.1f%%)\n", right, x.videos.size(),
+                 x.videos.empty() ? 0.0 : 100.0 * static_cast<double>(right) / static_cast<double>(x.videos.size()));
+    return 0;
+  }
   const auto tracks = o.tracks.empty() ? pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps).tracks(o.sequence) : io::read_trajectories(o.tracks);
   const auto p = m.predict(describe(tracks, o));
   std::printf("%s\n", m.class_names()[static_cast<std::size_t>(p.label)].c_str());
@@ -1032,9 +1051,13 @@ int main(int argc, char** argv) {
   cli::set_example(*predict_cmd, "kintraj_gesture predict --model model.yml --sequence recording/");
   predict_cmd->add_option("--model", o.model, "Model (kintraj_gesture train)")->required()->check(cli::existing_file("model file"));
   auto* tracks = predict_cmd->add_option("--tracks", o.tracks, "Trajectories CSV (kintraj_track)")->check(cli::existing_file());
-  predict_cmd->add_option("--sequence", o.sequence, "RGB-D sequence folder")
+  auto* sequence = predict_cmd->add_option("--sequence", o.sequence, "RGB-D sequence folder")
                        ->check(cli::existing_folder("sequence folder"))
                        ->excludes(tracks);
+  predict_cmd->add_option("--extracted", o.extracted, "Every video of an extraction folder (kintraj_gesture extract): video,gesture,predicted")
+      ->check(cli::existing_folder("extraction folder"))
+      ->excludes(tracks)
+      ->excludes(sequence);
   for (CLI::App* c : {eval_cmd, train_cmd, predict_cmd}) add_learning_options(*c, o, t);
 
   CLI::App* extract_cmd = app.add_subcommand("extract", "Compute every video's trajectories and descriptors into a folder (one shard of it)");
@@ -1085,7 +1108,8 @@ int main(int argc, char** argv) {
       return train(o);
     }
     o.command = "predict";
-    if (o.tracks.empty() == o.sequence.empty()) throw cli::usage_error("predict needs exactly one of --tracks tracks.csv and --sequence DIR");
+    if (!o.tracks.empty() + !o.sequence.empty() + !o.extracted.empty() != 1)
+      throw cli::usage_error("predict needs exactly one of --tracks tracks.csv, --sequence DIR and --extracted DIR");
     return predict(o);
   });
 }

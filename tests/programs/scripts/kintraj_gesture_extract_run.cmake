@@ -138,6 +138,14 @@ if(NOT ax STREQUAL am)
   message(FATAL_ERROR "eval --extracted gave accuracy ${ax}, eval --dataset ${am}")
 endif()
 run(0 "${PROG}" train --extracted "${WORK}/one" --codebook 16 --C 10 --model "${WORK}/m.yml")
+# predict every video of the folder with that model: a line per video, then the accuracy.
+run(0 "${PROG}" predict --model "${WORK}/m.yml" --extracted "${WORK}/one")
+string(REGEX MATCHALL "\n" lines "${OUT}")
+list(LENGTH lines n_lines)
+if(NOT OUT MATCHES "^video,gesture,predicted\ntracks/p0_circle0.csv,circle," OR NOT n_lines EQUAL 37
+   OR NOT ERR MATCHES "of 36 videos predicted as their gesture")
+  message(FATAL_ERROR "predict --extracted: ${OUT}\n${ERR}")
+endif()
 
 # Bad input: a shard out of range (usage, exit 2); other settings (named); a bad video in the
 # middle (recorded as failed, the rest go on, exit 1), then mended (the re-run completes).
