@@ -23,7 +23,7 @@
 namespace kintraj::io {
 
 /// What a camera file holds: the intrinsics and depth scale, and the frame rate when the
-/// file has one (files written before kintraj 0.2 have none).
+/// file has one (files written before the `fps` key existed have none).
 struct camera_file_contents {
   pinhole_camera<double> camera;
   std::optional<double> fps;
