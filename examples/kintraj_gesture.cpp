@@ -257,6 +257,13 @@ struct dataset {
   std::vector<std::pair<std::string, std::string>> failed;  ///< videos left out: (path, error)
 };
 
+/// How the videos of `m` become trajectories: its tracks files, or scene flow + the tracker
+/// with `o.tracking` over its sequence folders (refusing another frame rate than `o.kin.fps`).
+pipeline::trajectory_provider manifest_provider(const options& o, const io::manifest& m) {
+  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps);
+  return pipeline::provider_for(m, &sequences);
+}
+
 /// The settings an extraction folder is made with (its settings.txt): the trajectory
 /// provider, everything the descriptors depend on and, for sequences, the tracker's settings.
 std::string extraction_settings(const options& o, const pipeline::trajectory_provider& p) {
@@ -273,8 +280,7 @@ dataset load(const options& o) {
   if (extracted && !fs::exists(manifest_path))
     throw file_error(o.extracted, "not an extraction folder (no manifest.csv; made by kintraj_gesture extract)");
   const auto m = io::read_manifest(manifest_path, !extracted);
-  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps);
-  const auto provider = pipeline::provider_for(m, &sequences);
+  const auto provider = manifest_provider(o, m);
   std::set<std::string> wanted;
   for (const auto& g : split(o.gestures, ',')) wanted.insert(g);
   const auto all = m.gestures();
@@ -405,8 +411,7 @@ dataset load(const options& o) {
 /// for the shard `--shard I/N`, `--jobs` videos at a time; exit 1 when some video failed.
 int extract(const options& o) {
   const auto m = io::read_manifest(o.dataset);
-  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps);
-  const auto provider = pipeline::provider_for(m, &sequences);
+  const auto provider = manifest_provider(o, m);
   if (fs::exists(o.out) && !fs::is_directory(o.out)) throw file_error(o.out, "extraction folder: exists and is not a folder");
   pipeline::extraction_folder out(o.out, extraction_settings(o, provider));
   const std::string shard = std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count);
@@ -601,8 +606,7 @@ int predict(options o) {
     // Every video of an extraction folder made with the model's descriptor settings: one
     // line per video (video, truth, prediction), then the accuracy; no frames read.
     const auto man = io::read_manifest(fs::path(o.extracted) / "manifest.csv", false);
-    const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps);
-    const auto x = pipeline::read_extracted(o.extracted, extraction_settings(o, pipeline::provider_for(man, &sequences)));
+    const auto x = pipeline::read_extracted(o.extracted, extraction_settings(o, manifest_provider(o, man)));
     std::size_t right = 0;
     std::printf("video,gesture,predicted\n");
     for (std::size_t i = 0; i < x.videos.size(); ++i) {

@@ -495,7 +495,10 @@ inline extracted_dataset read_extracted(const std::filesystem::path& dir, const 
     const auto f = extraction_folder::existing(dir);
     if (!f.write_index_if_complete(m)) {
       std::size_t missing = 0;
-      for (const auto& e : m.entries) missing += !f.row(e.source.string()) || f.row(e.source.string())->settings != f.settings_hash();
+      for (const auto& e : m.entries) {
+        const auto r = f.row(e.source.string());
+        missing += !r || r->settings != f.settings_hash();
+      }
       throw file_error(dir, "has no index.csv: " + std::to_string(missing) + " of " + std::to_string(m.entries.size()) +
                                 " videos are not extracted yet (run the missing shards)");
     }
