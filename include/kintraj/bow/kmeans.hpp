@@ -131,20 +131,28 @@ class kmeans_codebook {
   }
 
   /// Nearest centroid per row; `dist` (optional) receives the squared distances.
+  /// Rows go in blocks of 256 through one distance buffer per thread (256 x k doubles,
+  /// allocated once per call: a fresh 4096 x k temporary per block cost more in page
+  /// faults and zeroing than the product itself).
   static void assign(const Eigen::MatrixXd& X, const Eigen::MatrixXd& C, const Eigen::VectorXd& cn, std::vector<int>& label,
                      std::vector<double>* dist) {
-    constexpr Eigen::Index block = 4096;
+    constexpr Eigen::Index block = 256;
     const Eigen::Index n = X.rows();
     const Eigen::Index nb = (n + block - 1) / block;
-    KINTRAJ_OMP_PARALLEL_FOR
-    for (Eigen::Index b = 0; b < nb; ++b) {
-      const Eigen::Index r0 = b * block, m = std::min(block, n - r0);
-      Eigen::MatrixXd D = (-2.0 * X.middleRows(r0, m) * C.transpose()).rowwise() + cn.transpose();
-      for (Eigen::Index i = 0; i < m; ++i) {
-        Eigen::Index j;
-        const double d = D.row(i).minCoeff(&j) + X.row(r0 + i).squaredNorm();
-        label[static_cast<std::size_t>(r0 + i)] = static_cast<int>(j);
-        if (dist) (*dist)[static_cast<std::size_t>(r0 + i)] = std::max(0.0, d);
+    KINTRAJ_OMP_PARALLEL_IF(nb > 1)
+    {
+      Eigen::MatrixXd D(std::min(block, n), C.rows());
+      KINTRAJ_OMP_FOR
+      for (Eigen::Index b = 0; b < nb; ++b) {
+        const Eigen::Index r0 = b * block, m = std::min(block, n - r0);
+        auto Db = D.topRows(m);
+        Db.noalias() = (-2.0 * X.middleRows(r0, m)) * C.transpose();
+        for (Eigen::Index i = 0; i < m; ++i) {
+          Eigen::Index j;
+          const double d = (Db.row(i) + cn.transpose()).minCoeff(&j) + X.row(r0 + i).squaredNorm();
+          label[static_cast<std::size_t>(r0 + i)] = static_cast<int>(j);
+          if (dist) (*dist)[static_cast<std::size_t>(r0 + i)] = std::max(0.0, d);
+        }
       }
     }
   }
