@@ -28,6 +28,34 @@ TEST_CASE("smoothing reduces the variance of white noise", "[kinematics]") {
   CHECK(v1 / v0 == Approx(1 / (2 * std::sqrt(M_PI) * 2.0)).epsilon(0.2));
 }
 
+TEST_CASE("depth smoothing filters z as smooth_positions does and keeps x and y", "[kinematics]") {
+  std::vector<Eigen::Vector3d> p;
+  std::mt19937 rng(2);
+  std::normal_distribution<double> g(0, 0.02);
+  for (int i = 0; i < 30; ++i) p.emplace_back(0.01 * i + g(rng), std::sin(0.3 * i) + g(rng), 2.5 + g(rng));
+  const auto s = smooth_depth(p, 3.0), all = smooth_positions(p, 3.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    CHECK(s[i].x() == p[i].x());
+    CHECK(s[i].y() == p[i].y());
+    CHECK(s[i].z() == Approx(all[i].z()).margin(1e-15));
+  }
+  double v0 = 0, v1 = 0;  // the depth noise is reduced (30 samples: a loose bound)
+  for (std::size_t i = 5; i < 25; ++i) v0 += (p[i].z() - 2.5) * (p[i].z() - 2.5), v1 += (s[i].z() - 2.5) * (s[i].z() - 2.5);
+  CHECK(v1 < 0.5 * v0);
+  CHECK(smooth_depth(p, 0.0) == p);
+  kintraj::trajectory t;
+  t.id = 7;
+  t.start_frame = 3;
+  t.points = p;
+  t.pixels.assign(p.size(), Eigen::Vector2f(1, 2));
+  const auto ts = smooth_depth(std::vector<kintraj::trajectory>{t}, 3.0);
+  REQUIRE(ts.size() == 1);
+  CHECK(ts[0].id == 7);
+  CHECK(ts[0].start_frame == 3);
+  CHECK(ts[0].pixels == t.pixels);
+  CHECK(ts[0].points == s);
+}
+
 TEST_CASE("arc-length resampling gives equal steps along the polyline", "[kinematics]") {
   std::vector<Eigen::Vector3d> line;
   for (int i = 0; i < 11; ++i) line.emplace_back(0.013 * i, 0, 1);

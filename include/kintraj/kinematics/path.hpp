@@ -3,7 +3,8 @@
 
 /// \file
 /// Path conditioning shared by the kinematic estimators: Gaussian smoothing of
-/// positions in time and arc-length resampling (docs/kinematics.md, "Noise").
+/// positions in time (all axes, or the depth alone), and arc-length resampling
+/// (docs/kinematics.md, "Noise").
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/core/trajectory.hpp"
 
 namespace kintraj::kinematics {
 
@@ -37,6 +39,28 @@ inline std::vector<Eigen::Vector3d> smooth_positions(const std::vector<Eigen::Ve
     }
     out[static_cast<std::size_t>(i)] = s / ws;
   }
+  return out;
+}
+
+/// The positions with their depth (z, camera coordinates) alone smoothed in time by a
+/// Gaussian of `sigma_frames`, as `smooth_positions` smooths all three; x and y are kept.
+/// Why the depth alone: a depth camera's noise is axial, and much larger than its lateral
+/// noise (Kinect v1: sigma_z grows with z^2 and is about ten times the lateral sigma at
+/// 1-4 m; Nguyen et al. 2012, core/sensor_noise.hpp), so the depth of a dense track needs a
+/// wider filter than its image position.  `sigma_frames <= 0` returns a copy.
+inline std::vector<Eigen::Vector3d> smooth_depth(const std::vector<Eigen::Vector3d>& p, double sigma_frames) {
+  if (!(sigma_frames > 0) || p.size() < 2) return p;
+  const auto s = smooth_positions(p, sigma_frames);
+  std::vector<Eigen::Vector3d> out = p;
+  for (std::size_t i = 0; i < p.size(); ++i) out[i].z() = s[i].z();
+  return out;
+}
+
+/// Every trajectory with its depth smoothed (`smooth_depth`); ids, frames and pixels kept.
+inline std::vector<trajectory> smooth_depth(const std::vector<trajectory>& tracks, double sigma_frames) {
+  std::vector<trajectory> out = tracks;
+  if (!(sigma_frames > 0)) return out;
+  for (auto& t : out) t.points = smooth_depth(t.points, sigma_frames);
   return out;
 }
 
