@@ -91,6 +91,49 @@ TEST_CASE("model files keep the descriptor settings and refuse multi-channel mod
   CHECK_THROWS_AS(pipeline::load_online_model(path), file_error);
 }
 
+TEST_CASE("model files keep the dense features and depth smoothing, and refuse body-frame features", "[pipeline]") {
+  pipeline::online_model m = tiny_model();
+  m.descriptors.features = "kin,tshape";
+  m.descriptors.depth_sigma_frames = 3;
+  const auto path = std::filesystem::temp_directory_path() / "kintraj_online_model_dense_test.yml";
+  pipeline::save_online_model(path, m);
+  const pipeline::online_model back = pipeline::load_online_model(path);
+  CHECK(back.descriptors.features == "kin,tshape");
+  CHECK(back.descriptors.depth_sigma_frames == 3);
+  m.descriptors.features = "bkin,pos";
+  pipeline::save_online_model(path, m);
+  CHECK_THROWS_WITH(pipeline::load_online_model(path), Catch::Contains("skeleton joints"));
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("describe_parts puts the features side by side on the same windows, after depth smoothing", "[pipeline]") {
+  // Tracks of 5 points (too short for tshape, which needs 6) and of 20: only the long ones give rows.
+  std::vector<trajectory> parts{line_track(0, 0, 5, {0.01, 0, 0}), line_track(1, 0, 20, {0.01, 0.002, 0.005}),
+                                line_track(2, 3, 20, {0, -0.01, 0})};
+  pipeline::descriptor_settings d;
+  d.features = "kin,tshape";
+  const auto v = pipeline::describe_parts(parts, d);
+  REQUIRE(v.channels.size() == 1);
+  REQUIRE(v.channels[0].rows() == 2);
+  REQUIRE(v.channels[0].cols() == 8 + 15);
+  const Eigen::MatrixXd kin = kinematics::descriptor_matrix(kinematics::make_paper_descriptor(d.kin), {parts[1], parts[2]});
+  const Eigen::MatrixXd shape = kinematics::descriptor_matrix(kinematics::displacement_shape<5>{}, {parts[1], parts[2]});
+  CHECK(v.channels[0].leftCols(8).isApprox(kin));
+  CHECK(v.channels[0].rightCols(15).isApprox(shape));
+  d.features = "kin";
+  CHECK(pipeline::describe_parts(parts, d).channels[0].rows() == 3);  // kin alone keeps the 5-point track
+  // Depth smoothing: a track whose depth alternates +-1 cm about a straight lateral line gives,
+  // smoothed, a shape nearer the noiseless line's.
+  trajectory noisy = line_track(3, 0, 20, {0.01, 0, 0});
+  for (std::size_t i = 0; i < noisy.points.size(); ++i) noisy.points[i].z() += i % 2 ? 0.01 : -0.01;
+  const Eigen::VectorXd clean = kinematics::displacement_shape<5>{}(line_track(3, 0, 20, {0.01, 0, 0}));
+  d.features = "tshape";
+  const Eigen::VectorXd raw = pipeline::describe_parts({noisy}, d).channels[0].row(0).transpose();
+  d.depth_sigma_frames = 3;
+  const Eigen::VectorXd smooth = pipeline::describe_parts({noisy}, d).channels[0].row(0).transpose();
+  CHECK((smooth - clean).norm() < 0.5 * (raw - clean).norm());
+}
+
 TEST_CASE("a still scene gives no gesture decisions, one every N frames", "[pipeline]") {
   synth::sequence_spec s;
   s.width = 64;

@@ -31,7 +31,9 @@
 #include "kintraj/flow/estimate_scene_flow.hpp"
 #include "kintraj/flow/scene_flow_solver.hpp"
 #include "kintraj/flow/solver_parameters.hpp"
+#include "kintraj/kinematics/body_frame.hpp"
 #include "kintraj/kinematics/descriptor.hpp"
+#include "kintraj/kinematics/path.hpp"
 #include "kintraj/learn/bow_classifier.hpp"
 #include "kintraj/pipeline/track_video.hpp"
 #include "kintraj/track/dense_tracker.hpp"
@@ -45,12 +47,18 @@ struct descriptor_settings {
   int window = 0;                      ///< descriptor window L (0: each part whole)
   int stride = 5;                      ///< its stride, frames
   std::string channels = "all";        ///< only "all": dense tracks carry no joint identity
+  /// Per-window features side by side: "kin" (the paper's 8 scalars) and optionally
+  /// "tshape" (displacement_shape<5> in camera coordinates), as `kintraj_gesture`'s
+  /// `--features`; the body-frame features need skeleton joints and are refused.
+  std::string features = "kin";
+  double depth_sigma_frames = 0;       ///< kinematics::smooth_depth before the features (0: off)
 
   /// Writes the `descriptor` map at top level of `fs`.
   void write(cv::FileStorage& fs) const {
     fs << "descriptor" << "{" << "fps" << kin.fps << "sigma_frames" << kin.smoothing_sigma_frames << "step_m" << kin.step_m
        << "min_speed_mps" << kin.min_speed_mps << "min_height_m" << kin.min_height_m << "compress_tails"
-       << int(kin.compress_tails) << "window" << window << "stride" << stride << "channels" << channels << "}";
+       << int(kin.compress_tails) << "window" << window << "stride" << stride << "channels" << channels << "features"
+       << features << "depth_sigma_frames" << depth_sigma_frames << "}";
   }
   /// Reads the `descriptor` map of `fs`; `file` names the model in errors.
   static descriptor_settings read(const cv::FileStorage& fs, const std::filesystem::path& file) {
@@ -66,6 +74,12 @@ struct descriptor_settings {
     d.window = static_cast<int>(n["window"]);
     d.stride = static_cast<int>(n["stride"]);
     d.channels = n["channels"].empty() ? std::string("all") : static_cast<std::string>(n["channels"]);
+    if (!n["features"].empty()) d.features = static_cast<std::string>(n["features"]);  // older models: kin
+    if (!n["depth_sigma_frames"].empty()) d.depth_sigma_frames = static_cast<double>(n["depth_sigma_frames"]);
+    if (!(d.features == "kin" || d.features == "kin,tshape" || d.features == "tshape,kin" || d.features == "tshape"))
+      throw file_error(file, "features '" + d.features + "' need skeleton joints; online recognition describes dense tracks with "
+                             "kin and tshape only");
+    if (!(d.depth_sigma_frames >= 0)) throw file_error(file, "bad 'descriptor' section (depth_sigma_frames must be >= 0)");
     if (!(d.kin.fps > 0) || !(d.kin.step_m > 0) || d.window < 0 || d.stride < 1)
       throw file_error(file, "bad 'descriptor' section (fps and step_m must be > 0, window >= 0, stride >= 1)");
     return d;
@@ -197,11 +211,38 @@ inline std::vector<trajectory> window_parts(const std::vector<trajectory>& track
   return out;
 }
 
-/// One-channel features of track parts (the paper's 8-scalar descriptor per part or per
-/// descriptor window of it).
-inline learn::video_features describe_parts(const std::vector<trajectory>& parts, const descriptor_settings& d) {
+/// One-channel features of track parts (per part or per descriptor window of it): the
+/// features of `d.features` side by side, after `d.depth_sigma_frames` of depth smoothing.
+inline learn::video_features describe_parts(const std::vector<trajectory>& input, const descriptor_settings& d) {
+  const std::vector<trajectory> parts = kinematics::smooth_depth(input, d.depth_sigma_frames);
+  std::vector<std::string> names;
+  for (std::size_t at = 0; at <= d.features.size();) {
+    const std::size_t comma = std::min(d.features.find(',', at), d.features.size());
+    names.push_back(d.features.substr(at, comma - at));
+    at = comma + 1;
+  }
+  // One minimum length for all features, so that their rows describe the same windows.
+  const bool shape = std::find(names.begin(), names.end(), "tshape") != names.end();
+  const int min_points = std::max({4, int(kinematics::paper_descriptor::min_points),
+                                   shape ? int(kinematics::displacement_shape<5>::min_points) : 1});
+  std::vector<Eigen::MatrixXd> m;
+  for (const auto& name : names) {
+    if (name == "kin")
+      m.push_back(kinematics::descriptor_matrix(kinematics::make_paper_descriptor(d.kin), parts, d.window, d.stride, min_points));
+    else if (name == "tshape")
+      m.push_back(kinematics::descriptor_matrix(kinematics::displacement_shape<5>{}, parts, d.window, d.stride, min_points));
+    else throw invalid_argument("describe_parts: unknown feature '" + name + "' (expected kin, tshape)");
+  }
+  Eigen::Index cols = 0;
+  for (const auto& x : m) cols += x.cols();
+  Eigen::MatrixXd X(m.front().rows(), cols);
+  cols = 0;
+  for (const auto& x : m) {
+    X.middleCols(cols, x.cols()) = x;
+    cols += x.cols();
+  }
   learn::video_features v;
-  v.channels.push_back(kinematics::descriptor_matrix(kinematics::make_paper_descriptor(d.kin), parts, d.window, d.stride));
+  v.channels.push_back(std::move(X));
   return v;
 }
 
