@@ -26,6 +26,7 @@ from ._kintraj import (  # noqa: F401  (the public API)
     Trajectory,
     descriptors,
     pyramid_descriptors,
+    shape_descriptors,
     read_camera,
     read_frame,
     read_image,
@@ -58,7 +59,7 @@ def read_sequence(folder, camera=None, sensor=None, fps=None):
 
 __all__ = [
     "DESCRIPTOR_COLUMNS", "FLOW_PRESETS", "BowClassifier", "Camera", "FileError", "Frame",
-    "KinematicParams", "Sequence", "Trajectory", "descriptors", "pyramid_descriptors",
+    "KinematicParams", "Sequence", "Trajectory", "descriptors", "pyramid_descriptors", "shape_descriptors",
     "read_camera", "read_extracted", "read_frame", "read_image", "read_sequence", "scene_flow", "track",
     "write_camera",
 ]

@@ -21,6 +21,8 @@
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/trajectory.hpp"
 #include "kintraj/kinematics/descriptor.hpp"
+#include "kintraj/kinematics/body_frame.hpp"
+#include "kintraj/kinematics/path.hpp"
 #include "kintraj/learn/bow_classifier.hpp"
 
 namespace kintraj::python {
@@ -242,20 +244,42 @@ void bind_learn(py::module_& m) {
                                                 "curvature_std", "torsion_mean", "torsion_std");
 
   m.def("descriptors",
-        [](const py::object& tracks_obj, const kinematic_params& k, int window, int stride, int min_points) {
+        [](const py::object& tracks_obj, const kinematic_params& k, int window, int stride, int min_points, double depth_sigma) {
           if (window < 0 || (window > 0 && stride < 1)) throw invalid_argument("descriptors: need window >= 0 and stride >= 1");
+          if (!(depth_sigma >= 0)) throw invalid_argument("descriptors: depth_sigma_frames must be >= 0");
           const std::vector<trajectory> tracks = trajectories_of(tracks_obj, "descriptors");
           Eigen::MatrixXd X;
           {
             py::gil_scoped_release nogil;
-            X = kinematics::descriptor_matrix(kinematics::make_paper_descriptor(k), tracks, window, stride, min_points);
+            X = kinematics::descriptor_matrix(kinematics::make_paper_descriptor(k), kinematics::smooth_depth(tracks, depth_sigma),
+                                              window, stride, min_points);
           }
           return to_array(X);
         },
         "trajectories"_a, "params"_a = kinematic_params{}, "window"_a = 0, "stride"_a = 1, "min_points"_a = 4,
+        "depth_sigma_frames"_a = 0.0,
         "The paper's 8-scalar kinematic descriptor, one row per trajectory (or per window of `window` frames every "
         "`stride` when window > 0) with at least min_points points: (n, 8) float64, columns DESCRIPTOR_COLUMNS (speed "
-        "mean, std in m/s; velocity angle mean, std in rad; curvature and torsion mean, std).");
+        "mean, std in m/s; velocity angle mean, std in rad; curvature and torsion mean, std).  depth_sigma_frames > 0 "
+        "smooths each track's depth in time first (kinematics::smooth_depth; the dense preset: 3).");
+
+  m.def("shape_descriptors",
+        [](const py::object& tracks_obj, int window, int stride, int min_points, double depth_sigma) {
+          if (window < 0 || (window > 0 && stride < 1)) throw invalid_argument("shape_descriptors: need window >= 0 and stride >= 1");
+          if (!(depth_sigma >= 0)) throw invalid_argument("shape_descriptors: depth_sigma_frames must be >= 0");
+          const std::vector<trajectory> tracks = trajectories_of(tracks_obj, "shape_descriptors");
+          Eigen::MatrixXd X;
+          {
+            py::gil_scoped_release nogil;
+            X = kinematics::descriptor_matrix(kinematics::displacement_shape<5>{}, kinematics::smooth_depth(tracks, depth_sigma),
+                                              window, stride, min_points);
+          }
+          return to_array(X);
+        },
+        "trajectories"_a, "window"_a = 0, "stride"_a = 1, "min_points"_a = 6, "depth_sigma_frames"_a = 0.0,
+        "Wang et al.'s trajectory shape in camera coordinates (kintraj_gesture's `tshape`): each track cut into 5 "
+        "segments, their displacements divided by the sum of their lengths, (n, 15) float64.  The dense preset's "
+        "descriptor is numpy.hstack of descriptors(...) and this, both with min_points=6 and depth_sigma_frames=3.");
 
   m.def("pyramid_descriptors",
         [](const py::object& tracks_obj, int levels, const kinematic_params& k, int window, int stride, int min_points) {

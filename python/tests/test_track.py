@@ -101,6 +101,26 @@ def test_descriptor_of_a_straight_line():
         kintraj.descriptors([np.zeros((4, 3))])
 
 
+def test_shape_descriptor_is_scale_invariant_and_depth_smoothing_keeps_lines():
+    # A straight lateral line of 20 steps: each of the 5 segments (4 steps) is 1/5 of the path, along +x.
+    X = kintraj.shape_descriptors([line(n=21), line(n=5)])
+    assert X.shape == (1, 15)  # the 5-point track is too short for 5 segments
+    assert np.allclose(X[0].reshape(5, 3), [[0.2, 0, 0]] * 5)
+    # Scale invariance: the same path ten times larger has the same shape.
+    assert np.allclose(kintraj.shape_descriptors([line(n=21, step=(0.1, 0, 0))]), X)
+    # Depth smoothing: 1 cm of (seeded) depth noise on the line; smoothed, the shape is nearer the clean one.
+    pts = np.arange(21)[:, None] * np.array([0.01, 0, 0]) + np.array([0, 0, 2.0])
+    pts[:, 2] += np.random.default_rng(3).normal(0.0, 0.01, 21)
+    noisy = [kintraj.Trajectory(pts)]
+    raw = kintraj.shape_descriptors(noisy)
+    smooth = kintraj.shape_descriptors(noisy, depth_sigma_frames=3.0)
+    assert np.linalg.norm(smooth - X) < 0.5 * np.linalg.norm(raw - X)
+    # The 8 scalars take the same option; lateral motion alone is unchanged by it.
+    assert np.allclose(kintraj.descriptors([line()], depth_sigma_frames=3.0), kintraj.descriptors([line()]))
+    with pytest.raises(ValueError, match="depth_sigma_frames must be >= 0"):
+        kintraj.shape_descriptors([line()], depth_sigma_frames=-1.0)
+
+
 def test_descriptor_of_a_circle_has_its_curvature():
     # A planar circle of radius 0.1 m: curvature 1 / r = 10 per metre, torsion 0.
     r, n = 0.1, 120
