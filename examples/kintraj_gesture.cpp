@@ -58,15 +58,21 @@ using namespace kintraj;
 namespace {
 
 struct options {
-  std::string command, dataset, protocol = "loso", report, cache, model, tracks, sequence, preset = "paper";
+  std::string command, dataset, protocol = "loso", report, cache, model, tracks, sequence, preset = "dense";
   std::string extracted;  ///< eval/train: an extraction folder (extract --out) instead of --dataset
   std::string out;        ///< extract: the extraction folder
   pipeline::shard_spec shard{};
   int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));  ///< videos at a time
   std::string gestures, channels = "all", kernel = "chi2", encoding = "hard", c_grid;
-  /// Per-window features, comma-separated: kin (the paper's 8 scalars, metres), and in the
+  /// Per-window features, comma-separated: kin (the paper's 8 scalars, metres), tshape (the
+  /// trajectory shape of Wang et al., displacement_shape<5>, in camera coordinates), and in the
   /// body frame (kinematics/body_frame.hpp): bkin (the 8 scalars), pos, disp, shape.
-  std::string features = "kin";
+  /// Defaults: the `dense` feature preset (docs/results.md, "Robust recognition").
+  std::string features = "kin,tshape";
+  /// Depth smoothing along each track before all features, frames (kinematics::smooth_depth;
+  /// 0: off).  `dense`: 3, twice the kinematics' smoothing of all axes (the depth camera's
+  /// axial noise is about ten times its lateral noise); `paper`, `skeleton`: 0.
+  double depth_sigma = 3;
   int codebook = 250, window = 0, stride = 5, pyramid = 1;
   unsigned seed = 1;
   bool strict = false;  ///< eval: videos without descriptors are an error, not a warning
@@ -170,6 +176,10 @@ std::string descriptor_key(const options& o) {
   std::string key = b;
   if (o.features != "kin" || o.pyramid != 1) key += "|feat=" + o.features + "|pyr=" + std::to_string(o.pyramid);
   if (o.normalise) key += "|norm=extent,speed";
+  if (o.depth_sigma > 0) {
+    std::snprintf(b, sizeof b, "|zsigma=%.9g", o.depth_sigma);
+    key += b;
+  }
   return key;
 }
 
@@ -178,8 +188,14 @@ std::string descriptor_key(const options& o) {
 std::vector<Eigen::MatrixXd> group_matrices(const std::vector<trajectory>& raw, const std::vector<trajectory>& body, const options& o) {
   const int cells = (1 << o.pyramid) - 1;
   std::vector<std::vector<Eigen::MatrixXd>> parts;
+  // One minimum length for all parts, so that their rows describe the same windows.
+  int min_points = 4;
+  for (const auto& name : split(o.features, ','))
+    min_points = std::max(min_points, name == "kin" || name == "bkin" ? int(kinematics::paper_descriptor::min_points)
+                                      : name == "shape" || name == "tshape" ? int(kinematics::displacement_shape<5>::min_points)
+                                                                            : 1);
   auto add = [&](const auto& f, const std::vector<trajectory>& ts) {
-    parts.push_back(kinematics::pyramid_descriptor_matrices(f, ts, o.window, o.stride, o.pyramid));
+    parts.push_back(kinematics::pyramid_descriptor_matrices(f, ts, o.window, o.stride, o.pyramid, min_points));
   };
   for (const auto& name : split(o.features, ',')) {
     if (name == "kin" && o.normalise) {
@@ -188,11 +204,12 @@ std::vector<Eigen::MatrixXd> group_matrices(const std::vector<trajectory>& raw, 
       k.fps = m.fps_for(o.kin.fps);
       add(kinematics::make_paper_descriptor(k), m.apply(raw));
     } else if (name == "kin") add(kinematics::make_paper_descriptor(o.kin), raw);
+    else if (name == "tshape") add(kinematics::displacement_shape<5>{}, raw);
     else if (name == "bkin") add(kinematics::make_paper_descriptor(o.kin), body);
     else if (name == "pos") add(kinematics::centroid{}, body);
     else if (name == "disp") add(kinematics::displacement{}, body);
     else if (name == "shape") add(kinematics::displacement_shape<5>{}, body);
-    else throw invalid_argument("--features: unknown feature '" + name + "' (expected kin, bkin, pos, disp, shape)");
+    else throw invalid_argument("--features: unknown feature '" + name + "' (expected kin, tshape, bkin, pos, disp, shape)");
   }
   if (parts.empty()) throw invalid_argument("--features: no features in '" + o.features + "'");
   std::vector<Eigen::MatrixXd> out;
@@ -211,9 +228,12 @@ std::vector<Eigen::MatrixXd> group_matrices(const std::vector<trajectory>& raw, 
 }
 
 /// Channels: per joint group (`--channels`), per temporal-pyramid cell (`--pyramid`).
-learn::video_features describe(const std::vector<trajectory>& tracks, const options& o) {
+/// With `o.depth_sigma` > 0 every track's depth is smoothed first (kinematics::smooth_depth).
+learn::video_features describe(const std::vector<trajectory>& input, const options& o) {
   const channel_map cm(o.channels);
-  const bool needs_body = o.features != "kin";
+  const std::vector<trajectory> tracks = kinematics::smooth_depth(input, o.depth_sigma);
+  bool needs_body = false;
+  for (const auto& f : split(o.features, ',')) needs_body = needs_body || (f != "kin" && f != "tshape");
   const auto frame = needs_body ? kinematics::estimate_body_frame(tracks) : kinematics::body_frame{};
   std::vector<std::vector<trajectory>> by(cm.count()), by_body(cm.count());
   for (const auto& t : tracks)
@@ -445,7 +465,7 @@ std::vector<std::pair<std::string, std::string>> params_json(const options& o) {
   auto q = [](const std::string& s) { return "\"" + s + "\""; };
   return {{"preset", q(o.preset)},          {"codebook", std::to_string(o.codebook)}, {"kernel", q(o.kernel)},
           {"encoding", q(o.encoding)},      {"window", std::to_string(o.window)},     {"stride", std::to_string(o.stride)},
-          {"channels", q(o.channels)},      {"features", q(o.features)}, {"pyramid", std::to_string(o.pyramid)}, {"step_m", std::to_string(o.kin.step_m)}, {"sigma_frames", std::to_string(o.kin.smoothing_sigma_frames)},
+          {"channels", q(o.channels)},      {"features", q(o.features)}, {"depth_sigma_frames", std::to_string(o.depth_sigma)}, {"pyramid", std::to_string(o.pyramid)}, {"step_m", std::to_string(o.kin.step_m)}, {"sigma_frames", std::to_string(o.kin.smoothing_sigma_frames)},
           {"fps", std::to_string(o.kin.fps)}, {"seed", std::to_string(o.seed)}};
 }
 
@@ -560,7 +580,7 @@ int train(const options& o) {
     fs << "descriptor" << "{" << "fps" << o.kin.fps << "sigma_frames" << o.kin.smoothing_sigma_frames << "step_m" << o.kin.step_m
        << "min_speed_mps" << o.kin.min_speed_mps << "min_height_m" << o.kin.min_height_m << "compress_tails" << int(o.kin.compress_tails)
        << "window" << o.window << "stride" << o.stride << "channels" << o.channels << "features" << o.features
-       << "pyramid" << o.pyramid << "normalise" << int(o.normalise) << "}";
+       << "pyramid" << o.pyramid << "normalise" << int(o.normalise) << "depth_sigma_frames" << o.depth_sigma << "}";
     fs << "tracking" << "{" << "flow_preset" << flow::to_string(o.tracking.flow_preset)
        << "static_camera" << int(o.tracking.static_camera.has_value()) << "stride_px" << o.tracking.sampling.stride_px
        << "length" << o.tracking.pruning.length << "min_spread_m" << o.tracking.pruning.min_spread_m
@@ -590,6 +610,8 @@ int predict(options o) {
     if (!n["features"].empty()) o.features = static_cast<std::string>(n["features"]);  // older models: the paper's scalars
     if (!n["pyramid"].empty()) o.pyramid = static_cast<int>(n["pyramid"]);
     o.normalise = !n["normalise"].empty() && static_cast<int>(n["normalise"]) != 0;  // older models: off
+    o.depth_sigma = n["depth_sigma_frames"].empty() ? 0.0 : static_cast<double>(n["depth_sigma_frames"]);  // older models: off
+    if (n["features"].empty()) o.features = "kin";
     if (const auto t = fs["tracking"]; !t.empty()) {  // the tracker the model was trained with
       o.tracking.flow_preset = flow::preset_from_string(static_cast<std::string>(t["flow_preset"]));
       o.tracking.static_camera = static_cast<int>(t["static_camera"]) ? std::optional<flow::motion_region_params>(flow::motion_region_params{}) : std::nullopt;
@@ -642,7 +664,7 @@ struct demo_options {
   /// Static-track threshold, metres: above the Kinect's axial noise at the wall (about
   /// 1.6 cm at 3.2 m), so sensor jitter on the static background is not taken for motion.
   double min_spread_m = 0.03;
-  std::string static_test = "spread";  ///< noise | spread (see set_static_test; docs/results.md measures both: spread is the better at the default difficulty, noise under more sensor noise)
+  std::string static_test = "noise";  ///< noise | spread (see set_static_test; docs/results.md measures both: with the dense features noise is the better, and no video is left without tracks)
   bool region_noise = false;
   bool strict = false;
   bool roi = true;
@@ -790,7 +812,7 @@ int demo(const demo_options& d) {
 struct option_texts {
   std::string flow_preset, static_camera = "off", static_test, region_noise = "off", strict = "off", normalise = "off";
   std::string window = "0:5";  ///< --window-frames L[:STRIDE]
-  std::string feature_preset = "paper";
+  std::string feature_preset = "dense";
 };
 
 /// --window-frames L[:STRIDE]: per-window descriptors of L frames every STRIDE frames (0: whole
@@ -816,8 +838,8 @@ void check_features(const std::string& v) {
   const auto names = split(v, ',');
   if (names.empty()) throw invalid_argument("no features in '" + v + "'");
   for (const auto& n : names)
-    if (n != "kin" && n != "bkin" && n != "pos" && n != "disp" && n != "shape")
-      throw invalid_argument("unknown feature '" + n + "' (expected kin, bkin, pos, disp, shape)");
+    if (n != "kin" && n != "tshape" && n != "bkin" && n != "pos" && n != "disp" && n != "shape")
+      throw invalid_argument("unknown feature '" + n + "' (expected kin, tshape, bkin, pos, disp, shape)");
 }
 
 /// --gestures a,b (demo): the synthetic gestures, by the library's names.
@@ -848,8 +870,9 @@ CLI::Validator protocol_validator() {
 void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_classifier = true) {
   if (with_classifier) c.add_option("--cache", o.cache, "Descriptor cache folder (reused across runs)");
   c.add_option("--feature-preset", t.feature_preset,
-               "paper: whole trajectories, one channel, k = 250; skeleton: 30-frame windows, joint groups, body frame")
-      ->check(cli::one_of({"paper", "skeleton"}));
+               "dense: kin + tshape on depth-smoothed whole tracks, k = 250; paper: the paper's 8 scalars alone; "
+               "skeleton: 30-frame windows, joint groups, body frame")
+      ->check(cli::one_of({"dense", "paper", "skeleton"}));
   cli::add_flow_preset(c, t.flow_preset);
   c.add_option("--static-camera", t.static_camera, "Solve the flow only where the frames change (a fixed camera)")
       ->check(on_off_values);
@@ -872,8 +895,10 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_cl
             }
           },
           ""));
-  c.add_option("--features", o.features, "Per-window features, comma-separated: kin, bkin, pos, disp, shape")
+  c.add_option("--features", o.features, "Per-window features, comma-separated: kin, tshape, bkin, pos, disp, shape")
                        ->check(cli::parsed_by(check_features, ""));
+  c.add_option("--depth-sigma", o.depth_sigma, "Depth smoothing along the tracks before the features, frames (0: off)")
+      ->check(cli::non_negative());
   // Measured 22.3% on MSRC-12 where its own whole-sample channels alone give 88.4%: a bug
   // not found yet (docs/results.md), so the option refuses rather than give such results.
   c.add_option("--pyramid", o.pyramid, "Temporal pyramid levels")
@@ -920,6 +945,10 @@ void finish_learning_options(const CLI::App& c, options& o, const option_texts& 
       if (!given("--channels")) o.channels = "0-3/4-7/8-11/12-19";
       if (!given("--codebook")) o.codebook = 100;
       if (!given("--features")) o.features = "bkin,pos,disp,shape";
+      if (!given("--depth-sigma")) o.depth_sigma = 0;
+    } else if (t.feature_preset == "paper") {  // Castillo et al.: the 8 scalars of the raw tracks
+      if (!given("--features")) o.features = "kin";
+      if (!given("--depth-sigma")) o.depth_sigma = 0;
     }
     o.preset = t.feature_preset;
     if (given("--window-frames")) parse_window(t.window, o.window, o.stride);
@@ -985,6 +1014,16 @@ void add_demo_options(CLI::App& c, demo_options& d, demo_texts& t) {
   c.add_option("--codebook", d.learning.codebook, "Codebook size k (words)")->check(cli::integer(1, 1000000));
   c.add_option("--step", d.learning.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
   c.add_option("--sigma", d.learning.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
+  c.add_option("--features", d.learning.features, "Per-window features, comma-separated: kin, tshape")
+      ->check(cli::parsed_by(
+          [](const std::string& v) {
+            for (const auto& n : split(v, ','))
+              if (n != "kin" && n != "tshape") throw invalid_argument("unknown feature '" + n + "' (the demo's tracks: kin, tshape)");
+            if (split(v, ',').empty()) throw invalid_argument("no features in '" + v + "'");
+          },
+          ""));
+  c.add_option("--depth-sigma", d.learning.depth_sigma, "Depth smoothing along the tracks before the features, frames (0: off)")
+      ->check(cli::non_negative());
   t.window_opt = c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
                      ->check(window_validator());
 }

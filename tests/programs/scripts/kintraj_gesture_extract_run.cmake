@@ -189,7 +189,7 @@ if(PYTHON)
   file(WRITE "${WORK}/loader.py" "${loader}\n"
        "X, y, groups = load_extracted(r'${WORK}/one')\n"
        "assert len(X) == 36 and len(set(y)) == 4 and len(set(groups)) == 3, (len(X), set(y), set(groups))\n"
-       "assert all(a.ndim == 2 and a.shape[1] == 9 for a in X)\n"
+       "assert all(a.ndim == 2 and a.shape[1] == 1 + 8 + 15 for a in X)  # channel, kin, tshape (the dense preset)\n"
        "assert sum(a.shape[0] for a in X) > 36\n"
        "print('numpy loader ok', len(X))\n")
   run(0 "${PYTHON}" "${WORK}/loader.py")
