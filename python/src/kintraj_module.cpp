@@ -465,6 +465,7 @@ void bind_core(py::module_& m) {
                std::to_string(t.end_frame()) + ">";
       });
 
+  const pipeline::video_tracking_params tracking_default{};
   m.def("track",
         [](const py::object& source, const std::string& flow_preset, int stride_px, double min_eigen_quality, int length,
            int min_length, double min_spread_m, double max_step_m, double max_fb_error_m, bool warm_start, bool noise_aware,
@@ -480,21 +481,26 @@ void bind_core(py::module_& m) {
           p.pruning.max_fb_error_m = max_fb_error_m;
           p.pruning.validate();
           p.warm_start = warm_start;
-          if (noise_aware) p.noise_aware = track::noise_static_test{};
+          p.noise_aware = noise_aware ? std::optional<track::noise_static_test>(track::noise_static_test{}) : std::nullopt;
           p.calibrate_noise = calibrate_noise;
           if (static_camera && warm_start) throw invalid_argument("track: static_camera and warm_start do not combine");
           if (static_camera) p.static_camera = flow::motion_region_params{};
           return track_source(source, p);
         },
-        "source"_a, "flow_preset"_a = "balanced", "stride_px"_a = 5, "min_eigen_quality"_a = 0.001, "length"_a = 15,
-        "min_length"_a = 0, "min_spread_m"_a = 0.01, "max_step_m"_a = 0.15, "max_fb_error_m"_a = 0.01,
-        "warm_start"_a = false, "noise_aware"_a = false, "calibrate_noise"_a = true, "static_camera"_a = false,
+        // The defaults are the library's one tracker default (pipeline/video_tracker.hpp).
+        "source"_a, "flow_preset"_a = std::string(flow::to_string(tracking_default.flow_preset)),
+        "stride_px"_a = tracking_default.sampling.stride_px, "min_eigen_quality"_a = tracking_default.sampling.min_eigen_quality,
+        "length"_a = tracking_default.pruning.length, "min_length"_a = tracking_default.pruning.min_length,
+        "min_spread_m"_a = tracking_default.pruning.min_spread_m, "max_step_m"_a = tracking_default.pruning.max_step_m,
+        "max_fb_error_m"_a = tracking_default.pruning.max_fb_error_m, "warm_start"_a = tracking_default.warm_start,
+        "noise_aware"_a = tracking_default.noise_aware.has_value(), "calibrate_noise"_a = tracking_default.calibrate_noise,
+        "static_camera"_a = tracking_default.static_camera.has_value(),
         "Dense 3D+t trajectories of a Sequence or an iterable of Frames (scene flow of flow_preset between "
         "consecutive frames, Wang-style dense tracker on a stride_px grid, tracks of `length` steps; "
         "docs/trajectories.md).  warm_start: start each solve from the previous flow; noise_aware: the Kinect "
         "noise-relative static test in place of min_spread_m (calibrated on frames 0 and 1 with calibrate_noise); "
         "static_camera: solve only where the frames change (a fixed camera).  Returns a list of Trajectory.  "
-        "kintraj_gesture's defaults for sequences: flow_preset='fast', min_spread_m=0.03, noise_aware=True.");
+        "The defaults are every kintraj program's: flow_preset='fast', min_spread_m=0.03, noise_aware=True.");
 }
 
 }  // namespace

@@ -43,6 +43,8 @@ TEST_CASE("the RGB-D provider tracks a sequence folder and keys it by content", 
   kintraj::pipeline::video_tracking_params p;
   p.flow_preset = kintraj::flow::preset::realtime;
   p.pruning.length = 5;
+  p.noise_aware.reset();  // the absolute 1 cm static test: the plane moves 12 mm a frame
+  p.pruning.min_spread_m = 0.01;
   const auto provider = kintraj::pipeline::rgbd_sequence_provider(p);
   const auto tracks = provider.tracks(tmp / "a");
   REQUIRE(tracks.size() > 10);

@@ -43,19 +43,32 @@ std::vector<kintraj::rgbd_frame> translating_plane(int frames, const Eigen::Vect
   return out;
 }
 
+// The settings of the plane tests: the realtime flow and the absolute 1 cm static test (the
+// plane moves 13 mm a frame, under a pixel at this size, which the default noise-aware test,
+// judging lateral motion in the image, and its 3 cm spread would both call static).
+kintraj::pipeline::video_tracking_params plane_tracking(int length) {
+  kintraj::pipeline::video_tracking_params p;
+  p.flow_preset = kintraj::flow::preset::realtime;
+  p.noise_aware.reset();
+  p.pruning.min_spread_m = 0.01;
+  p.pruning.length = length;
+  return p;
+}
+
 }  // namespace
 
 TEST_CASE("track_video follows a translating plane with its true motion", "[pipeline]") {
   const Eigen::Vector3d t(0.012, -0.006, 0.0);  // 13 mm per frame: moving, not static
   kintraj::io::vector_frame_source src(translating_plane(8, t));
-  kintraj::pipeline::video_tracking_params p;
-  p.flow_preset = kintraj::flow::preset::realtime;
-  p.pruning.length = 5;
-  std::size_t observed = 0, flows = 0;
-  const auto tracks = kintraj::pipeline::track_video(src, p, [&](std::size_t i, const kintraj::rgbd_frame&, const kintraj::scene_flow_field* v) {
-    CHECK(i == observed++);
-    flows += v != nullptr;
+  const auto p = plane_tracking(5);
+  std::size_t observed = 0, flows = 0, live_after_1 = 0;
+  const auto tracks = kintraj::pipeline::track_video(src, p, [&](const kintraj::pipeline::video_step& s) {
+    CHECK(s.index == observed++);
+    flows += s.flow != nullptr;
+    if (s.index == 1) live_after_1 = s.live.size();
+    CHECK(s.statistics.frames == (s.index == 0 ? 0 : s.index + 1));
   });
+  CHECK(live_after_1 > 20);
   CHECK(observed == 8);
   CHECK(flows == 7);
   REQUIRE(tracks.size() > 20);
@@ -89,13 +102,11 @@ TEST_CASE("track_video goes on past frames without depth: no flow there, tracks 
       for (int x = 0; x < frames[static_cast<std::size_t>(k)].width(); ++x)
         frames[static_cast<std::size_t>(k)].depth_m(x, y) = std::numeric_limits<float>::quiet_NaN();
   kintraj::io::vector_frame_source src(std::move(frames));
-  kintraj::pipeline::video_tracking_params p;
-  p.flow_preset = kintraj::flow::preset::realtime;
-  p.pruning.length = 3;
+  const auto p = plane_tracking(3);
   std::vector<bool> flowed;
   std::vector<kintraj::trajectory> tracks;
-  REQUIRE_NOTHROW(tracks = kintraj::pipeline::track_video(src, p, [&](std::size_t i, const kintraj::rgbd_frame&, const kintraj::scene_flow_field* v) {
-    if (i > 0) flowed.push_back(v->valid(48, 36));
+  REQUIRE_NOTHROW(tracks = kintraj::pipeline::track_video(src, p, [&](const kintraj::pipeline::video_step& s) {
+    if (s.index > 0) flowed.push_back(s.flow->valid(48, 36));
   }));
   REQUIRE(flowed.size() == 8);
   CHECK_FALSE(flowed[0]);  // 0 -> 1: frame 0 has no depth
@@ -112,11 +123,12 @@ TEST_CASE("track_video goes on past frames without depth: no flow there, tracks 
 }
 
 TEST_CASE("track_video of a static scene accepts no tracks", "[pipeline]") {
-  kintraj::io::vector_frame_source src(translating_plane(6, {0, 0, 0}));
-  kintraj::pipeline::video_tracking_params p;
-  p.flow_preset = kintraj::flow::preset::realtime;
-  p.pruning.length = 4;
-  CHECK(kintraj::pipeline::track_video(src, p).empty());
+  for (const bool noise_aware : {true, false}) {
+    kintraj::io::vector_frame_source src(translating_plane(6, {0, 0, 0}));
+    auto p = plane_tracking(4);
+    if (noise_aware) p.noise_aware = kintraj::pipeline::video_tracking_params{}.noise_aware;  // the default test
+    CHECK(kintraj::pipeline::track_video(src, p).empty());
+  }
 }
 
 namespace {
@@ -194,6 +206,8 @@ TEST_CASE("track_video with the noise-aware test keeps static surfaces out under
       kintraj::pipeline::video_tracking_params absolute;
       absolute.flow_preset = kintraj::flow::preset::fast;
       absolute.static_camera = kintraj::flow::motion_region_params{};
+      absolute.noise_aware.reset();
+      absolute.pruning.min_spread_m = 0.01;
       kintraj::pipeline::video_tracking_params aware = absolute;
       aware.noise_aware = kintraj::track::noise_static_test{};
       const auto before = count_surfaces(v, first, last, absolute), after = count_surfaces(v, first, last, aware);

@@ -50,6 +50,8 @@ inline pipeline::video_tracking_params clip_tracking() {
   p.flow_preset = flow::preset::realtime;
   p.sampling.stride_px = 4;
   p.pruning.length = 8;
+  p.noise_aware.reset();  // the absolute 1 cm static test these clips were measured with
+  p.pruning.min_spread_m = 0.01;
   return p;
 }
 

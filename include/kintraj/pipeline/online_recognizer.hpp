@@ -34,7 +34,7 @@
 #include "kintraj/kinematics/descriptor.hpp"
 #include "kintraj/learn/bow_classifier.hpp"
 #include "kintraj/pipeline/track_video.hpp"
-#include "kintraj/track/dense_tracker.hpp"
+#include "kintraj/pipeline/video_tracker.hpp"
 
 namespace kintraj::pipeline {
 
@@ -104,15 +104,9 @@ struct online_params {
   int min_parts = 15;  ///< fewer counting parts in the window: "no gesture" (too little motion)
   /// Best SVM score below this: "no gesture" (rejected).  -inf: never reject.
   double min_score = -std::numeric_limits<double>::infinity();
-  /// Flow and tracker; the `fast` preset (no SIFT: a fixed camera sees small inter-frame
-  /// motions) by default (docs/capture.md has the costs).
-  video_tracking_params tracking = realtime_tracking();
-
-  static video_tracking_params realtime_tracking() {
-    video_tracking_params p;
-    p.flow_preset = flow::preset::fast;
-    return p;
-  }
+  /// Flow and tracker: the library's one tracker default (video_tracker.hpp), as
+  /// `track_video` uses to cut the training windows (`training_windows`).
+  video_tracking_params tracking{};
   /// Throws `invalid_argument` on a non-positive window or N, or min_part_points < 4.
   void validate() const {
     if (!(window_s > 0 && std::isfinite(window_s))) throw invalid_argument("online_params: window_s must be > 0");
@@ -225,8 +219,9 @@ inline std::vector<learn::video_features> training_windows(const std::vector<tra
 
 /// Recognises gestures in a stream, one frame at a time.
 ///
-/// For each pushed frame t: the scene flow from t-1 to t (`Energy`, solver of the preset)
-/// advances a `track::dense_tracker`; finished tracks are kept while they reach into the
+/// For each pushed frame t: a `video_tracker` with `p.tracking` (the scene flow from t-1 to t,
+/// `Energy` with the solver of the preset, advances the dense tracker, exactly as `track_video`
+/// does on a recorded video); finished tracks are kept while they reach into the
 /// window.  After every N-th frame (frame index t with (t + 1) % N == 0) the window is frames
 /// [t - W + 1, t] (W = round(window_s * fps), fps = the model's kin.fps); its parts are the
 /// clips of the finished *and the live* tracks (`window_parts`): a track counts as soon as it
@@ -240,10 +235,7 @@ class online_recognizer {
   online_recognizer(online_model model, online_params p = {})
       : online_recognizer(std::move(model), p, flow::make_default_energy(p.tracking.flow_preset)) {}
   online_recognizer(online_model model, online_params p, Energy energy)
-      : model_(std::move(model)),
-        params_(p),
-        solver_(std::move(energy), flow::parameters_for(p.tracking.flow_preset)),
-        tracker_(p.tracking.sampling, {}, p.tracking.pruning, p.tracking.tracker) {
+      : model_(std::move(model)), params_(p), tracker_(p.tracking, std::move(energy)) {
     params_.validate();
     if (model_.classifier.channel_count() != 1)
       throw invalid_argument("online_recognizer: the model must have one channel, it has " +
@@ -254,19 +246,9 @@ class online_recognizer {
   /// Pushes the next frame; returns a decision after every N-th frame.
   std::optional<online_decision> push(rgbd_frame frame) {
     auto sink = [&](trajectory&& t) { finished_.push_back(std::move(t)); };
-    if (!previous_) {
-      tracker_.push(frame, sink);
-    } else {
-      if (frame.width() != previous_->width() || frame.height() != previous_->height())
-        throw invalid_argument("online_recognizer: frame " + std::to_string(frames_) + " is " + std::to_string(frame.width()) +
-                               "x" + std::to_string(frame.height()) + ", the stream is " + std::to_string(previous_->width()) +
-                               "x" + std::to_string(previous_->height()));
-      const scene_flow_field v = solver_.solve(*previous_, frame);
-      tracker_.push(frame, v, nullptr, sink);
-    }
-    const int t = frames_++;
     const double stamp = frame.timestamp_s;
-    previous_ = std::move(frame);
+    tracker_.push(std::move(frame), sink);
+    const int t = frames_++;
     while (!finished_.empty() && finished_.front().start_frame + static_cast<int>(finished_.front().size()) - 1 < t - window_ + 1)
       finished_.pop_front();
     if ((t + 1) % params_.every_frames != 0) return std::nullopt;
@@ -311,10 +293,8 @@ class online_recognizer {
 
   online_model model_;
   online_params params_;
-  flow::scene_flow_solver<Energy> solver_;
-  track::dense_tracker<> tracker_;
+  video_tracker<Energy> tracker_;
   std::deque<trajectory> finished_;
-  std::optional<rgbd_frame> previous_;
   int frames_ = 0;
   int window_ = 2;
 };

@@ -1,0 +1,261 @@
+#ifndef KINTRAJ_PIPELINE_VIDEO_TRACKER_HPP
+#define KINTRAJ_PIPELINE_VIDEO_TRACKER_HPP
+
+/// \file
+/// The one tracker configuration of the library and its streaming engine: the settings
+/// (`video_tracking_params`, whose defaults are the defaults of every program: kintraj_track,
+/// the gesture pipeline on sequences, online recognition) and `video_tracker`, which turns
+/// RGB-D frames pushed one at a time into 3D+t trajectories (scene flow between consecutive
+/// frames fed to the dense tracker, the seed paper's Sec. 2).  `track_video` (track_video.hpp)
+/// runs it over a whole frame source; `online_recognizer` pushes a stream through it.
+
+#include <cstddef>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "kintraj/core/error.hpp"
+#include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
+#include "kintraj/core/sensor_noise.hpp"
+#include "kintraj/core/trajectory.hpp"
+#include "kintraj/flow/estimate_scene_flow.hpp"
+#include "kintraj/flow/motion_region.hpp"
+#include "kintraj/flow/scene_flow_solver.hpp"
+#include "kintraj/flow/solver_parameters.hpp"
+#include "kintraj/track/concepts.hpp"
+#include "kintraj/track/dense_tracker.hpp"
+#include "kintraj/track/grid_sampling.hpp"
+#include "kintraj/track/noise_aware_pruning.hpp"
+#include "kintraj/track/trajectory_pruning.hpp"
+
+namespace kintraj::pipeline {
+
+/// Everything that decides the trajectories of a video (a plain aggregate).  Its defaults are
+/// the library's one tracker default, shared by every program (README "Options"): the `fast`
+/// flow (a fixed camera sees small inter-frame motions; docs/capture.md has the costs), a
+/// 5-pixel grid, 15-step tracks, and the noise-aware static test (Kinect v1 noise calibrated
+/// on the first two frames; docs/trajectories.md, docs/results.md), with 3 cm as the absolute
+/// threshold of the spread test (`noise_aware = nullopt`).
+struct video_tracking_params {
+  flow::preset flow_preset = flow::preset::fast;  ///< the scene-flow solver's preset
+  /// Start each solve from the previous pair's flow (sequences move smoothly); off by
+  /// default; not combined with `static_camera`.
+  bool warm_start = false;
+  /// Fixed camera: solve only where the frames change, zero motion elsewhere
+  /// (flow/motion_region.hpp).  Off (nullopt) by default; wrong for a moving camera.
+  std::optional<flow::motion_region_params> static_camera;
+  track::grid_sampling sampling{};
+  /// Stop rules, length and erratic test; `min_spread_m` (metres) is the static test only
+  /// when `noise_aware` is nullopt.  3 cm: above the Kinect's axial noise at 3 m (1.6 cm).
+  track::trajectory_pruning pruning = default_pruning();
+  /// The noise-aware static test (track/noise_aware_pruning.hpp) in place of
+  /// `pruning.min_spread_m` (then unused); nullopt = the absolute threshold.  On by default.
+  std::optional<track::noise_static_test> noise_aware = track::noise_static_test{};
+  /// Multiply the noise models of `noise_aware` and of `static_camera->noise` by the scale
+  /// `estimate_noise_scale` measures on the first two frames (a sensor noisier or quieter than
+  /// the model; the frames must show a mostly static scene, as a fixed camera does).
+  bool calibrate_noise = true;
+  track::dense_tracker_options tracker{};
+
+  /// The default `pruning`: `trajectory_pruning{}` with a 3 cm static threshold.
+  static track::trajectory_pruning default_pruning() {
+    track::trajectory_pruning p;
+    p.min_spread_m = 0.03;
+    return p;
+  }
+
+  /// Throws `invalid_argument` on a bad grid stride, pruning or noise test.
+  void validate() const {
+    if (sampling.stride_px < 1) throw invalid_argument("video_tracking_params: sampling.stride_px must be >= 1");
+    pruning.validate();
+    if (noise_aware) noise_aware->validate();
+    if (static_camera && static_camera->noise) static_camera->noise->validate();
+  }
+
+  /// A compact, stable text of the parameters (part of cache keys).  The preset enters with
+  /// its solver schedule and SIFT weight and scale, so a cache made under an earlier
+  /// definition of a preset's name is not reused.
+  std::string key() const {
+    char b[480];
+    const auto& m = static_camera;
+    const flow::solver_parameters sp = flow::parameters_for(flow_preset);
+    const auto energy = flow::make_default_energy(flow_preset);
+    const auto& sift = energy.term<2>();
+    std::snprintf(b, sizeof b, "flow=%s:%d/%d/%d/%d/%d/%d/%.3g/%.3g|warm=%d|static=%d:%.6g:%.6g:%d:%d:%d|W=%d|eig=%.6g|L=%d|minL=%d|dz=%.6g/%.6g|fb=%.6g|spread=%.6g|step=%.6g/%.6g|crowd=%d:%.6g",
+                  flow::to_string(flow_preset), sp.pyramid.max_levels, sp.finest_level, sp.warps, sp.irls_iterations,
+                  sp.sor_iterations, sp.median_radius, static_cast<double>(sift.weight),
+                  static_cast<double>(sift.matching.image_scale), int(warm_start), int(m.has_value()),
+                  m ? m->intensity_change : 0.f, m ? m->depth_change_m : 0.f, m ? m->opening_radius_px : 0, m ? m->margin_px : 0,
+                  m ? m->min_size_px : 0, sampling.stride_px, sampling.min_eigen_quality,
+                  pruning.length, pruning.min_length, pruning.max_depth_jump_m, pruning.max_depth_jump_ratio,
+                  pruning.max_fb_error_m, pruning.min_spread_m, pruning.max_step_m, pruning.max_step_fraction,
+                  int(tracker.rule), tracker.min_separation_px);
+    std::string k = b;
+    if (m && m->noise) {
+      std::snprintf(b, sizeof b, "|region_noise=%.6g/%.6g/%.6g/%.6g:%.6g", m->noise->sigma_0_m, m->noise->sigma_2_per_m,
+                    m->noise->z0_m, m->noise->scale, static_cast<double>(m->noise_z_score));
+      k += b;
+    }
+    if (const auto& n = noise_aware) {
+      std::snprintf(b, sizeof b, "|noise=%.6g/%.6g/%.6g/%.6g:%.6g:%.6g:%.6g:cal%d", n->noise.sigma_0_m, n->noise.sigma_2_per_m,
+                    n->noise.z0_m, n->noise.scale, n->z_score, n->smoothing_sigma_frames, n->min_pixel_variance_px2,
+                    int(calibrate_noise));
+      k += b;
+    }
+    return k;
+  }
+};
+
+/// The pruning `video_tracking_params` asks for: `trajectory_pruning` (absolute static test),
+/// or `noise_aware_pruning` when `noise` is set.  One policy type, so every tracker of the
+/// pipeline has one type whatever the static test.
+struct video_pruning {
+  track::trajectory_pruning base{};
+  std::optional<track::noise_static_test> noise;
+
+  int max_steps() const noexcept { return base.max_steps(); }
+  int min_steps() const noexcept { return base.min_steps(); }
+  void validate() const {
+    base.validate();
+    if (noise) noise->validate();
+  }
+  track::stop_reason check(const track::track_step& s) const noexcept { return base.check(s); }
+  track::verdict judge(const trajectory& t) const {
+    return noise ? track::noise_aware_pruning{base, *noise}.judge(t) : base.judge(t);
+  }
+};
+static_assert(track::PruningPolicy<video_pruning>);
+
+/// The tracker type of the pipeline.
+using video_dense_tracker = track::dense_tracker<track::grid_sampling, track::median_flow_motion, video_pruning>;
+
+/// Turns RGB-D frames pushed one at a time into trajectories with the settings of a
+/// `video_tracking_params`: for each frame after the first, the scene flow from the previous
+/// frame (the solver of `flow_preset` over `Energy`, in the motion region with
+/// `static_camera`, from the previous flow with `warm_start`) or a flow the caller gives,
+/// then the dense tracker (`video_pruning`).
+///
+/// Noise calibration (`calibrate_noise`, when a noise model is in use) needs frames 0 and 1,
+/// so the tracker starts at the second push: `live()` is empty after the first frame, and the
+/// trajectories are those of a tracker started on frame 0 (seeding depends on that frame only).
+/// A frame with no depth at any pixel ends nothing: the step from it has no flow (NaN), the
+/// tracks stop there and new ones start after it.  Frames must keep one size (else
+/// `invalid_argument` naming the frame).  Not thread-safe.
+template <class Energy = flow::default_energy>
+class video_tracker {
+ public:
+  explicit video_tracker(const video_tracking_params& p = {})
+    requires std::same_as<Energy, flow::default_energy>
+      : video_tracker(p, flow::make_default_energy(p.flow_preset)) {}
+  video_tracker(const video_tracking_params& p, Energy energy)
+      : params_(p), solver_(std::move(energy), flow::parameters_for(p.flow_preset)) {
+    params_.validate();
+  }
+
+  /// Pushes the next frame, solving the scene flow into it; finished, accepted tracks go to
+  /// `sink`.  Returns the flow from the previous frame (nullptr for the first frame), valid
+  /// until the next push.
+  template <std::invocable<trajectory&&> Sink>
+  const scene_flow_field* push(rgbd_frame frame, Sink&& sink) {
+    if (!previous_) return start(std::move(frame));
+    check_size(frame);
+    begin(frame, sink);
+    const bool depthless = previous_->valid_depth_count() == 0;
+    flow_ = depthless                             ? scene_flow_field(frame.width(), frame.height())
+            : region_                             ? flow::solve_in_motion_region(solver_, *previous_, frame, *region_)
+            : params_.warm_start && has_last_flow_ ? solver_.solve(*previous_, frame, flow_)
+                                                   : solver_.solve(*previous_, frame);
+    has_last_flow_ = !depthless;
+    return advance(std::move(frame), sink);
+  }
+
+  /// Pushes the next frame with `flow`, the scene flow from the previous frame to it (on the
+  /// previous frame's pixels; ignored for the first frame), instead of solving it.
+  template <std::invocable<trajectory&&> Sink>
+  const scene_flow_field* push(rgbd_frame frame, scene_flow_field flow, Sink&& sink) {
+    if (!previous_) return start(std::move(frame));
+    check_size(frame);
+    begin(frame, sink);
+    flow_ = std::move(flow);
+    has_last_flow_ = true;
+    return advance(std::move(frame), sink);
+  }
+
+  /// Ends every live track, sending the accepted ones to `sink`.  Throws `invalid_argument`
+  /// when fewer than two frames were pushed (no motion can be seen).
+  template <std::invocable<trajectory&&> Sink>
+  void finish(Sink&& sink) {
+    if (frames_ < 2) throw invalid_argument("video_tracker: a one-frame video has no motion to track");
+    tracker_->finish(sink);
+  }
+
+  /// The live tracks, oldest first (empty before the second frame).
+  const std::vector<trajectory>& live() const noexcept { return tracker_ ? tracker_->live() : no_tracks_; }
+  /// What happened to the tracks so far (all zero before the second frame).
+  track::tracker_statistics statistics() const { return tracker_ ? tracker_->statistics() : track::tracker_statistics{}; }
+  /// The last frame pushed.  Precondition: frames() > 0.
+  const rgbd_frame& last_frame() const noexcept { return *previous_; }
+  /// Frames pushed.
+  std::size_t frames() const noexcept { return frames_; }
+  /// The settings, as given.
+  const video_tracking_params& params() const noexcept { return params_; }
+  /// The scale `estimate_noise_scale` measured on frames 0 and 1 (1 when not calibrated).
+  double noise_scale() const noexcept { return noise_scale_; }
+
+ private:
+  const scene_flow_field* start(rgbd_frame frame) {
+    previous_ = std::move(frame);
+    frames_ = 1;
+    return nullptr;
+  }
+
+  void check_size(const rgbd_frame& frame) const {
+    if (frame.width() != previous_->width() || frame.height() != previous_->height())
+      throw invalid_argument("video_tracker: frame " + std::to_string(frames_) + " is " + std::to_string(frame.width()) + "x" +
+                             std::to_string(frame.height()) + ", frame 0 was " + std::to_string(previous_->width()) + "x" +
+                             std::to_string(previous_->height()));
+  }
+
+  /// At the second frame: calibrates the noise models on frames 0 and 1, then starts the
+  /// tracker on frame 0.
+  template <class Sink>
+  void begin(const rgbd_frame& frame, Sink& sink) {
+    if (tracker_) return;
+    region_ = params_.static_camera;
+    std::optional<track::noise_static_test> noise = params_.noise_aware;
+    if (params_.calibrate_noise && (noise || (region_ && region_->noise)))
+      if (const double s = estimate_noise_scale(*previous_, frame, noise ? noise->noise : *region_->noise); s > 0) {
+        noise_scale_ = s;
+        if (noise) noise->noise.scale *= s;
+        if (region_ && region_->noise) region_->noise->scale *= s;
+      }
+    tracker_.emplace(params_.sampling, track::median_flow_motion{}, video_pruning{params_.pruning, noise}, params_.tracker);
+    tracker_->push(*previous_, sink);
+  }
+
+  template <class Sink>
+  const scene_flow_field* advance(rgbd_frame frame, Sink& sink) {
+    tracker_->push(frame, flow_, nullptr, sink);
+    previous_ = std::move(frame);
+    ++frames_;
+    return &flow_;
+  }
+
+  video_tracking_params params_;
+  flow::scene_flow_solver<Energy> solver_;
+  std::optional<flow::motion_region_params> region_;
+  std::optional<video_dense_tracker> tracker_;
+  std::optional<rgbd_frame> previous_;
+  scene_flow_field flow_;
+  bool has_last_flow_ = false;
+  std::size_t frames_ = 0;
+  double noise_scale_ = 1;
+  static inline const std::vector<trajectory> no_tracks_{};
+};
+
+}  // namespace kintraj::pipeline
+
+#endif  // KINTRAJ_PIPELINE_VIDEO_TRACKER_HPP

@@ -1,0 +1,79 @@
+#include "kintraj/pipeline/tracking_section.hpp"
+
+#include <filesystem>
+#include <string>
+
+#include <catch2/catch.hpp>
+#include <opencv2/core/persistence.hpp>
+
+#include "test_support.hpp"
+
+using kintraj::testing_support::temp_dir;
+
+namespace {
+
+void ts_write_yaml(const std::filesystem::path& p, const std::string& text) {
+  FILE* f = std::fopen(p.string().c_str(), "w");
+  REQUIRE(f != nullptr);
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+}
+
+}  // namespace
+
+TEST_CASE("the tracking section round-trips the settings a program exposes", "[pipeline]") {
+  temp_dir tmp;
+  const auto path = tmp / "model.yml";
+  using params = kintraj::pipeline::video_tracking_params;
+  params a;  // the default
+  params b;
+  b.flow_preset = kintraj::flow::preset::balanced;
+  b.static_camera = kintraj::flow::motion_region_params{};
+  b.static_camera->noise = kintraj::sensor_noise{};
+  b.sampling.stride_px = 3;
+  b.pruning.length = 9;
+  b.pruning.min_spread_m = 0.02;
+  b.noise_aware.reset();
+  params c = b;
+  c.static_camera->noise.reset();
+  for (const params& p : {a, b, c}) {
+    {
+      cv::FileStorage fs(path.string(), cv::FileStorage::WRITE);
+      kintraj::pipeline::write_tracking_section(fs, p);
+    }
+    cv::FileStorage fs(path.string(), cv::FileStorage::READ);
+    const auto back = kintraj::pipeline::read_tracking_section(fs, path);
+    REQUIRE(back);
+    CHECK(back->key() == p.key());  // the key holds every setting
+  }
+}
+
+TEST_CASE("the tracking section: absent is nullopt, older models read with the absolute test, bad ones name the file", "[pipeline]") {
+  temp_dir tmp;
+  const auto path = tmp / "model.yml";
+  ts_write_yaml(path, "%YAML:1.0\n---\nother: 1\n");
+  {
+    cv::FileStorage fs(path.string(), cv::FileStorage::READ);
+    CHECK_FALSE(kintraj::pipeline::read_tracking_section(fs, path));
+  }
+  ts_write_yaml(path, "%YAML:1.0\n---\ntracking:\n   flow_preset: fast\n   static_camera: 1\n   stride_px: 5\n   length: 15\n   min_spread_m: 0.03\n");
+  {
+    cv::FileStorage fs(path.string(), cv::FileStorage::READ);
+    const auto old = kintraj::pipeline::read_tracking_section(fs, path);
+    REQUIRE(old);
+    CHECK_FALSE(old->noise_aware);  // before the noise-aware test
+    REQUIRE(old->static_camera);
+    CHECK_FALSE(old->static_camera->noise);
+  }
+  ts_write_yaml(path, "%YAML:1.0\n---\ntracking:\n   flow_preset: quick\n   static_camera: 0\n   stride_px: 5\n   length: 15\n   min_spread_m: 0.03\n");
+  {
+    cv::FileStorage fs(path.string(), cv::FileStorage::READ);
+    CHECK_THROWS_WITH(kintraj::pipeline::read_tracking_section(fs, path),
+                      Catch::Contains("model.yml") && Catch::Contains("tracking") && Catch::Contains("quick"));
+  }
+  ts_write_yaml(path, "%YAML:1.0\n---\ntracking:\n   flow_preset: fast\n   static_camera: 0\n   stride_px: 0\n   length: 15\n   min_spread_m: 0.03\n");
+  {
+    cv::FileStorage fs(path.string(), cv::FileStorage::READ);
+    CHECK_THROWS_WITH(kintraj::pipeline::read_tracking_section(fs, path), Catch::Contains("model.yml") && Catch::Contains("stride_px"));
+  }
+}

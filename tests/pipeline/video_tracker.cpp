@@ -1,0 +1,218 @@
+#include "kintraj/pipeline/video_tracker.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "kintraj/io/camera_io.hpp"
+#include "kintraj/io/frame_io.hpp"
+#include "kintraj/io/sequence.hpp"
+#include "kintraj/pipeline/online_recognizer.hpp"
+#include "kintraj/pipeline/rgbd_provider.hpp"
+#include "kintraj/pipeline/track_video.hpp"
+#include "kintraj/synth/video.hpp"
+#include "test_support.hpp"
+
+using kintraj::testing_support::temp_dir;
+
+namespace {
+
+// A fronto-parallel textured plane at 1.5 m translating by `t` metres per frame (brightness
+// constancy holds exactly; the true scene flow is t everywhere).
+std::vector<kintraj::rgbd_frame> vt_plane(int frames, const Eigen::Vector3d& t, int w = 96, int h = 72) {
+  const auto cam = kintraj::kinect_v1_camera<double>().scaled(w / 640.0);
+  std::vector<kintraj::rgbd_frame> out;
+  for (int k = 0; k < frames; ++k) {
+    kintraj::rgbd_frame f;
+    f.camera = cam;
+    f.timestamp_s = k / 30.0;
+    f.intensity = kintraj::image<float>(w, h);
+    f.depth_m = kintraj::image<float>(w, h, static_cast<float>(1.5 + k * t.z()));
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const Eigen::Vector3d P = cam.back_project(x, y, 1.5 + k * t.z());
+        const double X = P.x() - k * t.x(), Y = P.y() - k * t.y();
+        f.intensity(x, y) = static_cast<float>(0.5 + 0.18 * std::sin(23 * X + 3 * Y) * std::cos(19 * Y - 5 * X) +
+                                               0.12 * std::sin(41 * X * Y + 7 * Y));
+      }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+bool vt_same_tracks(const std::vector<kintraj::trajectory>& a, const std::vector<kintraj::trajectory>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].id != b[i].id || a[i].start_frame != b[i].start_frame || a[i].points != b[i].points || a[i].pixels != b[i].pixels)
+      return false;
+  return true;
+}
+
+struct vt_source {
+  const std::vector<kintraj::rgbd_frame>* frames;
+  std::size_t i = 0;
+  std::optional<kintraj::rgbd_frame> next() {
+    if (i >= frames->size()) return std::nullopt;
+    return (*frames)[i++];
+  }
+};
+
+}  // namespace
+
+TEST_CASE("video_tracker with the absolute static test is the preset's solver feeding the plain dense tracker", "[pipeline]") {
+  const Eigen::Vector3d t(0.012, -0.006, 0.0);
+  const auto frames = vt_plane(7, t);
+  kintraj::pipeline::video_tracking_params p;
+  p.flow_preset = kintraj::flow::preset::realtime;
+  p.noise_aware.reset();
+  p.pruning.min_spread_m = 0.01;
+  p.pruning.length = 4;
+  p.sampling.stride_px = 4;
+
+  std::vector<kintraj::trajectory> mine, plain;
+  auto to_mine = [&](kintraj::trajectory&& x) { mine.push_back(std::move(x)); };
+  kintraj::pipeline::video_tracker<> tracker(p);
+  CHECK(tracker.push(frames[0], to_mine) == nullptr);
+  CHECK(tracker.live().empty());  // the tracker starts at the second frame (noise calibration)
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    const kintraj::scene_flow_field* v = tracker.push(frames[i], to_mine);
+    REQUIRE(v != nullptr);
+    CHECK(v->width() == 96);
+    CHECK_FALSE(tracker.live().empty());
+  }
+  tracker.finish(to_mine);
+  CHECK(tracker.frames() == frames.size());
+  CHECK(tracker.noise_scale() == 1.0);  // no noise model in use: nothing calibrated
+
+  auto solver = kintraj::flow::make_solver(p.flow_preset);
+  kintraj::track::dense_tracker<> reference(p.sampling, {}, p.pruning, p.tracker);
+  auto to_plain = [&](kintraj::trajectory&& x) { plain.push_back(std::move(x)); };
+  reference.push(frames[0], to_plain);
+  for (std::size_t i = 1; i < frames.size(); ++i) reference.push(frames[i], solver.solve(frames[i - 1], frames[i]), nullptr, to_plain);
+  reference.finish(to_plain);
+  REQUIRE(mine.size() > 20);
+  CHECK(vt_same_tracks(mine, plain));
+  CHECK(tracker.statistics().seeded == reference.statistics().seeded);
+}
+
+TEST_CASE("video_tracker with the noise-aware test is noise_aware_pruning with the calibrated noise", "[pipeline]") {
+  // Depth noise on a still plane: the calibration measures it, and the tracker then prunes
+  // exactly as a dense tracker with noise_aware_pruning at that scale.
+  auto frames = vt_plane(6, {0.02, 0.0, 0.0});
+  std::uint64_t s = 7;
+  for (auto& f : frames)
+    for (int y = 0; y < f.height(); ++y)
+      for (int x = 0; x < f.width(); ++x) {
+        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+        f.depth_m(x, y) += static_cast<float>(0.004 * ((static_cast<double>(s >> 11) / 9007199254740992.0) - 0.5));
+      }
+  kintraj::pipeline::video_tracking_params p;  // the default: noise-aware, calibrated
+  p.pruning.length = 4;
+  REQUIRE(p.noise_aware);
+  kintraj::pipeline::video_tracker<> tracker(p);
+  std::vector<kintraj::trajectory> mine, reference_out;
+  auto to_mine = [&](kintraj::trajectory&& x) { mine.push_back(std::move(x)); };
+  for (const auto& f : frames) tracker.push(f, to_mine);
+  tracker.finish(to_mine);
+  const double scale = kintraj::estimate_noise_scale(frames[0], frames[1], p.noise_aware->noise);
+  REQUIRE(scale > 0);
+  CHECK(tracker.noise_scale() == scale);
+
+  kintraj::track::noise_aware_pruning pruning{p.pruning, *p.noise_aware};
+  pruning.static_test.noise.scale *= scale;
+  kintraj::track::dense_tracker<kintraj::track::grid_sampling, kintraj::track::median_flow_motion, kintraj::track::noise_aware_pruning>
+      reference(p.sampling, {}, pruning, p.tracker);
+  auto solver = kintraj::flow::make_solver(p.flow_preset);
+  auto to_ref = [&](kintraj::trajectory&& x) { reference_out.push_back(std::move(x)); };
+  reference.push(frames[0], to_ref);
+  for (std::size_t i = 1; i < frames.size(); ++i) reference.push(frames[i], solver.solve(frames[i - 1], frames[i]), nullptr, to_ref);
+  reference.finish(to_ref);
+  CHECK(vt_same_tracks(mine, reference_out));
+  CHECK(tracker.statistics().verdicts == reference.statistics().verdicts);
+}
+
+TEST_CASE("video_tracker follows given flows exactly and refuses a flow of another size", "[pipeline]") {
+  const Eigen::Vector3d t(0.015, 0.0, 0.0);
+  const auto frames = vt_plane(5, t);
+  kintraj::pipeline::video_tracking_params p;
+  p.noise_aware.reset();
+  p.pruning.min_spread_m = 0.01;
+  p.pruning.length = 3;
+  kintraj::scene_flow_field truth(96, 72);
+  truth.vx.fill(static_cast<float>(t.x()));
+  truth.vy.fill(0.f);
+  truth.vz.fill(0.f);
+  vt_source src{&frames};
+  const auto tracks = kintraj::pipeline::track_video(src, [&](std::size_t) { return truth; }, p);
+  REQUIRE(tracks.size() > 20);
+  for (const auto& tr : tracks)
+    for (std::size_t i = 1; i < tr.size(); ++i) CHECK((tr.points[i] - tr.points[i - 1] - t).norm() < 1e-6);
+
+  kintraj::pipeline::video_tracker<> tracker(p);
+  auto ignore = [](kintraj::trajectory&&) {};
+  tracker.push(frames[0], ignore);
+  CHECK_THROWS_WITH(tracker.push(frames[1], kintraj::scene_flow_field(48, 36), ignore), Catch::Contains("48x36"));
+}
+
+TEST_CASE("video_tracker refuses bad settings and a one-frame video", "[pipeline]") {
+  kintraj::pipeline::video_tracking_params bad;
+  bad.sampling.stride_px = 0;
+  CHECK_THROWS_WITH(kintraj::pipeline::video_tracker<>(bad), Catch::Contains("stride_px"));
+  bad = {};
+  bad.pruning.length = -1;
+  CHECK_THROWS_AS(kintraj::pipeline::video_tracker<>(bad), kintraj::invalid_argument);
+  kintraj::pipeline::video_tracker<> one;
+  auto ignore = [](kintraj::trajectory&&) {};
+  one.push(vt_plane(1, {0, 0, 0})[0], ignore);
+  CHECK_THROWS_WITH(one.finish(ignore), Catch::Contains("one-frame"));
+}
+
+TEST_CASE("one tracker default: online recognition tracks with the settings of track_video and of the sequence provider", "[pipeline]") {
+  // The key holds every setting, so equal keys are equal settings.
+  CHECK(kintraj::pipeline::online_params{}.tracking.key() == kintraj::pipeline::video_tracking_params{}.key());
+}
+
+TEST_CASE("the gesture pipeline's tracking of a sequence folder, from the headers alone", "[pipeline][slow]") {
+  // What kintraj_gesture does with a sequence manifest entry (pipeline::rgbd_sequence_provider
+  // with the default settings), what kintraj_track does (track_video over the folder) and a
+  // stream through video_tracker (online recognition) give the same trajectories of a
+  // rendered 160x120 gesture, and they follow the hand.
+  temp_dir tmp;
+  kintraj::synth::sequence_spec spec;
+  spec.motion.kind = kintraj::synth::gesture::ring;
+  spec.width = 160;
+  spec.height = 120;
+  spec.fps = 10;
+  const kintraj::synth::video v(spec);
+  const auto dir = tmp / "ring";
+  std::filesystem::create_directories(dir / "rgb");
+  std::filesystem::create_directories(dir / "depth");
+  kintraj::io::write_camera(dir / "camera.yaml", spec.camera(), spec.fps);
+  for (int i = 0; i < v.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", i);
+    kintraj::io::write_rgbd_frame(dir / "rgb" / name, dir / "depth" / name, v.frame(i));
+  }
+
+  const auto provided = kintraj::pipeline::rgbd_sequence_provider({}, {}, 10.0).tracks(dir);
+  kintraj::io::rgbd_sequence seq(dir);
+  const auto tracked = kintraj::pipeline::track_video(seq);
+  kintraj::io::rgbd_sequence stream(dir);
+  kintraj::pipeline::video_tracker<> tracker(kintraj::pipeline::online_params{}.tracking);
+  std::vector<kintraj::trajectory> streamed;
+  auto sink = [&](kintraj::trajectory&& x) { streamed.push_back(std::move(x)); };
+  while (auto f = stream.next()) tracker.push(std::move(*f), sink);
+  tracker.finish(sink);
+
+  INFO(provided.size() << " tracks");
+  REQUIRE(provided.size() >= 3);
+  CHECK(vt_same_tracks(provided, tracked));
+  CHECK(vt_same_tracks(provided, streamed));
+  // The accepted tracks move (the static test), by at least a centimetre end to end on average.
+  double travel = 0;
+  for (const auto& t : provided) travel += (t.points.back() - t.points.front()).norm();
+  CHECK(travel / static_cast<double>(provided.size()) > 0.01);
+}
