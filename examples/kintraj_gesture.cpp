@@ -48,8 +48,10 @@
 #include <kintraj/detail/progress.hpp>
 #include <kintraj/kintraj.hpp>
 #include <kintraj/pipeline/extraction.hpp>
+#include <kintraj/pipeline/tracking_section.hpp>
 
 #include "cli.hpp"
+#include "tracking_options.hpp"
 
 namespace fs = std::filesystem;
 namespace cli = kintraj::cli;
@@ -74,40 +76,10 @@ struct options {
   /// (kinematics/motion_normalisation.hpp).
   bool normalise = false;
   kinematics::kinematic_params kin{};
-  /// RGB-D sequences (sequence manifests, predict --sequence): scene flow + dense tracker.
+  /// RGB-D sequences (sequence manifests, predict --sequence): scene flow + dense tracker,
+  /// with the library's one tracker default (pipeline/video_tracker.hpp).
   pipeline::video_tracking_params tracking{};
 };
-
-/// The tracker defaults of sequence inputs: the `fast` flow and the noise-aware static test
-/// (track/noise_aware_pruning.hpp, Kinect v1 noise calibrated on each video's first two frames;
-/// docs/trajectories.md, docs/results.md); 3 cm is the absolute threshold of --static-test spread.
-pipeline::video_tracking_params default_tracking() {
-  pipeline::video_tracking_params t;
-  t.flow_preset = flow::preset::fast;
-  t.pruning.min_spread_m = 0.03;
-  t.noise_aware = track::noise_static_test{};
-  return t;
-}
-
-bool on_off(const std::string& flag, const std::string& v) {
-  if (v != "on" && v != "off") throw invalid_argument(flag + ": expected on or off, got '" + v + "'");
-  return v == "on";
-}
-
-/// --static-test noise|spread: the noise-aware static test (track/noise_aware_pruning.hpp,
-/// Kinect v1 noise calibrated on the first two frames) or the absolute --min-spread.
-void set_static_test(pipeline::video_tracking_params& t, const std::string& v) {
-  if (v != "noise" && v != "spread") throw invalid_argument("--static-test: expected noise or spread, got '" + v + "'");
-  t.noise_aware = v == "noise" ? std::optional<track::noise_static_test>(track::noise_static_test{}) : std::nullopt;
-}
-
-/// --region-noise on|off: the static-camera motion region's depth threshold relative to the
-/// sensor noise (flow/motion_region.hpp) or the absolute 3 cm; needs the static camera.
-void set_region_noise(pipeline::video_tracking_params& t, const std::string& v) {
-  const bool on = on_off("--region-noise", v);
-  if (on && !t.static_camera) throw invalid_argument("--region-noise on needs --static-camera on");
-  if (t.static_camera) t.static_camera->noise = on ? std::optional<sensor_noise>(sensor_noise{}) : std::nullopt;
-}
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -561,11 +533,7 @@ int train(const options& o) {
        << "min_speed_mps" << o.kin.min_speed_mps << "min_height_m" << o.kin.min_height_m << "compress_tails" << int(o.kin.compress_tails)
        << "window" << o.window << "stride" << o.stride << "channels" << o.channels << "features" << o.features
        << "pyramid" << o.pyramid << "normalise" << int(o.normalise) << "}";
-    fs << "tracking" << "{" << "flow_preset" << flow::to_string(o.tracking.flow_preset)
-       << "static_camera" << int(o.tracking.static_camera.has_value()) << "stride_px" << o.tracking.sampling.stride_px
-       << "length" << o.tracking.pruning.length << "min_spread_m" << o.tracking.pruning.min_spread_m
-       << "noise_aware" << int(o.tracking.noise_aware.has_value())
-       << "region_noise" << int(o.tracking.static_camera && o.tracking.static_camera->noise) << "}";
+    pipeline::write_tracking_section(fs, o.tracking);
   });
   std::printf("trained on %zu videos, %zu classes (C = %g); model written to %s\n", d.videos.size(), d.classes.size(), m.chosen_c(), o.model.c_str());
   return 0;
@@ -590,17 +558,8 @@ int predict(options o) {
     if (!n["features"].empty()) o.features = static_cast<std::string>(n["features"]);  // older models: the paper's scalars
     if (!n["pyramid"].empty()) o.pyramid = static_cast<int>(n["pyramid"]);
     o.normalise = !n["normalise"].empty() && static_cast<int>(n["normalise"]) != 0;  // older models: off
-    if (const auto t = fs["tracking"]; !t.empty()) {  // the tracker the model was trained with
-      o.tracking.flow_preset = flow::preset_from_string(static_cast<std::string>(t["flow_preset"]));
-      o.tracking.static_camera = static_cast<int>(t["static_camera"]) ? std::optional<flow::motion_region_params>(flow::motion_region_params{}) : std::nullopt;
-      o.tracking.sampling.stride_px = static_cast<int>(t["stride_px"]);
-      o.tracking.pruning.length = static_cast<int>(t["length"]);
-      o.tracking.pruning.min_spread_m = static_cast<double>(t["min_spread_m"]);
-      // Older models: the absolute static threshold, no noise-aware region.
-      set_static_test(o.tracking, !t["noise_aware"].empty() && static_cast<int>(t["noise_aware"]) ? "noise" : "spread");
-      if (o.tracking.static_camera)
-        set_region_noise(o.tracking, !t["region_noise"].empty() && static_cast<int>(t["region_noise"]) ? "on" : "off");
-    }
+    // The tracker the model was trained with (older models: the absolute static test).
+    if (auto t = pipeline::read_tracking_section(fs, o.model)) o.tracking = *t;
   });
   if (!o.extracted.empty()) {
     // Every video of an extraction folder made with the model's descriptor settings: one
@@ -634,18 +593,22 @@ int predict(options o) {
 // evaluate leave-one-subject-out, as the paper's Tables 1-3 and Fig. 7, or by another
 // protocol (--protocol train:3 on 4 subjects: Table 4).
 
+/// The demo's tracker settings (see demo_options::tracking).
+pipeline::video_tracking_params demo_tracking() {
+  pipeline::video_tracking_params t;
+  t.static_camera = flow::motion_region_params{};
+  t.noise_aware.reset();
+  return t;
+}
+
 struct demo_options {
   std::string report = "kintraj-demo";
   synth::dataset_options data{};
-  flow::preset flow_preset = flow::preset::fast;
-  int stride = 5, length = 15;
-  /// Static-track threshold, metres: above the Kinect's axial noise at the wall (about
-  /// 1.6 cm at 3.2 m), so sensor jitter on the static background is not taken for motion.
-  double min_spread_m = 0.03;
-  std::string static_test = "spread";  ///< noise | spread (see set_static_test; docs/results.md measures both: spread is the better at the default difficulty, noise under more sensor noise)
-  bool region_noise = false;
+  /// The library's tracker default with the demo's fixed camera (the motion region) and the
+  /// absolute 3 cm static test (docs/results.md measures both tests: spread is the better at
+  /// the default difficulty, noise under more sensor noise).
+  pipeline::video_tracking_params tracking = demo_tracking();
   bool strict = false;
-  bool roi = true;
   std::string protocol = "loso";
   options learning{};
 };
@@ -684,19 +647,12 @@ int demo(const demo_options& d) {
   std::printf("kintraj demo: %zu synthetic RGB-D videos (%d subjects x %zu gestures x %d repetitions), %dx%d at %g fps, %zu frames\n",
               specs.size(), d.data.subjects, d.data.gestures.size(), d.data.repetitions, d.data.width, d.data.height,
               d.data.fps, total_frames);
+  const pipeline::video_tracking_params& tp = d.tracking;
+  const bool region_noise = tp.static_camera && tp.static_camera->noise;
   std::printf("pipeline: scene flow (%s preset%s) -> dense trajectories (W = %d px, L = %d, static test %s) -> kinematic words (k = %d) -> %s SVM\n",
-              flow::to_string(d.flow_preset), d.roi ? (d.region_noise ? ", noise-aware static-camera motion region" : ", static-camera motion region") : "",
-              d.stride, d.length, d.static_test == "noise" ? "noise-aware" : "absolute spread", d.learning.codebook, d.learning.kernel.c_str());
+              flow::to_string(tp.flow_preset), tp.static_camera ? (region_noise ? ", noise-aware static-camera motion region" : ", static-camera motion region") : "",
+              tp.sampling.stride_px, tp.pruning.length, tp.noise_aware ? "noise-aware" : "absolute spread", d.learning.codebook, d.learning.kernel.c_str());
   std::fflush(stdout);
-
-  pipeline::video_tracking_params tp;
-  tp.flow_preset = d.flow_preset;
-  tp.sampling.stride_px = d.stride;
-  tp.pruning.length = d.length;
-  tp.pruning.min_spread_m = d.min_spread_m;
-  if (d.roi) tp.static_camera = flow::motion_region_params{};
-  set_static_test(tp, d.static_test);
-  if (d.roi) set_region_noise(tp, d.region_noise ? "on" : "off");
 
   std::vector<learn::video_features> videos(specs.size());
   std::vector<std::size_t> track_counts(specs.size());
@@ -738,15 +694,15 @@ int demo(const demo_options& d) {
 
   const auto r = learn::cross_validate(videos, labels, sorted, folds, classifier(d.learning));
   auto params = params_json(d.learning);
-  params.emplace_back("flow_preset", std::string("\"") + flow::to_string(d.flow_preset) + "\"");
+  params.emplace_back("flow_preset", std::string("\"") + flow::to_string(tp.flow_preset) + "\"");
   params.emplace_back("difficulty", std::to_string(d.data.difficulty));
   params.emplace_back("noise", std::to_string(d.data.noise()));
   params.emplace_back("variation", std::to_string(d.data.variation()));
   params.emplace_back("size", "\"" + std::to_string(d.data.width) + "x" + std::to_string(d.data.height) + "\"");
-  params.emplace_back("tracker_stride", std::to_string(d.stride));
-  params.emplace_back("tracker_length", std::to_string(d.length));
-  params.emplace_back("static_test", "\"" + d.static_test + "\"");
-  params.emplace_back("region_noise", d.region_noise ? "true" : "false");
+  params.emplace_back("tracker_stride", std::to_string(tp.sampling.stride_px));
+  params.emplace_back("tracker_length", std::to_string(tp.pruning.length));
+  params.emplace_back("static_test", tp.noise_aware ? "\"noise\"" : "\"spread\"");
+  params.emplace_back("region_noise", region_noise ? "true" : "false");
   params.emplace_back("normalise", d.learning.normalise ? "true" : "false");
   const auto rep = fold_report(r, folds, per_fold, labels, subjects, sorted, d.protocol, params);
   std::printf("\n");
@@ -760,7 +716,7 @@ int demo(const demo_options& d) {
   const synth::video v0(specs.front());
   const int mid = v0.size() / 2;
   const rgbd_frame fa = v0.frame(mid), fb = v0.frame(mid + 1);
-  auto solver = flow::make_solver(d.flow_preset);
+  auto solver = flow::make_solver(tp.flow_preset);
   const scene_flow_field sf = solver.solve(fa, fb);
   const cv::Mat panel = scene_flow_panel(sf, to_optical_flow(sf, fa.depth_m, fa.camera));
   io::write_image_file(fs::path(d.report) / "scene_flow.png", panel);
@@ -785,10 +741,10 @@ int demo(const demo_options& d) {
 // The command line (examples/common/cli.hpp): every option of every subcommand is checked by
 // a validator before any work, so a bad value fails at once (exit 2) whatever the data size.
 
-/// The option texts applied after parsing (their order matters: presets first, then the
-/// static camera before the region noise).
+/// The option texts applied after parsing (their order matters: the feature preset first).
 struct option_texts {
-  std::string flow_preset, static_camera = "off", static_test, region_noise = "off", strict = "off", normalise = "off";
+  cli::tracking_texts tracking;  ///< --flow-preset, --static-camera, ... (tracking_options.hpp)
+  std::string strict = "off", normalise = "off";
   std::string window = "0:5";  ///< --window-frames L[:STRIDE]
   std::string feature_preset = "paper";
 };
@@ -850,16 +806,7 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_cl
   c.add_option("--feature-preset", t.feature_preset,
                "paper: whole trajectories, one channel, k = 250; skeleton: 30-frame windows, joint groups, body frame")
       ->check(cli::one_of({"paper", "skeleton"}));
-  cli::add_flow_preset(c, t.flow_preset);
-  c.add_option("--static-camera", t.static_camera, "Solve the flow only where the frames change (a fixed camera)")
-      ->check(on_off_values);
-  cli::add_track_stride(c, o.tracking.sampling.stride_px);
-  cli::add_track_length(c, o.tracking.pruning.length);
-  cli::add_min_spread(c, o.tracking.pruning.min_spread_m);
-  c.add_option("--static-test", t.static_test, "noise: relative to the sensor noise at the track's depth; spread: --min-spread")
-      ->check(cli::one_of({"noise", "spread"}));
-  c.add_option("--region-noise", t.region_noise, "Static-camera region threshold relative to the sensor noise (needs --static-camera on)")
-          ->check(on_off_values);
+  cli::add_tracking_options(c, o.tracking, t.tracking);
   c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(on_off_values);
   c.add_option("--channels", o.channels, "all, or track-id groups 0-3/4-7/...")
                        ->check(cli::parsed_by(
@@ -923,11 +870,7 @@ void finish_learning_options(const CLI::App& c, options& o, const option_texts& 
     }
     o.preset = t.feature_preset;
     if (given("--window-frames")) parse_window(t.window, o.window, o.stride);
-    o.tracking.flow_preset = flow::preset_from_string(t.flow_preset);
-    o.tracking.static_camera =
-        t.static_camera == "on" ? std::optional<flow::motion_region_params>(flow::motion_region_params{}) : std::nullopt;
-    set_static_test(o.tracking, t.static_test);
-    if (given("--region-noise")) set_region_noise(o.tracking, t.region_noise);
+    cli::apply_tracking_options(t.tracking, o.tracking);
     o.strict = t.strict == "on";
     o.normalise = t.normalise == "on";
   } catch (const invalid_argument& e) {
@@ -945,7 +888,8 @@ void parse_size(const std::string& v, int& w, int& h) {
 
 /// demo's options; its own learning defaults (`d.learning`) and the synthetic data's.
 struct demo_texts {
-  std::string size, gestures, flow_preset, roi = "on", region_noise = "off", strict = "off", normalise = "off";
+  std::string size, gestures, strict = "off", normalise = "off";
+  cli::tracking_texts tracking;
   std::string window = "0";
   double noise = 1, variation = 1;
   CLI::Option *noise_opt = nullptr, *variation_opt = nullptr, *window_opt = nullptr;
@@ -970,14 +914,7 @@ void add_demo_options(CLI::App& c, demo_options& d, demo_texts& t) {
                         ->check(finite);
   c.add_option("--fps", d.data.fps, "Frame rate, frames per second")->check(cli::positive());
   c.add_option("--protocol", d.protocol, "Evaluation protocol")->check(protocol_validator());
-  cli::add_flow_preset(c, t.flow_preset);
-  cli::add_track_stride(c, d.stride);
-  cli::add_track_length(c, d.length);
-  cli::add_min_spread(c, d.min_spread_m);
-  c.add_option("--static-camera", t.roi, "Solve the flow only where the frames change (the motion region)")->check(on_off_values);
-  c.add_option("--static-test", d.static_test, "noise: relative to the sensor noise; spread: the absolute --min-spread")
-      ->check(cli::one_of({"noise", "spread"}));
-  c.add_option("--region-noise", t.region_noise, "Motion-region threshold relative to the sensor noise")->check(on_off_values);
+  cli::add_tracking_options(c, d.tracking, t.tracking);
   c.add_option("--strict", t.strict, "Videos without descriptors are an error, not a warning")->check(on_off_values);
   c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(on_off_values);
   c.add_option("--encoding", d.learning.encoding, "Word assignment")->check(cli::one_of({"hard", "soft"}));
@@ -996,12 +933,9 @@ void finish_demo_options(demo_options& d, const demo_texts& t) {
     if (t.noise_opt->count() > 0) d.data.noise_scale = t.noise;
     if (t.variation_opt->count() > 0) d.data.variation_scale = t.variation;
     if (t.window_opt->count() > 0) parse_window(t.window, d.learning.window, d.learning.stride);
-    d.flow_preset = flow::preset_from_string(t.flow_preset);
-    d.roi = t.roi == "on";
-    d.region_noise = t.region_noise == "on";
+    cli::apply_tracking_options(t.tracking, d.tracking);
     d.strict = t.strict == "on";
     d.learning.normalise = t.normalise == "on";
-    if (d.region_noise && !d.roi) throw invalid_argument("--region-noise on needs --static-camera on");
     d.data.validate();
     learn::protocol::parse(d.protocol);
   } catch (const invalid_argument& e) {
@@ -1024,10 +958,7 @@ int main(int argc, char** argv) {
              "kintraj_gesture predict --model model.yml --sequence recording/");
   app.require_subcommand(1);
   options o;
-  o.tracking = default_tracking();
   option_texts t;
-  t.flow_preset = flow::to_string(o.tracking.flow_preset);
-  t.static_test = o.tracking.noise_aware ? "noise" : "spread";
 
   CLI::App* eval_cmd = app.add_subcommand("eval", "Cross-validate on a dataset manifest and print (and write) the report");
   cli::set_example(*eval_cmd, "kintraj_gesture eval --dataset manifest.csv --protocol train:3 --report report/ --cache cache/");
@@ -1076,7 +1007,6 @@ int main(int argc, char** argv) {
   demo_options d;
   d.learning.command = "eval";
   demo_texts dt;
-  dt.flow_preset = flow::to_string(d.flow_preset);
   CLI::App* demo_cmd = app.add_subcommand("demo", "Render the synthetic RGB-D gesture dataset and run the whole pipeline on it");
   cli::set_example(*demo_cmd, "kintraj_gesture demo --report kintraj-demo --subjects 4 --protocol train:3");
   add_demo_options(*demo_cmd, d, dt);

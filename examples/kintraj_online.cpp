@@ -2,6 +2,9 @@
 //   kintraj_online --model model.yml --sequence DIR [--out decisions.csv] [--every N]
 //                  [--window-s S] [--min-parts N] [--min-score X] [--min-part-spread METRES]
 //                  [--track-stride PX] [--smooth R] [--flow-preset fast|realtime|balanced|accurate]
+//                  [--track-length L] [--min-spread M] [--static-test noise|spread] [--static-camera on|off]
+// The tracker is the library's (pipeline/video_tracker.hpp) with its one default, as in
+// kintraj_track and kintraj_gesture; the model must have been trained with the same settings.
 // (--help lists every option with its default.)
 // Plays the sequence frame by frame through the online recogniser (the same code as
 // kintraj_capture --model) and prints one line per decision, then the labelled segments
@@ -14,10 +17,12 @@
 #include <string>
 #include <vector>
 
+#include <kintraj/detail/progress.hpp>
 #include <kintraj/kintraj.hpp>
 
 #include "cli.hpp"
 #include "sequence_options.hpp"
+#include "tracking_options.hpp"
 
 using namespace kintraj;
 
@@ -25,8 +30,8 @@ namespace {
 
 struct options {
   std::string model, sequence, out;
-  pipeline::online_params online{};
-  std::string flow_preset;
+  pipeline::online_params online{};  ///< online.tracking: the library's one tracker default
+  kintraj::cli::tracking_texts tracking;
   int smooth = 2;
   kintraj::cli::sequence_texts seq;  ///< --camera, --sensor, --fps
 };
@@ -51,17 +56,22 @@ int run(const options& o) {
   std::vector<pipeline::online_decision> decisions;
   std::vector<double> ms;
   using clock = std::chrono::steady_clock;
+  // Progress as every program shows it (detail/progress.hpp): a bar on a terminal, plain
+  // periodic lines in a log or under a scheduler (KINTRAJ_PROGRESS=off|bar|lines).
+  auto progress = kintraj::detail::progress_bar::on_stderr(seq.size(), "frames", "online");
   while (true) {
     std::optional<rgbd_frame> f = seq.next();
     if (!f) break;
     const auto t0 = clock::now();
     const auto d = r.push(std::move(*f));
     ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - t0).count());
+    progress.update(ms.size());
     if (!d) continue;
     decisions.push_back(*d);
     std::fprintf(human, "frame %6d  t %8.3f s  %-12s %8.4f  (%zu parts, %s)\n", d->frame, d->time_s, d->name(names).c_str(), d->score,
                 d->parts, pipeline::to_string(d->kind));
   }
+  progress.finish();
   std::fprintf(human, "segments:\n");
   for (const auto& s : pipeline::decision_segments(pipeline::smooth_decisions(decisions, o.smooth), o.online.every_frames))
     std::fprintf(human, "  frames %6d - %6d  %s\n", s.first_frame, s.last_frame, names[static_cast<std::size_t>(s.label)].c_str());
@@ -89,7 +99,6 @@ int main(int argc, char** argv) {
                "kintraj_online"};
   cli::setup(app, "kintraj_online --model model.yml --sequence recording/ --out decisions.csv --every 10 --window-s 2");
   options o;
-  o.flow_preset = flow::to_string(o.online.tracking.flow_preset);
   app.add_option("--model", o.model, "Online model (kintraj_gesture train)")->required()->check(cli::existing_file("model file"));
   app.add_option("--sequence", o.sequence, "RGB-D sequence folder (docs/formats.md)")
       ->required()
@@ -104,14 +113,13 @@ int main(int argc, char** argv) {
       ->check(cli::in_range(-HUGE_VAL, HUGE_VAL));
   app.add_option("--min-part-spread", o.online.min_spread_m, "A track part counts when its lateral spread is at least this, metres")
       ->check(cli::non_negative());
-  cli::add_track_stride(app, o.online.tracking.sampling.stride_px);
-  cli::add_flow_preset(app, o.flow_preset);
+  cli::add_tracking_options(app, o.online.tracking, o.tracking);
   app.add_option("--smooth", o.smooth, "Segments: mode filter over 2R + 1 decisions")->check(cli::integer(0, 1000));
   return cli::run(app, argc, argv,
                   {{"--preset", "--flow-preset"}, {"--stride", "--track-stride"}, {"--spread", "--min-part-spread"},
                    {"--window", "--window-s"}},
                   [&] {
-                    o.online.tracking.flow_preset = flow::preset_from_string(o.flow_preset);
+                    cli::apply_tracking_options(o.tracking, o.online.tracking);
                     try {
                       o.online.validate();
                     } catch (const invalid_argument& e) {

@@ -2,11 +2,14 @@
 //
 //   kintraj_track --sequence DIR [--camera camera.yaml] --out tracks.csv [--track-stride 5]
 //                 [--track-length 15] [--flow-preset fast|realtime|balanced|accurate] [--flows DIR]
+//                 [--min-spread M] [--static-test noise|spread] [--static-camera on|off]
 //                 [--visualize tracks.png] [--video tracks.avi]      (--help lists every option)
 //
 // DIR is a sequence folder (rgb/ + depth/ folders, or the TUM layout; docs/formats.md).
-// The scene flow between consecutive frames is solved with kintraj::flow::estimate_scene_flow
-// at --flow-preset (default balanced).
+// The tracking is kintraj::pipeline::track_video with the library's one tracker default
+// (pipeline/video_tracker.hpp), the same as kintraj_gesture's on sequences and kintraj_online's,
+// so these tracks given to `kintraj_gesture predict --tracks` give what `--sequence` gives.
+// The video (--video) plays at the sequence's frame rate.
 // --flows DIR reads precomputed scene flows instead of solving them: the i-th .pfm file in
 // natural order is the flow from frame i to frame i+1.  --track-length 0 keeps tracks as long as
 // they last.  The CSV has the header track_id,frame,x,y,z,u,v (docs/formats.md).
@@ -28,6 +31,7 @@
 
 #include "cli.hpp"
 #include "sequence_options.hpp"
+#include "tracking_options.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -35,9 +39,8 @@ using namespace kintraj;
 
 struct arguments {
   fs::path sequence, camera, out, flows, visualize, video;
-  int stride = 5;
-  int length = 15;
-  std::string preset = "balanced";
+  pipeline::video_tracking_params tracking{};  ///< the library's one tracker default
+  kintraj::cli::tracking_texts tracking_texts;
   kintraj::cli::sequence_texts seq;  ///< --sensor, --fps (--camera is `camera`)
 };
 
@@ -88,81 +91,79 @@ int run(const arguments& a) {
                                     std::to_string(flow_files.size()));
   }
   io::refuse_output_equal_to_inputs({a.out, a.visualize, a.video}, inputs);
-  const flow::preset preset = flow::preset_from_string(a.preset);
   // Every check passed: say what the work runs with (camera, depth units, frame rate).
   std::fprintf(stderr, "kintraj_track: %s: %s\n", a.sequence.string().c_str(), sequence.setup().c_str());
 
-  track::grid_sampling sampling;
-  sampling.stride_px = a.stride;
-  track::trajectory_pruning pruning;
-  pruning.length = a.length;
-  track::dense_tracker<> tracker(sampling, {}, pruning);
+  const pipeline::video_tracking_params& tp = a.tracking;
   // Tracks shorter than the accepted length are dropped, so a short sequence gives none:
   // say so instead of reporting "0 trajectories" as if the scene were still.
-  if (const int steps = pruning.min_length > 0 ? pruning.min_length : pruning.length > 0 ? pruning.length : 3;
-      n < static_cast<std::size_t>(steps) + 1)
+  if (const int steps = tp.pruning.min_steps(); n < static_cast<std::size_t>(steps) + 1)
     std::fprintf(stderr, "kintraj_track: warning: %s has %zu frames, but accepted tracks are %d steps long (the track length) "
                  "and need %d frames: no track can be accepted\n", a.sequence.string().c_str(), n, steps, steps + 1);
 
   std::vector<trajectory> tracks;
-  auto sink = [&](trajectory&& t) { tracks.push_back(std::move(t)); };
-
+  track::tracker_statistics st;
   cv::VideoWriter video;
   std::pair<double, double> video_range{1, 2};
   opencv::track_drawing_options drawing;
+  cv::Mat last_colour;
+  int frame_w = 0, frame_h = 0;  // frame 0's size, seen before the first flow is read
+  // The flow from frame i - 1 to frame i, read from the i-th .pfm file.
+  const pipeline::flow_reader read_flow = [&](std::size_t i) {
+    const scene_flow_field flow = io::read_pfm(flow_files[i - 1]);
+    for (const image<float>* c : {&flow.vx, &flow.vy, &flow.vz})
+      for (int y = 0; y < c->height(); ++y)
+        for (int x = 0; x < c->width(); ++x)
+          if (std::isinf((*c)(x, y)))
+            throw file_error(flow_files[i - 1], "holds an infinite value at pixel (" + std::to_string(x) + ", " +
+                                                    std::to_string(y) + "); NaN marks a missing estimate");
+    if (flow.width() != frame_w || flow.height() != frame_h)
+      throw file_error(flow_files[i - 1], "flow is " + std::to_string(flow.width()) + "x" + std::to_string(flow.height()) +
+                                              " but the frames are " + std::to_string(frame_w) + "x" + std::to_string(frame_h));
+    return flow;
+  };
   auto process = [&](const fs::path& video_tmp) {
     detail::progress_bar progress = detail::progress_bar::on_stderr(n);
-    rgbd_frame previous, frame;
-    for (std::size_t i = 0; i < n; ++i) {
-      frame = sequence.frame(i);
-      if (i == 0 && (frame.width() < flow::min_frame_side || frame.height() < flow::min_frame_side))
+    // Per frame: checks, the video and the figure's frame (the tracking is pipeline::track_video's).
+    const pipeline::video_observer observe = [&](const pipeline::video_step& s) {
+      const rgbd_frame& frame = s.frame;
+      if (s.index == 0 && (frame.width() < flow::min_frame_side || frame.height() < flow::min_frame_side))
         throw file_error(sequence.files(0).colour, "is " + std::to_string(frame.width()) + "x" +
                                                        std::to_string(frame.height()) + ", too small: tracking needs at least " +
                                                        std::to_string(flow::min_frame_side) + " pixels each way");
-      if (frame.valid_depth_count() == 0) throw file_error(sequence.files(i).depth, "no valid depth (every pixel is 0)");
-      if (i == 0) {
-        tracker.push(frame, sink);
-      } else if (!flow_files.empty()) {
-        const scene_flow_field flow = io::read_pfm(flow_files[i - 1]);
-        for (const image<float>* c : {&flow.vx, &flow.vy, &flow.vz})
-          for (int y = 0; y < c->height(); ++y)
-            for (int x = 0; x < c->width(); ++x)
-              if (std::isinf((*c)(x, y)))
-                throw file_error(flow_files[i - 1], "holds an infinite value at pixel (" + std::to_string(x) + ", " +
-                                                        std::to_string(y) + "); NaN marks a missing estimate");
-        if (flow.width() != frame.width() || flow.height() != frame.height())
-          throw file_error(flow_files[i - 1], "flow is " + std::to_string(flow.width()) + "x" +
-                                                  std::to_string(flow.height()) + " but the frames are " +
-                                                  std::to_string(frame.width()) + "x" + std::to_string(frame.height()));
-        tracker.push(frame, flow, nullptr, sink);
-      } else {
-        tracker.push(frame, flow::estimate_scene_flow(previous, frame, preset), nullptr, sink);
+      if (s.index == 0) {
+        frame_w = frame.width();
+        frame_h = frame.height();
       }
-      if (flow_files.empty()) previous = frame;
+      if (frame.valid_depth_count() == 0)
+        std::fprintf(stderr, "kintraj_track: warning: %s: no valid depth (every pixel is 0): no flow from this frame, tracks stop here\n",
+                     sequence.files(s.index).depth.string().c_str());
       if (!video_tmp.empty()) {
         cv::Mat img = colour_to_mat_bgr(frame);
-        if (i == 0) {
+        if (s.index == 0) {
           video_range = frame_depth_range(frame);
-          video.open(video_tmp.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 15.0, img.size());
+          video.open(video_tmp.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), sequence.fps(), img.size());
           if (!video.isOpened()) throw file_error(a.video, "cannot open the video for writing (MJPG)");
         }
-        opencv::draw_tracks(img, tracker.live(), video_range, drawing);
+        opencv::draw_tracks(img, s.live, video_range, drawing);
         video.write(img);
       }
-      progress.update(i + 1);
-    }
-    tracker.finish(sink);
+      if (s.index + 1 == n) last_colour = colour_to_mat_bgr(frame);
+      st = s.statistics;
+      progress.update(s.index + 1);
+    };
+    tracks = flow_files.empty() ? pipeline::track_video(sequence, tp, observe) : pipeline::track_video(sequence, read_flow, tp, observe);
     progress.finish();
     if (video.isOpened()) video.release();
 
     if (!a.visualize.empty()) {
       // The tracks present in the last L frames (all of them for unbounded tracks), over the last frame.
       const int last = static_cast<int>(n) - 1;
-      const int window = a.length > 0 ? a.length : last;
+      const int window = tp.pruning.length > 0 ? tp.pruning.length : last;
       std::vector<trajectory> recent;
       for (const auto& t : tracks)
         if (t.end_frame() - 1 >= last - window) recent.push_back(t);
-      const cv::Mat figure = opencv::track_figure(colour_to_mat_bgr(frame), recent, drawing);
+      const cv::Mat figure = opencv::track_figure(last_colour, recent, drawing);
       io::write_image_file(a.visualize, figure);
     }
     io::write_trajectories(a.out, tracks);
@@ -170,7 +171,6 @@ int run(const arguments& a) {
   if (a.video.empty()) process({});
   else io::write_atomically(a.video, process);
 
-  const auto& st = tracker.statistics();
   // With "--out -" standard output carries the CSV: the summary goes to stderr.
   std::fprintf(io::is_standard_output(a.out) ? stderr : stdout, "%zu frames, %zu tracks started, %zu trajectories written to %s\n",
                n, st.seeded, tracks.size(), a.out.c_str());
@@ -192,9 +192,7 @@ int main(int argc, char** argv) {
       ->check(cli::existing_file("camera file"));
   cli::add_sequence_options(app, a.seq, /*with_camera=*/false);
   app.add_option("--out", out, "Trajectories as CSV, track_id,frame,x,y,z,u,v ('-': standard output)")->required();
-  cli::add_track_stride(app, a.stride);
-  cli::add_track_length(app, a.length);
-  cli::add_flow_preset(app, a.preset);
+  cli::add_tracking_options(app, a.tracking, a.tracking_texts);
   app.add_option("--flows", flows, "Read precomputed scene flows (.pfm, natural order) instead of solving them")
       ->check(cli::existing_folder("flow folder"));
   app.add_option("--visualize", visualize, "A picture of the last frame's tracks (PNG)");
@@ -207,6 +205,7 @@ int main(int argc, char** argv) {
                     a.flows = flows;
                     a.visualize = visualize;
                     a.video = video;
+                    cli::apply_tracking_options(a.tracking_texts, a.tracking);
                     return run(a);
                   });
 }

@@ -193,12 +193,21 @@ struct bad_case {
   std::vector<std::string> must_not_exist;
   int max_lines = 1;
   std::function<void()> prepare;  ///< builds case-specific inputs (e.g. a dataset folder)
+  /// Input the program must get through: exit 0 with a warning line matching `expect`
+  /// (e.g. a frame without depth: no flow for that step, not the end of the run).
+  bool tolerated = false;
 
   bad_case(std::string n, std::vector<std::string> a, std::string e, std::vector<std::string> absent = {}, int lines = 1,
            std::function<void()> p = {})
       : name(std::move(n)), args(std::move(a)), expect(std::move(e)), must_not_exist(std::move(absent)), max_lines(lines),
         prepare(std::move(p)) {}
 };
+
+/// `c` as a case the program must get through with a warning.
+bad_case tolerated(bad_case c) {
+  c.tolerated = true;
+  return c;
+}
 
 std::vector<bad_case> kintraj_flow_cases(const inputs& in, const fs::path& out) {
   const std::string o = (out / "flow.pfm").string();
@@ -364,8 +373,8 @@ std::vector<bad_case> kintraj_track_cases(const inputs& in, const fs::path& out)
       {"empty depth PNG", track(seq), "000001\\.png: file is empty", {o}, 1, sequence(3, 48, 36, [=] { write_text(d1, ""); })},
       {"8-bit depth", track(seq), "000001\\.png: depth must be 16-bit", {o}, 1,
        sequence(3, 48, 36, [=] { write_png(d1, cv::Mat(36, 48, CV_8UC1, cv::Scalar(9))); })},
-      {"all depth missing in a frame", track(seq), "000001\\.png: no valid depth", {o}, 1,
-       sequence(3, 48, 36, [=] { write_png(d1, cv::Mat(36, 48, CV_16UC1, cv::Scalar(0))); })},
+      tolerated({"all depth missing in a frame", track(seq), "000001\\.png: no valid depth", {}, 1,
+                 sequence(3, 48, 36, [=] { write_png(d1, cv::Mat(36, 48, CV_16UC1, cv::Scalar(0))); })}),
       {"frames differ in size", track(seq), "000001\\.png: image is 40x30 but .* is 48x36", {o}, 1,
        sequence(3, 48, 36, [=] {
          write_png(seq / "rgb" / "000001.png", colour_image(40, 30));
@@ -511,6 +520,17 @@ int run_cases(const std::string& program, const std::string& path, const std::ve
     args.insert(args.end(), c.args.begin(), c.args.end());
     const run_result r = run(args, work);
     std::vector<std::string> problems;
+    if (c.tolerated) {
+      if (r.timed_out || r.signalled || r.status != 0) problems.push_back("exit status " + std::to_string(r.status) + ", expected 0");
+      bool warned = false;
+      for (const auto& l : lines_of(r.err)) warned = warned || (l.find(": warning: ") != std::string::npos && std::regex_search(l, std::regex(c.expect)));
+      if (!warned) problems.push_back("no warning on stderr matches '" + c.expect + "'");
+      std::printf("%s %s: %s (tolerated: exit %d, %.2f s)\n", problems.empty() ? "ok  " : "FAIL", program.c_str(), c.name.c_str(),
+                  r.status, r.seconds);
+      for (const auto& p : problems) std::printf("     problem: %s\n     stderr: %s\n", p.c_str(), r.err.c_str());
+      failures += !problems.empty();
+      continue;
+    }
     if (r.timed_out) problems.push_back("no exit within 30 s (hang)");
     else if (r.signalled) problems.push_back("killed by signal " + std::to_string(r.status) + " (" + strsignal(r.status) + ")");
     else if (r.status == 0) problems.push_back("exit status 0");

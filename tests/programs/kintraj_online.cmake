@@ -28,7 +28,7 @@ set_tests_properties(programs.kintraj_online.names_the_model PROPERTIES TIMEOUT 
 include("${CMAKE_CURRENT_LIST_DIR}/scripts/cli_tests.cmake")
 set(_ko_ok --model "${CMAKE_CURRENT_LIST_DIR}/data/tiny_rgb.png" --sequence "${CMAKE_CURRENT_LIST_DIR}/data")
 kintraj_cli_tests(kintraj_online
-  HELP_REGEX "--every INT=10.*--window-s FLOAT=2.*--min-part-spread FLOAT=0.02.*--track-stride INT=5.*--flow-preset TEXT:\\{fast,realtime,balanced,accurate\\}=fast"
+  HELP_REGEX "--every INT=10.*--window-s FLOAT=2.*--min-part-spread FLOAT=0.02.*--flow-preset TEXT:\\{fast,realtime,balanced,accurate\\}=fast.*--track-stride INT=5.*--track-length INT=15.*--min-spread FLOAT=0.03.*--static-test TEXT:\\{noise,spread\\}=noise"
   TYPO ${_ko_ok} --evry 5  TYPO_REGEX "unknown option '--evry'"
   ENUM ${_ko_ok} --flow-preset turbo  ENUM_REGEX "--flow-preset: unknown preset 'turbo' \\(expected fast, realtime, balanced or accurate\\)"
   MISSING --model "${CMAKE_CURRENT_BINARY_DIR}/no_model.yml" --sequence "${CMAKE_CURRENT_LIST_DIR}/data"

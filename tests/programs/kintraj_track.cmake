@@ -12,9 +12,18 @@ if(TARGET kintraj_track)
   set(_kt_seq "${CMAKE_CURRENT_SOURCE_DIR}/programs/data")
   set(_kt_out "${CMAKE_CURRENT_BINARY_DIR}/kintraj_track_cli.csv")
   kintraj_cli_tests(kintraj_track
-    HELP_REGEX "--track-stride INT=5.*--track-length INT=15.*--flow-preset TEXT:\\{fast,realtime,balanced,accurate\\}=balanced"
+    HELP_REGEX "--flow-preset TEXT:\\{fast,realtime,balanced,accurate\\}=fast.*--track-stride INT=5.*--track-length INT=15.*--min-spread FLOAT=0.03.*--static-test TEXT:\\{noise,spread\\}=noise.*--static-camera TEXT:\\{on,off\\}=off"
     TYPO --sequence ${_kt_seq} --out ${_kt_out} --lenght 3  TYPO_REGEX "unknown option '--lenght'"
     ENUM --sequence ${_kt_seq} --out ${_kt_out} --flow-preset=quick  ENUM_REGEX "--flow-preset: unknown preset 'quick' \\(expected fast, realtime, balanced or accurate\\)"
     MISSING --sequence ${CMAKE_CURRENT_BINARY_DIR}/no_such_sequence --out ${_kt_out}
     MISSING_REGEX "--sequence: .*no_such_sequence: sequence folder not found")
+endif()
+
+# One tracker configuration (issue 18): kintraj_track + predict --tracks == predict --sequence.
+if(TARGET kintraj_track AND TARGET kintraj_gesture AND TARGET kintraj_synth)
+  add_test(NAME programs.kintraj_track.same_as_gesture
+    COMMAND ${CMAKE_COMMAND} -DTRACK=$<TARGET_FILE:kintraj_track> -DPROG=$<TARGET_FILE:kintraj_gesture>
+            -DSYNTH=$<TARGET_FILE:kintraj_synth> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/kintraj_track_same_as_gesture
+            -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_track_same_as_gesture_run.cmake")
+  set_tests_properties(programs.kintraj_track.same_as_gesture PROPERTIES TIMEOUT 600 LABELS programs)
 endif()
