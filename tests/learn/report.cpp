@@ -79,3 +79,20 @@ TEST_CASE("reports reject inconsistent inputs", "[learn]") {
   CHECK_THROWS_AS(make_report({0}, {3}, {"a"}, {"x"}, "loso"), kintraj::invalid_argument);
   CHECK(to_json(make_report({0}, {-1}, {"a"}, {"x"}, "loso")).find("\"n_videos\": 0") != std::string::npos);
 }
+
+TEST_CASE("the confusion heat map's title is whole, even for two classes and a long protocol", "[learn]") {
+  // Two classes make the smallest grid: the title "accuracy 87.5% (8 videos, ...)" used to be cut.
+  const auto r = make_report({0, 0, 0, 0, 1, 1, 1, 1}, {0, 0, 0, 1, 1, 1, 1, 1}, {"s1", "s1", "s2", "s2", "s1", "s1", "s2", "s2"},
+                             {"ring", "push"}, "subjects:s01+s02+s03", {});
+  kintraj::detail::text_log texts;
+  const cv::Mat img = render_confusion(r, &texts);
+  REQUIRE_FALSE(texts.empty());
+  CHECK(texts.front().text == "accuracy 87.5%  (8 videos, subjects:s01+s02+s03)");
+  for (const auto& t : texts) {
+    INFO("'" << t.text << "' at " << t.box << " on " << t.canvas);
+    CHECK(t.fits());
+    CHECK(t.canvas == img.size());
+  }
+  // The title is drawn at its full size, not shrunk to fit.
+  CHECK(texts.front().box.width == cv::getTextSize(texts.front().text, cv::FONT_HERSHEY_SIMPLEX, 0.55, 1, nullptr).width);
+}

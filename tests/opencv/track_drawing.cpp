@@ -80,3 +80,23 @@ TEST_CASE("track_figure puts the frame, a colour bar and a square 3-D view side 
   CHECK_NOTHROW(track_figure(frame, {}));
   CHECK_THROWS_AS(track_figure(cv::Mat(), ts), invalid_argument);
 }
+
+TEST_CASE("track_figure cuts no text, from 160x120 to 640x480", "[opencv]") {
+  for (const auto& [w, h] : {std::pair{160, 120}, std::pair{640, 480}}) {
+    const cv::Mat frame(h, w, CV_8UC3, cv::Scalar(40, 40, 40));
+    const std::vector<trajectory> ts = {line_track(1.0, 2.0), line_track(1.5, 1.6)};
+    kintraj::detail::text_log texts;
+    const cv::Mat fig = track_figure(frame, ts, {}, &texts);
+    INFO(w << "x" << h);
+    REQUIRE(fig.rows == h);
+    bool has_3d_label = false;
+    for (const auto& t : texts) {
+      INFO("'" << t.text << "' at " << t.box << " on " << t.canvas);
+      CHECK(t.fits());
+      CHECK(t.box.height >= 5);
+      has_3d_label = has_3d_label || t.text.rfind("3-D view", 0) == 0;
+    }
+    CHECK(has_3d_label);
+    CHECK(texts.size() >= 5 + 3 + 1);  // 5 depth labels, the axis names, the 3-D label
+  }
+}

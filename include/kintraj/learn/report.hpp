@@ -22,6 +22,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "kintraj/detail/figure_text.hpp"
 #include "kintraj/core/error.hpp"
 #include "kintraj/io/atomic_file.hpp"
 #include "kintraj/io/frame_io.hpp"
@@ -184,7 +185,8 @@ inline void print_report(std::FILE* out, const classification_report& r) {
 
 /// A labelled heat map of the row-normalised confusion: white (0) to dark blue (1),
 /// each cell showing its count, class names on both axes, accuracy in the title.
-inline cv::Mat render_confusion(const classification_report& r) {
+/// The canvas is at least as wide as the title (`texts`, when given, receives its text boxes).
+inline cv::Mat render_confusion(const classification_report& r, detail::text_log* texts = nullptr) {
   const int k = static_cast<int>(r.classes.size());
   const int cell = std::clamp(560 / std::max(1, k), 28, 64);
   const int font = cv::FONT_HERSHEY_SIMPLEX;
@@ -192,12 +194,13 @@ inline cv::Mat render_confusion(const classification_report& r) {
   int label_w = 0;
   for (const auto& c : r.classes) label_w = std::max(label_w, cv::getTextSize(c, font, fs, 1, nullptr).width);
   label_w += 16;
-  const int left = label_w + 24, top = label_w + 52, W = left + k * cell + 20, H = top + k * cell + 40;
+  char title[160];
+  std::snprintf(title, sizeof title, "accuracy %.1f%%  (%zu videos, %s)", 100 * r.accuracy, r.n_videos, r.protocol.c_str());
+  const int title_w = cv::getTextSize(title, font, 0.55, 1, nullptr).width;
+  const int left = label_w + 24, top = label_w + 52, W = std::max(left + k * cell + 20, title_w + 20), H = top + k * cell + 40;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   const Eigen::MatrixXd rn = r.row_normalised();
-  char title[128];
-  std::snprintf(title, sizeof title, "accuracy %.1f%%  (%zu videos, %s)", 100 * r.accuracy, r.n_videos, r.protocol.c_str());
-  cv::putText(img, title, {10, 22}, font, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
+  detail::put_text_fitted(img, title, {10, 22}, 0.55, {0, 0, 0}, texts, W - 20, font);
   for (int i = 0; i < k; ++i)
     for (int j = 0; j < k; ++j) {
       const double v = rn(i, j);
@@ -223,7 +226,7 @@ inline cv::Mat render_confusion(const classification_report& r) {
   }
   cv::rotate(colt, col, cv::ROTATE_90_COUNTERCLOCKWISE);
   col.copyTo(img(cv::Rect(left, top - label_w - 4, k * cell, label_w)));
-  cv::putText(img, "predicted", {left, 44}, font, 0.5, {90, 90, 90}, 1, cv::LINE_AA);
+  detail::put_text_fitted(img, "predicted", {left, 44}, 0.5, {90, 90, 90}, texts, 0, font);
   cv::Mat side(24, k * cell, CV_8UC3, cv::Scalar(255, 255, 255)), sider;
   cv::putText(side, "truth", {4, 17}, font, 0.5, {90, 90, 90}, 1, cv::LINE_AA);
   cv::rotate(side, sider, cv::ROTATE_90_COUNTERCLOCKWISE);

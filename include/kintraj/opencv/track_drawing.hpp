@@ -19,6 +19,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "kintraj/detail/figure_text.hpp"
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/trajectory.hpp"
 
@@ -106,7 +107,9 @@ inline void draw_tracks(cv::Mat& bgr, const std::vector<trajectory>& tracks, std
 }
 
 /// A vertical colour bar `height` pixels tall with the near depth at the top, labelled in metres.
-inline cv::Mat draw_colour_bar(int height, std::pair<double, double> range, int colormap = cv::COLORMAP_JET) {
+/// The labels are scaled to fit its 70-pixel width (`texts`, when given, receives their boxes).
+inline cv::Mat draw_colour_bar(int height, std::pair<double, double> range, int colormap = cv::COLORMAP_JET,
+                               kintraj::detail::text_log* texts = nullptr) {
   const int width = 70, bar = 16, margin = 10;
   cv::Mat out(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Mat3b lut = detail::colour_table(colormap);
@@ -120,8 +123,8 @@ inline cv::Mat draw_colour_bar(int height, std::pair<double, double> range, int 
     char label[32];
     std::snprintf(label, sizeof label, "%.2f m", range.first + (range.second - range.first) * k / 4.0);
     cv::line(out, {4 + bar, y}, {8 + bar, y}, cv::Scalar(0, 0, 0));
-    cv::putText(out, label, {10 + bar, std::clamp(y + 4, 10, height - 2)}, cv::FONT_HERSHEY_PLAIN, 0.8,
-                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    kintraj::detail::put_text_fitted(out, label, {10 + bar, std::clamp(y + 4, 10, height - 2)}, 0.8, cv::Scalar(0, 0, 0), texts,
+                                     width - 12 - bar, cv::FONT_HERSHEY_PLAIN);
   }
   return out;
 }
@@ -129,8 +132,9 @@ inline cv::Mat draw_colour_bar(int height, std::pair<double, double> range, int 
 /// An oblique orthographic 3-D view (`size`, white background) of the tracks' points: the
 /// camera frame (x right, y down, z forward) turned by yaw about y and pitch about x around the
 /// points' centroid, scaled to fit, with an axis triad; segments coloured by depth.
+/// Its label is scaled to fit the view (`texts`, when given, receives the text boxes).
 inline cv::Mat draw_tracks_3d(const std::vector<trajectory>& tracks, cv::Size size, std::pair<double, double> range,
-                              const track_drawing_options& o = {}) {
+                              const track_drawing_options& o = {}, kintraj::detail::text_log* texts = nullptr) {
   cv::Mat out(size, CV_8UC3, cv::Scalar(255, 255, 255));
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(o.pitch_rad, Eigen::Vector3d::UnitX()) *
                              Eigen::AngleAxisd(o.yaw_rad, Eigen::Vector3d::UnitY())).toRotationMatrix();
@@ -165,32 +169,34 @@ inline cv::Mat draw_tracks_3d(const std::vector<trajectory>& tracks, cv::Size si
   const double axis = 0.1 * extent;
   const char* names[3] = {"x", "y", "z"};
   const cv::Scalar colours[3] = {cv::Scalar(0, 0, 200), cv::Scalar(0, 150, 0), cv::Scalar(200, 0, 0)};
-  const cv::Point origin(40, size.height - 40);
+  const int corner = std::min(40, std::min(size.width, size.height) / 4);
+  const cv::Point origin(corner, size.height - corner);
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector3d d = R * (axis * Eigen::Vector3d::Unit(k));
     const cv::Point tip(origin.x + static_cast<int>(std::lround(scale * d.x())),
                         origin.y + static_cast<int>(std::lround(scale * d.y())));
     cv::arrowedLine(out, origin, tip, colours[k], 1, cv::LINE_AA, 0, 0.2);
-    cv::putText(out, names[k], tip + cv::Point(3, 3), cv::FONT_HERSHEY_PLAIN, 0.9, colours[k], 1, cv::LINE_AA);
+    kintraj::detail::put_text_fitted(out, names[k], tip + cv::Point(3, 3), 0.9, colours[k], texts, 0, cv::FONT_HERSHEY_PLAIN);
   }
   char label[48];
   std::snprintf(label, sizeof label, "3-D view, axes %.0f mm", 1000 * axis);
-  cv::putText(out, label, {8, 16}, cv::FONT_HERSHEY_PLAIN, 0.9, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  kintraj::detail::put_text_fitted(out, label, {4, 14}, 0.9, cv::Scalar(0, 0, 0), texts, size.width - 8, cv::FONT_HERSHEY_PLAIN);
   return out;
 }
 
 /// One figure: the tracks over `frame_bgr` (drawn on a copy), the depth colour bar, and the
-/// oblique 3-D view (a square as tall as the frame), side by side.
+/// oblique 3-D view (a square as tall as the frame), side by side; no text is cut off at any
+/// frame size (`texts`, when given, receives every text box).
 inline cv::Mat track_figure(const cv::Mat& frame_bgr, const std::vector<trajectory>& tracks,
-                            const track_drawing_options& o = {}) {
+                            const track_drawing_options& o = {}, kintraj::detail::text_log* texts = nullptr) {
   if (frame_bgr.type() != CV_8UC3 || frame_bgr.empty())
     throw invalid_argument("track_figure: the frame must be a non-empty CV_8UC3 image");
   const auto range = depth_range(tracks, o);
   cv::Mat over = frame_bgr.clone();
   draw_tracks(over, tracks, range, o);
   cv::Mat out;
-  cv::hconcat(std::vector<cv::Mat>{over, draw_colour_bar(over.rows, range, o.colormap),
-                                   draw_tracks_3d(tracks, {over.rows, over.rows}, range, o)},
+  cv::hconcat(std::vector<cv::Mat>{over, draw_colour_bar(over.rows, range, o.colormap, texts),
+                                   draw_tracks_3d(tracks, {over.rows, over.rows}, range, o, texts)},
               out);
   return out;
 }
