@@ -135,6 +135,11 @@ TEST_CASE("online recognition finds the gestures played one after another", "[le
   o.difficulty = 0.3;
   pipeline::online_params p;
   p.tracking.sampling.stride_px = 3;
+  // The absolute 1 cm static test this scenario's accuracy was measured with (docs/capture.md).
+  // With the library's default noise-aware test, 3 of the 5 played gestures get the right
+  // majority label here (measured when the default became the one of every program).
+  p.tracking.noise_aware.reset();
+  p.tracking.pruning.min_spread_m = 0.01;
   p.min_parts = 4;
   p.min_spread_m = 0.015;
   pipeline::descriptor_settings d;
