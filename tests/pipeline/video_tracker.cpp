@@ -10,38 +10,18 @@
 #include "kintraj/io/camera_io.hpp"
 #include "kintraj/io/frame_io.hpp"
 #include "kintraj/io/sequence.hpp"
+#include "kintraj/io/vector_frame_source.hpp"
 #include "kintraj/pipeline/online_recognizer.hpp"
 #include "kintraj/pipeline/rgbd_provider.hpp"
 #include "kintraj/pipeline/track_video.hpp"
 #include "kintraj/synth/video.hpp"
+#include "pipeline/planes.hpp"
 #include "test_support.hpp"
 
 using kintraj::testing_support::temp_dir;
+using kintraj::testing_support::translating_plane;
 
 namespace {
-
-// A fronto-parallel textured plane at 1.5 m translating by `t` metres per frame (brightness
-// constancy holds exactly; the true scene flow is t everywhere).
-std::vector<kintraj::rgbd_frame> vt_plane(int frames, const Eigen::Vector3d& t, int w = 96, int h = 72) {
-  const auto cam = kintraj::kinect_v1_camera<double>().scaled(w / 640.0);
-  std::vector<kintraj::rgbd_frame> out;
-  for (int k = 0; k < frames; ++k) {
-    kintraj::rgbd_frame f;
-    f.camera = cam;
-    f.timestamp_s = k / 30.0;
-    f.intensity = kintraj::image<float>(w, h);
-    f.depth_m = kintraj::image<float>(w, h, static_cast<float>(1.5 + k * t.z()));
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        const Eigen::Vector3d P = cam.back_project(x, y, 1.5 + k * t.z());
-        const double X = P.x() - k * t.x(), Y = P.y() - k * t.y();
-        f.intensity(x, y) = static_cast<float>(0.5 + 0.18 * std::sin(23 * X + 3 * Y) * std::cos(19 * Y - 5 * X) +
-                                               0.12 * std::sin(41 * X * Y + 7 * Y));
-      }
-    out.push_back(std::move(f));
-  }
-  return out;
-}
 
 bool vt_same_tracks(const std::vector<kintraj::trajectory>& a, const std::vector<kintraj::trajectory>& b) {
   if (a.size() != b.size()) return false;
@@ -51,20 +31,11 @@ bool vt_same_tracks(const std::vector<kintraj::trajectory>& a, const std::vector
   return true;
 }
 
-struct vt_source {
-  const std::vector<kintraj::rgbd_frame>* frames;
-  std::size_t i = 0;
-  std::optional<kintraj::rgbd_frame> next() {
-    if (i >= frames->size()) return std::nullopt;
-    return (*frames)[i++];
-  }
-};
-
 }  // namespace
 
 TEST_CASE("video_tracker with the absolute static test is the preset's solver feeding the plain dense tracker", "[pipeline]") {
   const Eigen::Vector3d t(0.012, -0.006, 0.0);
-  const auto frames = vt_plane(7, t);
+  const auto frames = translating_plane(7, t);
   kintraj::pipeline::video_tracking_params p;
   p.flow_preset = kintraj::flow::preset::realtime;
   p.noise_aware.reset();
@@ -101,7 +72,7 @@ TEST_CASE("video_tracker with the absolute static test is the preset's solver fe
 TEST_CASE("video_tracker with the noise-aware test is noise_aware_pruning with the calibrated noise", "[pipeline]") {
   // Depth noise on a still plane: the calibration measures it, and the tracker then prunes
   // exactly as a dense tracker with noise_aware_pruning at that scale.
-  auto frames = vt_plane(6, {0.02, 0.0, 0.0});
+  auto frames = translating_plane(6, {0.02, 0.0, 0.0});
   std::uint64_t s = 7;
   for (auto& f : frames)
     for (int y = 0; y < f.height(); ++y)
@@ -136,7 +107,7 @@ TEST_CASE("video_tracker with the noise-aware test is noise_aware_pruning with t
 
 TEST_CASE("video_tracker follows given flows exactly and refuses a flow of another size", "[pipeline]") {
   const Eigen::Vector3d t(0.015, 0.0, 0.0);
-  const auto frames = vt_plane(5, t);
+  const auto frames = translating_plane(5, t);
   kintraj::pipeline::video_tracking_params p;
   p.noise_aware.reset();
   p.pruning.min_spread_m = 0.01;
@@ -145,7 +116,7 @@ TEST_CASE("video_tracker follows given flows exactly and refuses a flow of anoth
   truth.vx.fill(static_cast<float>(t.x()));
   truth.vy.fill(0.f);
   truth.vz.fill(0.f);
-  vt_source src{&frames};
+  kintraj::io::vector_frame_source src(frames);
   const auto tracks = kintraj::pipeline::track_video(src, [&](std::size_t) { return truth; }, p);
   REQUIRE(tracks.size() > 20);
   for (const auto& tr : tracks)
@@ -166,7 +137,7 @@ TEST_CASE("video_tracker refuses bad settings and a one-frame video", "[pipeline
   CHECK_THROWS_AS(kintraj::pipeline::video_tracker<>(bad), kintraj::invalid_argument);
   kintraj::pipeline::video_tracker<> one;
   auto ignore = [](kintraj::trajectory&&) {};
-  one.push(vt_plane(1, {0, 0, 0})[0], ignore);
+  one.push(translating_plane(1, {0, 0, 0})[0], ignore);
   CHECK_THROWS_WITH(one.finish(ignore), Catch::Contains("one-frame"));
 }
 
