@@ -1,12 +1,6 @@
 # Script for programs.kintraj_gesture.sequence_manifest (run with cmake -P).
 file(REMOVE_RECURSE "${WORK}")
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  set(OUT "${out}" PARENT_SCOPE)
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/run_checked.cmake")
 run("${SYNTH}" --out "${WORK}/data" --subjects 2 --reps 2 --gestures ring,push --size 160x120 --seed 3)
 string(TIMESTAMP _t0 "%s%f")
 run("${PROG}" eval --dataset "${WORK}/data/manifest.csv" --codebook 16 --static-camera on

@@ -4,13 +4,7 @@
 # scores as `predict --sequence` on the same video, with the defaults and with the same
 # non-default tracker options on both programs.
 file(REMOVE_RECURSE "${WORK}")
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  set(OUT "${out}" PARENT_SCOPE)
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/run_checked.cmake")
 # 4 videos (2 subjects x ring, push) at 160x120 and 10 fps: a few dozen frames each.
 run("${SYNTH}" --out "${WORK}/data" --subjects 2 --reps 1 --gestures ring,push --size 160x120 --fps 10 --seed 5)
 file(READ "${WORK}/data/manifest.csv" manifest)
