@@ -20,9 +20,9 @@
 //   follows the report, which then counts every (fold, test video) pair.
 // --difficulty X scales the person-to-person variation and the sensor noise together (0..4);
 //   --noise X and --variation X set either scale alone (docs/synth.md).
-// Common options: --codebook K  --gestures a,b,c  --cache DIR  --feature-preset paper|skeleton
+// Common options: --codebook K  --gestures a,b,c  --cache DIR  --feature-preset dense|paper|skeleton
 //   --kernel chi2|rbf|linear  --encoding hard|soft  --window-frames L[:STRIDE]  --channels all|0-3/4-7/...
-//   --features kin|bkin,pos,disp,shape  --pyramid LEVELS  --normalise on|off (kin: per-video scale and tempo)
+//   --features kin,tshape|bkin,pos,disp,shape  --depth-sigma FRAMES  --pyramid LEVELS  --normalise on|off (kin: per-video scale and tempo)
 //   --step METRES  --sigma FRAMES  --fps F  --seed N  --C c1,c2,...
 // `kintraj_gesture <command> --help` lists every option with its default (README.md, "Options").
 // docs/learning.md describes the pipeline, the cache and the report.
