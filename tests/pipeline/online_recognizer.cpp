@@ -103,6 +103,9 @@ TEST_CASE("model files keep the dense features and depth smoothing, and refuse b
   m.descriptors.features = "bkin,pos";
   pipeline::save_online_model(path, m);
   CHECK_THROWS_WITH(pipeline::load_online_model(path), Catch::Contains("skeleton joints"));
+  m.descriptors.features = "kin,hof";
+  pipeline::save_online_model(path, m);
+  CHECK_THROWS_WITH(pipeline::load_online_model(path), Catch::Contains("unknown feature 'hof'"));
   std::filesystem::remove(path);
 }
 

@@ -53,6 +53,17 @@ struct descriptor_settings {
   std::string features = "kin";
   double depth_sigma_frames = 0;       ///< kinematics::smooth_depth before the features (0: off)
 
+  /// The names of `features`, in order (comma-separated; an empty name stays in the list).
+  std::vector<std::string> feature_names() const {
+    std::vector<std::string> names;
+    for (std::size_t at = 0; at <= features.size();) {
+      const std::size_t comma = std::min(features.find(',', at), features.size());
+      names.push_back(features.substr(at, comma - at));
+      at = comma + 1;
+    }
+    return names;
+  }
+
   /// Writes the `descriptor` map at top level of `fs`.
   void write(cv::FileStorage& fs) const {
     fs << "descriptor" << "{" << "fps" << kin.fps << "sigma_frames" << kin.smoothing_sigma_frames << "step_m" << kin.step_m
@@ -76,9 +87,13 @@ struct descriptor_settings {
     d.channels = n["channels"].empty() ? std::string("all") : static_cast<std::string>(n["channels"]);
     if (!n["features"].empty()) d.features = static_cast<std::string>(n["features"]);  // older models: kin
     if (!n["depth_sigma_frames"].empty()) d.depth_sigma_frames = static_cast<double>(n["depth_sigma_frames"]);
-    if (!(d.features == "kin" || d.features == "kin,tshape" || d.features == "tshape,kin" || d.features == "tshape"))
-      throw file_error(file, "features '" + d.features + "' need skeleton joints; online recognition describes dense tracks with "
-                             "kin and tshape only");
+    for (const auto& f : d.feature_names())
+      if (f != "kin" && f != "tshape")
+        throw file_error(file, "features '" + d.features + "': " +
+                                   (f == "bkin" || f == "pos" || f == "disp" || f == "shape"
+                                        ? "'" + f + "' needs skeleton joints; "
+                                        : "unknown feature '" + f + "'; ") +
+                                   "online recognition describes dense tracks with kin and tshape only");
     if (!(d.depth_sigma_frames >= 0)) throw file_error(file, "bad 'descriptor' section (depth_sigma_frames must be >= 0)");
     if (!(d.kin.fps > 0) || !(d.kin.step_m > 0) || d.window < 0 || d.stride < 1)
       throw file_error(file, "bad 'descriptor' section (fps and step_m must be > 0, window >= 0, stride >= 1)");
@@ -209,12 +224,7 @@ inline std::vector<trajectory> window_parts(const std::vector<trajectory>& track
 /// features of `d.features` side by side, after `d.depth_sigma_frames` of depth smoothing.
 inline learn::video_features describe_parts(const std::vector<trajectory>& input, const descriptor_settings& d) {
   const std::vector<trajectory> parts = kinematics::smooth_depth(input, d.depth_sigma_frames);
-  std::vector<std::string> names;
-  for (std::size_t at = 0; at <= d.features.size();) {
-    const std::size_t comma = std::min(d.features.find(',', at), d.features.size());
-    names.push_back(d.features.substr(at, comma - at));
-    at = comma + 1;
-  }
+  const std::vector<std::string> names = d.feature_names();
   // One minimum length for all features, so that their rows describe the same windows.
   const bool shape = std::find(names.begin(), names.end(), "tshape") != names.end();
   const int min_points = std::max({4, int(kinematics::paper_descriptor::min_points),
