@@ -34,6 +34,12 @@ file(GLOB_RECURSE KINTRAJ_HEADERS CONFIGURE_DEPENDS
 list(FILTER KINTRAJ_HEADERS EXCLUDE REGEX "openni2")
 file(GLOB_RECURSE KINTRAJ_OPTIONAL_HEADERS CONFIGURE_DEPENDS
      RELATIVE "${PROJECT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}/include/kintraj/*openni2*.hpp")
+# flow/rgbd_odometry.hpp needs OpenCV's contrib module rgbd (the TUM reference flow): verified
+# only where it is found, installed always.
+if(NOT TARGET opencv_rgbd)
+  list(FILTER KINTRAJ_HEADERS EXCLUDE REGEX "rgbd_odometry")
+  list(APPEND KINTRAJ_OPTIONAL_HEADERS include/kintraj/flow/rgbd_odometry.hpp)
+endif()
 
 add_library(kintraj INTERFACE)
 add_library(kintraj::kintraj ALIAS kintraj)

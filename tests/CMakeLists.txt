@@ -53,3 +53,10 @@ add_test(NAME package.find_package_consumer
     -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
 set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 600 LABELS package)
+
+# The flow tests check the TUM pair's rigid reference (flow/rgbd_odometry.hpp), which needs
+# OpenCV's contrib module rgbd; without it those tests are not compiled.
+if(TARGET kintraj_tests_flow AND TARGET opencv_rgbd)
+  target_link_libraries(kintraj_tests_flow PRIVATE opencv_rgbd)
+  target_compile_definitions(kintraj_tests_flow PRIVATE KINTRAJ_HAVE_RGBD=1)
+endif()

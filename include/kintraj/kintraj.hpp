@@ -32,6 +32,7 @@
 #include "kintraj/flow/lorentzian.hpp"
 #include "kintraj/flow/motion_region.hpp"
 #include "kintraj/flow/pyramid.hpp"
+#include "kintraj/flow/rigid_flow.hpp"
 #include "kintraj/flow/scene_flow_energy.hpp"
 #include "kintraj/flow/scene_flow_solver.hpp"
 #include "kintraj/flow/sift_matching.hpp"

@@ -13,6 +13,7 @@
 
 #include "kintraj/core/rgbd_frame.hpp"
 #include "kintraj/core/scene_flow_field.hpp"
+#include "kintraj/flow/rigid_flow.hpp"
 
 namespace kintraj::test_scenes {
 
@@ -71,14 +72,16 @@ struct scene {
   scene_flow_field truth;  // NaN where frame t sees nothing
 };
 
-inline pinhole_camera<double> test_camera(int w, int h) {
-  return {100.0, 100.0, (w - 1) / 2.0, (h - 1) / 2.0, 1000.0};
+inline pinhole_camera<double> test_camera(int w, int h, double f = 100.0) {
+  return {f, f, (w - 1) / 2.0, (h - 1) / 2.0, 1000.0};
 }
 
 /// Renders the planes (nearest hit wins) into frames t and t+1 and the true flow of frame t.
-inline scene render(int w, int h, const std::vector<plane>& planes) {
+/// `f`: focal length in pixels (100 by default; larger keeps the 6-20 cm texture wavelengths
+/// well above the pixel size at half resolution, where DIS and the odometry work).
+inline scene render(int w, int h, const std::vector<plane>& planes, double f = 100.0) {
   scene s;
-  const auto cam = test_camera(w, h);
+  const auto cam = test_camera(w, h, f);
   constexpr float nan = std::numeric_limits<float>::quiet_NaN();
   for (rgbd_frame* f : {&s.t, &s.t1}) {
     f->camera = cam;
@@ -114,13 +117,42 @@ inline scene render(int w, int h, const std::vector<plane>& planes) {
 
 /// A fronto-parallel textured plane at depth z moving by `t` and rotating `rot_deg` about the
 /// vertical axis through its centre.
-inline scene textured_plane(int w, int h, float z, const Eigen::Vector3f& t, float rot_deg, unsigned seed) {
+inline scene textured_plane(int w, int h, float z, const Eigen::Vector3f& t, float rot_deg, unsigned seed,
+                            double f = 100.0) {
   plane p;
   p.p0 = {0, 0, z};
   p.t = t;
   p.R = Eigen::AngleAxisf(rot_deg * 3.14159265f / 180.f, Eigen::Vector3f::UnitY()).toRotationMatrix();
   p.tex = texture(seed);
-  return render(w, h, {p});
+  return render(w, h, {p}, f);
+}
+
+/// A rigid motion: rotation by `yaw_deg` about the vertical axis, then translation `t` (metres).
+inline flow::rigid_motion camera_moves(const Eigen::Vector3d& t, double yaw_deg) {
+  return {Eigen::AngleAxisd(yaw_deg * 3.14159265358979 / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix(), t};
+}
+
+/// A static scene (three textured planes: a wall at 2.5 m, a slanted board, a small box face)
+/// seen from a camera that moved by `camera_motion` (camera t+1's pose in frame t's
+/// coordinates): the planes are moved by its inverse, which is what the camera sees.
+inline scene static_scene_moving_camera(int w, int h, const flow::rigid_motion& camera_motion, double f = 100.0) {
+  const flow::rigid_motion T = camera_motion.inverse();
+  std::vector<plane> planes(3);
+  planes[0].p0 = {0.f, 0.f, 2.5f};
+  planes[0].tex = texture(3);
+  planes[1].p0 = {-0.3f, 0.1f, 1.6f};
+  planes[1].n = Eigen::Vector3f(0.3f, 0.f, -1.f).normalized();
+  planes[1].half = 0.35f;
+  planes[1].tex = texture(8);
+  planes[2].p0 = {0.35f, -0.1f, 1.2f};
+  planes[2].half = 0.15f;
+  planes[2].tex = texture(13);
+  for (auto& p : planes) {
+    // plane::move is X' = R (X - p0) + p0 + t_p; for X' = R X + t: t_p = R p0 + t - p0.
+    p.R = T.R.cast<float>();
+    p.t = T.R.cast<float>() * p.p0 + T.t.cast<float>() - p.p0;
+  }
+  return render(w, h, planes, f);
 }
 
 /// Mean |v - truth| over pixels at least `border` px inside the image where both exist.
