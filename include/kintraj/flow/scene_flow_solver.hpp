@@ -299,6 +299,7 @@ class scene_flow_solver {
     for (auto& p : Ainv_) p.reshape(w, h);
     for (auto& p : b_) p.reshape(w, h);
     g_.reshape(w, h);
+    damp_.reshape(w, h);
     omega_.reshape(w, h);
     tmp_.reshape(w, h);
     const auto& R = energy_.regulariser();
@@ -385,7 +386,15 @@ class scene_flow_solver {
         if (x > 0) sw += g_(x - 1, y);
         if (y + 1 < h) sw += g_(x, y);
         if (y > 0) sw += g_(x, y - 1);
-        sw += 1e-12f;
+        // Proximal damping d (v_p - v_p^current) added to the pixel's equations: zero at the
+        // fixed point, so the solution is unchanged, but it bounds the condition number of the
+        // 3x3 matrix the SOR step inverts in float.  Without it a pixel whose regulariser
+        // weight vanishes (omega = exp(-alpha |grad Z|) ~ 1e-9 at a far depth edge) is left
+        // with a rank-1 brightness matrix, its float inverse is garbage and the flow diverged
+        // (the TUM pair, realtime preset: |v| ~ 1e19 m).
+        const float d = damping_ * (a00 + a11 + a22) + 1e-12f;
+        damp_(x, y) = d;
+        sw += d;
         a00 += sw;
         a11 += sw;
         a22 += sw;
@@ -419,7 +428,8 @@ class scene_flow_solver {
       const float* g = g_.row(y);
       const float* gu = y > 0 ? g_.row(y - 1) : nullptr;
       for (int x = (y + colour) & 1; x < w; x += 2) {
-        float q0 = b_[0](x, y), q1 = b_[1](x, y), q2 = b_[2](x, y);
+        const float d = damp_(x, y);
+        float q0 = b_[0](x, y) + d * vx(x, y), q1 = b_[1](x, y) + d * vy(x, y), q2 = b_[2](x, y) + d * vz(x, y);
         auto add = [&](float wn, int xn, int yn) {
           q0 += wn * vx(xn, yn);
           q1 += wn * vy(xn, yn);
@@ -468,7 +478,8 @@ class scene_flow_solver {
   std::array<image<float>, 6> Ainv_;
   std::array<image<float>, C> r0_;
   std::array<image<float>, 3 * C> J_;
-  image<float> g_, omega_, tmp_;
+  image<float> g_, damp_, omega_, tmp_;
+  float damping_ = 1e-3f;  // proximal damping per unit of the data terms' trace (update_weights)
   std::vector<float> term_weight_;  // each data term's weight at the current level
 };
 
