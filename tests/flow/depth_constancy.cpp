@@ -59,3 +59,22 @@ TEST_CASE("depth_constancy is off where either depth is missing", "[flow]") {
   CHECK(term.linearise(L, px, r));
   CHECK(r[0].r == Approx(0).margin(1e-6));
 }
+
+TEST_CASE("depth_constancy with max_slope is off across a depth edge and on along a slanted surface", "[flow]") {
+  // Z2 jumps from 1 m to 2 m at x = 20 (slant tangent f dZ / (2 Z) = 100 * 0.5 / 1.5 ~ 33 at
+  // the edge); elsewhere a ramp of 0.01 m per pixel (tangent 100 * 0.01 / 1 = 1).
+  const auto L = test_levels::make_level(
+      40, 30, [](int, int) { return 0.5f; }, [](int x, int) { return 1.f + 0.01f * x; },
+      [](int, int) { return 0.5f; }, [](int x, int) { return (x < 20 ? 1.f : 2.f) + 0.01f * x; });
+  flow::depth_constancy<> term;
+  term.max_slope = 3.f;
+  flow::pixel_state px;
+  flow::linear_residual r[1];
+  REQUIRE(flow::make_pixel_state(L, 20, 10, Eigen::Vector3f::Zero(), px));
+  CHECK_FALSE(term.linearise(L, px, r));
+  REQUIRE(flow::make_pixel_state(L, 10, 10, Eigen::Vector3f::Zero(), px));
+  CHECK(term.linearise(L, px, r));
+  term.max_slope = 0.f;  // off: the edge pixel is linearised as before
+  REQUIRE(flow::make_pixel_state(L, 20, 10, Eigen::Vector3f::Zero(), px));
+  CHECK(term.linearise(L, px, r));
+}
