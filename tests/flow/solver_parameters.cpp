@@ -14,9 +14,12 @@ TEST_CASE("presets round-trip through their names and validate", "[flow]") {
   const flow::solver_parameters d;
   CHECK(flow::parameters_for(flow::preset::balanced).warps == d.warps);
   CHECK(flow::parameters_for(flow::preset::realtime).finest_level > 0);
-  // realtime = fast plus a pyramid level and the SIFT term (for large motions)
-  CHECK(flow::parameters_for(flow::preset::realtime).pyramid.max_levels == flow::parameters_for(flow::preset::fast).pyramid.max_levels + 1);
-  CHECK(flow::parameters_for(flow::preset::realtime).sor_iterations == flow::parameters_for(flow::preset::fast).sor_iterations);
+  // realtime starts from DIS and solves only the levels between the DIS level's neighbours
+  const auto rt = flow::parameters_for(flow::preset::realtime);
+  CHECK(rt.init == flow::initialisation::dis);
+  CHECK(rt.coarsest_level >= rt.finest_level);
+  CHECK(rt.coarsest_level < rt.pyramid.max_levels);
+  CHECK(flow::parameters_for(flow::preset::balanced).init == flow::initialisation::zero);
 }
 
 TEST_CASE("solver_parameters::validate names the bad field", "[flow]") {
@@ -29,4 +32,26 @@ TEST_CASE("solver_parameters::validate names the bad field", "[flow]") {
   p = {};
   p.finest_level = p.pyramid.max_levels;
   CHECK_THROWS_WITH(p.validate(), Catch::Contains("finest_level"));
+}
+
+TEST_CASE("solver_parameters::validate checks the level range and the DIS start", "[flow]") {
+  flow::solver_parameters p;
+  p.coarsest_level = p.pyramid.max_levels;
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("coarsest_level"));
+  p = {};
+  p.coarsest_level = 0;  // below finest_level 1
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("coarsest_level"));
+  p = {};
+  p.coarsest_level = -2;
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("coarsest_level"));
+  p = {};
+  p.dis_preset = 3;
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("dis_preset"));
+  p = {};
+  p.dis_level = -1;
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("dis_level"));
+  p = {};
+  p.coarsest_level = 2;
+  p.init = flow::initialisation::dis;
+  CHECK_NOTHROW(p.validate());
 }

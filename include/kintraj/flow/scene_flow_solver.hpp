@@ -18,11 +18,13 @@
 
 #include <Eigen/Core>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/image.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
 #include "kintraj/core/scene_flow_field.hpp"
+#include "kintraj/detail/bilinear.hpp"
 #include "kintraj/detail/openmp.hpp"
 #include "kintraj/flow/concepts.hpp"
 #include "kintraj/flow/linearisation.hpp"
@@ -88,6 +90,7 @@ struct energy_record {
 /// `solver_parameters::record_energy`, the energy after each warp.
 struct solve_report {
   double pyramid_ms = 0, matching_ms = 0, solve_ms = 0, total_ms = 0;
+  double init_ms = 0;  ///< the DIS initialisation (part of solve_ms)
   int levels = 0;  ///< pyramid levels built
   std::vector<energy_record> energy;
 };
@@ -212,7 +215,8 @@ class scene_flow_solver {
     report_.matching_ms = ms_since(t_match);
     const auto t_solve = clock::now();
 
-    const int coarsest = static_cast<int>(levels_.size()) - 1;
+    const int deepest = static_cast<int>(levels_.size()) - 1;
+    const int coarsest = params_.coarsest_level < 0 ? deepest : std::min(params_.coarsest_level, deepest);
     const int finest = std::min(params_.finest_level, coarsest);
     for (int k = coarsest; k >= finest; --k) {
       const level_data& L = levels_[static_cast<std::size_t>(k)];
@@ -222,6 +226,10 @@ class scene_flow_solver {
         if (initial) {
           const image<float>* src[3] = {&initial->vx, &initial->vy, &initial->vz};
           for (int c = 0; c < 3; ++c) v_[c] = resized(zero_nan(*src[c]), L.width(), L.height(), cv::INTER_AREA);
+        } else if (params_.init == initialisation::dis) {
+          const auto t_dis = clock::now();
+          dis_start(std::min(params_.dis_level, deepest), L);
+          report_.init_ms = ms_since(t_dis);
         }
       } else {
         resize_flow(L.width(), L.height());
@@ -251,6 +259,58 @@ class scene_flow_solver {
     report_.solve_ms = ms_since(t_solve);
     report_.total_ms = ms_since(t0);
     return out;
+  }
+
+  /// v_ at level `L` from DIS optical flow on level `k`'s intensities (initialisation::dis):
+  /// u = DIS(I_t, I_{t+1}) at level k, then v = back_project(x + u, Z_{t+1}(x + u)) - X(x)
+  /// (bilinear Z_{t+1}, level k's camera); where Z_{t+1} is missing there, the point keeps its
+  /// depth (v = back_project(x + u, Z_t(x)) - X(x)); where frame t has no depth, v = 0 (the
+  /// regulariser fills it in).  Then resized to L (INTER_AREA; metric, so no rescaling).
+  /// Kept only if it lowers the mean absolute brightness residual below that of v = 0.
+  /// Levels smaller than 24 px either way keep the zero start (too small for DIS's patches).
+  void dis_start(int k, const level_data& L) {
+    const level_data& D = levels_[static_cast<std::size_t>(k)];
+    if (D.width() < 24 || D.height() < 24) return;
+    if (!dis_) dis_ = cv::DISOpticalFlow::create(params_.dis_preset);
+    cv::Mat a, b, f;
+    as_mat(D.I1).convertTo(a, CV_8U, 255.0);
+    as_mat(D.I2).convertTo(b, CV_8U, 255.0);
+    dis_->calc(a, b, f);
+    const int w = D.width(), h = D.height();
+    std::array<image<float>, 3> v{image<float>(w, h, 0.f), image<float>(w, h, 0.f), image<float>(w, h, 0.f)};
+    const auto& cam = D.camera;
+    for (int y = 0; y < h; ++y) {
+      const cv::Vec2f* fr = f.ptr<cv::Vec2f>(y);
+      for (int x = 0; x < w; ++x) {
+        const float z = D.Z1(x, y);
+        if (std::isnan(z)) continue;
+        const float x2 = static_cast<float>(x) + fr[x][0], y2 = static_cast<float>(y) + fr[x][1];
+        float z2 = (x2 >= 0 && y2 >= 0 && x2 <= static_cast<float>(w - 1) && y2 <= static_cast<float>(h - 1))
+                       ? kintraj::detail::bilinear(D.Z2, x2, y2)
+                       : std::numeric_limits<float>::quiet_NaN();
+        if (std::isnan(z2)) z2 = z;
+        const Eigen::Vector3f d = cam.back_project(x2, y2, z2) - cam.back_project(static_cast<float>(x), static_cast<float>(y), z);
+        v[0](x, y) = d.x();
+        v[1](x, y) = d.y();
+        v[2](x, y) = d.z();
+      }
+    }
+    // The start must explain the images better than no motion does: sum |I_{t+1}(x + u) - I_t(x)|
+    // over the pixels with depth against sum |I_{t+1}(x) - I_t(x)|; otherwise (DIS locked onto
+    // an alias of a periodic texture, too little texture) the solve starts from zero.
+    double e_dis = 0, e_zero = 0;
+    for (int y = 0; y < h; ++y) {
+      const cv::Vec2f* fr = f.ptr<cv::Vec2f>(y);
+      for (int x = 0; x < w; ++x) {
+        if (std::isnan(D.Z1(x, y))) continue;
+        const float x2 = std::clamp(static_cast<float>(x) + fr[x][0], 0.f, static_cast<float>(w - 1));
+        const float y2 = std::clamp(static_cast<float>(y) + fr[x][1], 0.f, static_cast<float>(h - 1));
+        e_dis += std::abs(kintraj::detail::bilinear(D.I2, x2, y2) - D.I1(x, y));
+        e_zero += std::abs(D.I2(x, y) - D.I1(x, y));
+      }
+    }
+    if (!(e_dis < e_zero)) return;
+    for (int c = 0; c < 3; ++c) v_[c] = resized(v[c], L.width(), L.height(), cv::INTER_AREA);
   }
 
   static image<float> zero_nan(const image<float>& a) {
@@ -481,6 +541,7 @@ class scene_flow_solver {
   image<float> g_, damp_, omega_, tmp_;
   float damping_ = 1e-3f;  // proximal damping per unit of the data terms' trace (update_weights)
   std::vector<float> term_weight_;  // each data term's weight at the current level
+  cv::Ptr<cv::DISOpticalFlow> dis_;  // created on the first DIS initialisation, then reused
 };
 
 namespace detail {

@@ -15,8 +15,9 @@ namespace kintraj::flow {
 /// Speed / accuracy trade-offs; `balanced` is the default (docs/scene_flow.md, docs/performance.md).
 ///   fast:     no SIFT term, 4 levels: small inter-frame motion only (a static camera at 30 fps,
 ///             e.g. gestures); the cheapest;
-///   realtime: 5 levels and SIFT at half size: >= 30 pairs/s at 320x240 on two cores and
-///             large motions too (beats OpenCV DIS medium on Middlebury Teddy);
+///   realtime: a DIS initialisation refined by one variational warp at quarter and half size,
+///             no SIFT: faster than OpenCV DIS medium + depth and more accurate (Teddy, TUM,
+///             rendered scenes; docs/performance.md);
 ///   balanced: the default; accurate: solved down to full resolution, full-size SIFT.
 enum class preset { fast, realtime, balanced, accurate };
 
@@ -38,6 +39,13 @@ inline const char* to_string(preset p) noexcept {
   }
 }
 
+/// Where the solve starts (docs/scene_flow.md, "Initialisation"):
+///   zero: v = 0 at the coarsest level (or the warm start given to `solve`);
+///   dis:  OpenCV's DIS optical flow (Kroeger et al., ECCV 2016) on the intensities of pyramid
+///         level `dis_level`, lifted to 3-D through that level's two depth maps, is the start
+///         at level `coarsest_level`; the variational warps refine it from there.
+enum class initialisation { zero, dis };
+
 /// How the coarse-to-fine solver iterates (docs/scene_flow.md, "Solver").  Defaults = `balanced`.
 struct solver_parameters {
   pyramid_parameters pyramid{};  ///< levels, scale factor, smallest level, pre-smoothing
@@ -46,8 +54,12 @@ struct solver_parameters {
   int irls_iterations = 1;       ///< lagged-weight IRLS iterations per warp (>= 1)
   int sor_iterations = 8;        ///< red-black SOR sweeps per IRLS iteration (>= 1)
   float sor_relaxation = 1.6f;   ///< SOR over-relaxation omega, in (0, 2)
-  int median_radius = 2;         ///< (2r+1)^2 median filter of the flow after each warp; 0 = off
+  int median_radius = 2;         ///< (2r+1)^2 median filter of the flow after each warp (r > 2: over the pixels with depth); 0 = off
   bool record_energy = false;    ///< evaluate E(v) after each warp into solve_report::energy (costs time)
+  int coarsest_level = -1;       ///< first level solved (-1 = the pyramid's coarsest); coarser levels are skipped
+  initialisation init = initialisation::zero;  ///< the start when `solve` gets no warm start
+  int dis_preset = 1;            ///< cv::DISOpticalFlow preset: 0 ultrafast, 1 fast, 2 medium
+  int dis_level = 1;             ///< pyramid level whose images DIS runs on (clamped to the pyramid)
 
   /// Throws `invalid_argument` naming the first bad field.
   void validate() const {
@@ -62,30 +74,52 @@ struct solver_parameters {
     if (!(sor_relaxation > 0.f && sor_relaxation < 2.f))
       throw invalid_argument("solver_parameters: sor_relaxation must be in (0, 2)");
     if (median_radius < 0) throw invalid_argument("solver_parameters: median_radius must be >= 0");
+    if (coarsest_level < -1 || coarsest_level >= pyramid.max_levels)
+      throw invalid_argument("solver_parameters: coarsest_level must be -1 or in [0, max_levels)");
+    if (coarsest_level >= 0 && coarsest_level < finest_level)
+      throw invalid_argument("solver_parameters: coarsest_level must be >= finest_level");
+    if (dis_preset < 0 || dis_preset > 2) throw invalid_argument("solver_parameters: dis_preset must be 0, 1 or 2");
+    if (dis_level < 0 || dis_level >= pyramid.max_levels)
+      throw invalid_argument("solver_parameters: dis_level must be in [0, max_levels)");
   }
 };
 
 /// The solver parameters of a preset (docs/scene_flow.md, "Presets"):
 ///   fast:     4 levels, stop at half resolution, 2 warps x 1 IRLS x 15 SOR sweeps, 3x3 median;
-///   realtime: as fast with 5 levels (the SIFT term, make_default_energy, does the large motions);
-///   balanced: 5 levels, stop at half resolution, 4 warps x 1 IRLS x 8 SOR sweeps, 5x5 median;
+///   realtime: DIS (medium preset) on the half-size images as the start at quarter size, then
+///             1 warp x 1 IRLS x 6 SOR sweeps at quarter and at half size, 5x5 median (3 levels);
+///   balanced: 5 levels, stop at half resolution, 4 warps x 1 IRLS x 8 SOR sweeps, 9x9 median
+///             over the pixels with depth;
 ///   accurate: as balanced but solved down to full resolution.
 inline solver_parameters parameters_for(preset p) {
   solver_parameters s;
   switch (p) {
     case preset::fast:
-    case preset::realtime:
-      s.pyramid = {p == preset::fast ? 4 : 5, 0.5f, 16, 0.f};
+      s.pyramid = {4, 0.5f, 16, 0.f};
       s.finest_level = 1;
       s.warps = 2;
       s.irls_iterations = 1;
       s.sor_iterations = 15;
       s.median_radius = 1;
       break;
+    case preset::realtime:
+      s.pyramid = {3, 0.5f, 16, 0.f};
+      s.finest_level = 1;
+      s.coarsest_level = 2;
+      s.init = initialisation::dis;
+      s.dis_preset = 2;
+      s.dis_level = 1;
+      s.warps = 1;
+      s.irls_iterations = 1;
+      s.sor_iterations = 6;
+      s.median_radius = 2;
+      break;
     case preset::accurate:
       s.finest_level = 0;
+      s.median_radius = 4;
       break;
     case preset::balanced:
+      s.median_radius = 4;
       break;
   }
   return s;
