@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "flow/real_pairs.hpp"
 #include "flow/scenes.hpp"
 
 using namespace kintraj;
@@ -26,3 +27,50 @@ TEST_CASE("estimate_scene_flow rejects frames of different sizes and frames with
   no_depth.depth_m.fill(std::nanf(""));
   CHECK_THROWS_WITH(flow::estimate_scene_flow(no_depth, a.t1), Catch::Contains("no depth"));
 }
+
+TEST_CASE("rendered gestures: balanced and realtime beat DIS medium + depth by 4x in EPE3D", "[flow]") {
+  // Exact truth from the renderer, Kinect v1 noise and quantisation on the depth: lifting an
+  // optical flow through two noisy depth maps adds their noise to vz (DIS + depth: 16.5 mm);
+  // the depth term and the regulariser average it out (balanced 1.26 mm, realtime 1.29 mm
+  // measured 2026-12-18).
+  const auto pairs = kintraj::test_pairs::rendered_gestures();
+  double bal = 0, rt = 0, dis = 0, dis_of = 0, rt_of = 0;
+  for (const auto& p : pairs) {
+    bal += p.score(flow::estimate_scene_flow(p.a, p.b, flow::preset::balanced)).epe3d_mm / 3;
+    const auto r = p.score(flow::estimate_scene_flow(p.a, p.b, flow::preset::realtime));
+    const auto d = p.score(kintraj::test_pairs::dis_medium_lifted(p.a, p.b));
+    rt += r.epe3d_mm / 3;
+    rt_of += r.p99_of_px / 3;
+    dis += d.epe3d_mm / 3;
+    dis_of += d.p99_of_px / 3;
+  }
+  INFO("EPE3D balanced " << bal << " mm, realtime " << rt << " mm, DIS medium + depth " << dis
+                         << " mm; 99th pct 2-D error realtime " << rt_of << " px, DIS " << dis_of << " px");
+  CHECK(bal <= 2.0);
+  CHECK(rt <= 2.0);
+  CHECK(4 * bal < dis);
+  CHECK(4 * rt < dis);
+  CHECK(rt_of < dis_of);
+}
+
+#if defined(KINTRAJ_HAVE_RGBD)
+TEST_CASE("TUM pair: balanced is within 25 mm of the rigid reference and ahead of DIS medium + depth", "[flow]") {
+  // Real Kinect v1 frames of a static scene (docs/scene_flow.md, "Accuracy on real Kinect
+  // frames").  Measured 2026-12-18: balanced 22.7 mm (27.4 mm before the depth-edge test, the
+  // damping and the 9x9 median), realtime 29.5 mm, DIS medium + depth 32.5 mm; the reference
+  // optical flow itself lifted through the measured depth, the floor of any lifting, 16.8 mm.
+  const auto p = kintraj::test_pairs::tum();
+  if (!p) return;
+  const auto bal = p->score(flow::estimate_scene_flow(p->a, p->b, flow::preset::balanced));
+  const auto rt = p->score(flow::estimate_scene_flow(p->a, p->b, flow::preset::realtime));
+  const auto dis = p->score(kintraj::test_pairs::dis_medium_lifted(p->a, p->b));
+  INFO("balanced " << bal.epe3d_mm << " mm, " << bal.rms_of_px << " px RMS, " << bal.p99_of_px << " px 99th pct; realtime "
+                   << rt.epe3d_mm << " mm, " << rt.rms_of_px << " px; DIS medium + depth " << dis.epe3d_mm << " mm, "
+                   << dis.rms_of_px << " px, density " << dis.density);
+  CHECK(bal.epe3d_mm <= 25.0);
+  CHECK(bal.rms_of_px < dis.rms_of_px);
+  CHECK(bal.density >= 0.99);
+  CHECK(rt.epe3d_mm < dis.epe3d_mm);
+  CHECK(rt.density >= 0.99);
+}
+#endif

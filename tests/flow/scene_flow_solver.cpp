@@ -153,6 +153,45 @@ TEST_CASE("a warm start from the true flow stays at least as good as a cold star
   CHECK_THROWS_AS(solver.solve(s.t, s.t1, scene_flow_field(10, 10)), invalid_argument);
 }
 
+TEST_CASE("the DIS start follows a motion that one level cannot from zero", "[flow]") {
+  // 10 cm at 1.5 m with f = 300 px: 20 px at full size, 10 px at the half-size level solved
+  // here alone, beyond the reach of the linearised brightness term from v = 0.
+  const auto s = test_scenes::textured_plane(160, 120, 1.5f, {0.1f, 0.03f, 0.f}, 0.f, 31, 300.0);
+  flow::solver_parameters p = flow::parameters_for(flow::preset::realtime);
+  p.coarsest_level = p.finest_level = 1;
+  p.warps = 3;
+  p.sor_iterations = 10;
+  auto energy = flow::make_default_energy(flow::preset::realtime);
+  solver_t from_dis(energy, p);
+  p.init = flow::initialisation::zero;
+  solver_t from_zero(energy, p);
+  const double e_dis = test_scenes::mean_epe(from_dis.solve(s.t, s.t1), s.truth, 16);
+  const double e_zero = test_scenes::mean_epe(from_zero.solve(s.t, s.t1), s.truth, 16);
+  INFO("DIS start " << e_dis * 1e3 << " mm, zero start " << e_zero * 1e3 << " mm, motion 104 mm");
+  CHECK(e_dis < 3e-3);
+  CHECK(e_zero > 2 * e_dis);
+  CHECK(from_dis.report().init_ms > 0);
+  CHECK(from_zero.report().init_ms == 0);
+}
+
+TEST_CASE("a pixel without regulariser weight does not make the solve diverge", "[flow]") {
+  // A plane with a 1.5 m depth step every 8 columns: omega = exp(-alpha |grad Z|) ~ 1e-7 on
+  // the step columns, where a rank-1 brightness matrix is all the pixel has.  The proximal
+  // damping keeps the 3x3 inverse well conditioned (the TUM pair diverged to 1e19 m without).
+  auto s = test_scenes::textured_plane(96, 72, 1.5f, {0.01f, 0.f, 0.f}, 0.f, 17);
+  for (rgbd_frame* f : {&s.t, &s.t1})
+    for (int y = 0; y < 72; ++y)
+      for (int x = 0; x < 96; ++x)
+        if (x % 8 == 0) f->depth_m(x, y) += 1.5f;
+  auto solver = make_solver(flow::preset::realtime);
+  const auto v = solver.solve(s.t, s.t1);
+  CHECK(all_finite_where_depth(v, s.t.depth_m));
+  float worst = 0;
+  for (int y = 0; y < 72; ++y)
+    for (int x = 0; x < 96; ++x) worst = std::max(worst, v(x, y).norm());
+  CHECK(worst < 0.5f);  // metres per frame: anything near it is a blow-up, the truth is 1 cm
+}
+
 TEST_CASE("solve_report times the stages", "[flow]") {
   const auto s = test_scenes::textured_plane(64, 48, 1.5f, {0.01f, 0.f, 0.f}, 0.f, 2);
   auto solver = make_solver();
@@ -188,14 +227,17 @@ std::optional<teddy_pair> teddy() {
 }
 }  // namespace
 
-TEST_CASE("Teddy: the balanced preset meets RMS_OF <= 1 px, EPE3D <= 5 mm, density >= 99 percent", "[flow]") {
+TEST_CASE("Teddy: the balanced preset meets RMS_OF <= 0.7 px, 99th pct <= 2.5 px, EPE3D <= 2.5 mm", "[flow]") {
+  // Measured 2026-12-18: 0.532 px, 1.60 px, 1.61 mm (before the depth-edge test and the 9x9
+  // median: 0.77 px, 2.64 px, 2.09 mm).
   const auto t = teddy();
   if (!t) return;
   const auto m = t->score(flow::estimate_scene_flow(t->a, t->b, flow::preset::balanced));
-  INFO("EPE3D " << m.epe3d_mm << " mm, RMS_OF " << m.rms_of_px << " px, AAE " << m.aae_deg << " deg, density "
-                << m.density);
-  CHECK(m.rms_of_px <= 1.0);
-  CHECK(m.epe3d_mm <= 5.0);
+  INFO("EPE3D " << m.epe3d_mm << " mm, RMS_OF " << m.rms_of_px << " px, 99th pct " << m.p99_of_px << " px, AAE "
+                << m.aae_deg << " deg, density " << m.density);
+  CHECK(m.rms_of_px <= 0.7);
+  CHECK(m.p99_of_px <= 2.5);
+  CHECK(m.epe3d_mm <= 2.5);
   CHECK(m.density >= 0.99);
 }
 
@@ -211,10 +253,12 @@ TEST_CASE("Teddy: the realtime preset beats OpenCV DIS medium lifted to 3-D", "[
   const auto dis = t->score(flow::lift_optical_flow(dis_of, t->a, t->b));
   const auto rt = t->score(flow::estimate_scene_flow(t->a, t->b, flow::preset::realtime));
   const auto fast = t->score(flow::estimate_scene_flow(t->a, t->b, flow::preset::fast));
-  INFO("realtime EPE3D " << rt.epe3d_mm << " mm, RMS_OF " << rt.rms_of_px << " px; DIS medium + depth " << dis.epe3d_mm
-                         << " mm, " << dis.rms_of_px << " px; fast " << fast.epe3d_mm << " mm, " << fast.rms_of_px << " px");
+  INFO("realtime EPE3D " << rt.epe3d_mm << " mm, RMS_OF " << rt.rms_of_px << " px, 99th pct " << rt.p99_of_px
+                         << " px; DIS medium + depth " << dis.epe3d_mm << " mm, " << dis.rms_of_px << " px, "
+                         << dis.p99_of_px << " px; fast " << fast.epe3d_mm << " mm, " << fast.rms_of_px << " px");
   CHECK(rt.epe3d_mm < dis.epe3d_mm);
   CHECK(rt.rms_of_px < dis.rms_of_px);
+  CHECK(rt.p99_of_px < dis.p99_of_px);
   CHECK(rt.density >= 0.99);
 }
 

@@ -22,9 +22,11 @@ namespace kintraj::flow {
 using default_energy = scene_flow_energy<brightness_constancy<charbonnier<float>>, depth_constancy<charbonnier<float>>,
                                          sparse_matching<charbonnier<float>>, edge_aware_smoothness<charbonnier<float>>>;
 
-/// The default energy with the weights of a preset (tuned on Middlebury Teddy; docs/scene_flow.md):
-/// `fast` drops the SIFT term, `realtime` and `balanced` detect SIFT at half size, `accurate` at
-/// full size.
+/// The default energy with the weights of a preset (tuned on Middlebury Teddy and the TUM
+/// pair; docs/scene_flow.md): `fast` and `realtime` drop the SIFT term (`realtime` starts from
+/// DIS instead, solver_parameters), `balanced` detects SIFT at half size, `accurate` at full
+/// size.  All but `fast` turn the depth term off across depth edges (max_slope 3) and weigh
+/// it 0.5 (`fast`, `realtime`: 1).
 /// Units: brightness eps in intensity [0, 1], depth and matching eps in metres, regulariser
 /// eps in metres per frame per pixel, alpha per (metre per pixel).
 inline default_energy make_default_energy(preset p = preset::balanced) {
@@ -35,8 +37,10 @@ inline default_energy make_default_energy(preset p = preset::balanced) {
   m.weight = 0.2f;
   m.level_gain = 2.f;
   edge_aware_smoothness<charbonnier<float>> r{{1e-3f}, 5.f, 10.f};
-  if (p == preset::fast) m.weight = 0.f;  // no SIFT: small motions only
-  if (p == preset::realtime || p == preset::balanced) {
+  if (p == preset::fast || p == preset::realtime) m.weight = 0.f;  // no SIFT
+  if (p != preset::fast) d.max_slope = 3.f;  // real depth edges: TUM -1.0 mm, Teddy -0.4 mm
+  if (p == preset::balanced || p == preset::accurate) d.weight = 0.5f;
+  if (p == preset::balanced) {
     // SIFT on the half-size image (about 4x cheaper; Teddy RMS_OF 0.77 instead of 0.71 px) with
     // a neighbourhood of 3 level pixels to make up for the sparser matches.
     m.matching.image_scale = 0.5f;
