@@ -24,7 +24,7 @@
 
 namespace fs = std::filesystem;
 namespace kf = kintraj::flow;
-using access = kf::detail::solver_access;  // single solver stages, for the part_ benchmarks
+using stages = kf::detail::solver_access;  // single solver stages, for the part_ benchmarks
 
 namespace {
 struct pair_data {
@@ -89,19 +89,22 @@ void scene_flow(benchmark::State& state, kf::preset p, int w, int h, int threads
   KINTRAJ_BENCH_FRAMES(state, w, h);
   const thread_scope scope(threads, cv_threads);
   auto solver = kf::make_solver(p);
-  double pyramid = 0, matching = 0, levels = 0;
+  double pyramid = 0, matching = 0, levels = 0, init = 0;
   for (auto _ : state) {
     auto v = solver.solve(data->t, data->t1);
     benchmark::DoNotOptimize(v.vx.data());
     pyramid += solver.report().pyramid_ms;
     matching += solver.report().matching_ms;
     levels += solver.report().solve_ms;
+    init += solver.report().init_ms;
   }
-  // Per-stage wall time (ms per solve): pyramids, matching (SIFT), the levels' iterations.
+  // Per-stage wall time (ms per solve): pyramids, matching (SIFT), the levels' iterations
+  // (which include the DIS start of `realtime`, also shown alone as init_ms).
   const auto n = static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
   state.counters["pyramid_ms"] = pyramid / n;
   state.counters["match_ms"] = matching / n;
   state.counters["levels_ms"] = levels / n;
+  state.counters["init_ms"] = init / n;
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
@@ -142,35 +145,35 @@ void part_sift(benchmark::State& state, int w, int h) {
 void part_linearise(benchmark::State& state, int level, int w, int h) {
   KINTRAJ_BENCH_FRAMES(state, w, h);
   auto solver = kf::make_solver(kf::preset::balanced);
-  access::prepare(solver, data->t, data->t1);
-  if (level >= static_cast<int>(access::pyramid(solver).size())) {
+  stages::prepare(solver, data->t, data->t1);
+  if (level >= static_cast<int>(stages::pyramid(solver).size())) {
     state.SkipWithError("no such level");
     return;
   }
-  for (auto _ : state) access::linearise_level(solver, level);
+  for (auto _ : state) stages::linearise_level(solver, level);
 }
 
 void part_inner_iteration(benchmark::State& state, int level, int w, int h) {
   KINTRAJ_BENCH_FRAMES(state, w, h);
   auto solver = kf::make_solver(kf::preset::balanced);
-  access::prepare(solver, data->t, data->t1);
-  if (level >= static_cast<int>(access::pyramid(solver).size())) {
+  stages::prepare(solver, data->t, data->t1);
+  if (level >= static_cast<int>(stages::pyramid(solver).size())) {
     state.SkipWithError("no such level");
     return;
   }
-  access::linearise_level(solver, level);
-  for (auto _ : state) access::irls_iteration_level(solver, level);
-  state.counters["pixels/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * access::pyramid(solver)[static_cast<std::size_t>(level)].width() *
-                                                      access::pyramid(solver)[static_cast<std::size_t>(level)].height(),
+  stages::linearise_level(solver, level);
+  for (auto _ : state) stages::irls_iteration_level(solver, level);
+  state.counters["pixels/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * stages::pyramid(solver)[static_cast<std::size_t>(level)].width() *
+                                                      stages::pyramid(solver)[static_cast<std::size_t>(level)].height(),
                                                   benchmark::Counter::kIsRate);
 }
 
 void part_median(benchmark::State& state, int w, int h) {
   KINTRAJ_BENCH_FRAMES(state, w, h);
   auto solver = kf::make_solver(kf::preset::balanced);
-  access::prepare(solver, data->t, data->t1);
-  access::linearise_level(solver, 0);
-  for (auto _ : state) access::median_filter_level(solver, 0);
+  stages::prepare(solver, data->t, data->t1);
+  stages::linearise_level(solver, 0);
+  for (auto _ : state) stages::median_filter_level(solver, 0);
   state.counters["pixels/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * w * h, benchmark::Counter::kIsRate);
 }
 
