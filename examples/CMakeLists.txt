@@ -50,3 +50,9 @@ if(TARGET kintraj_capture)
   find_package(OpenCV 4 REQUIRED COMPONENTS highgui)
   target_link_libraries(kintraj_capture PRIVATE opencv_highgui)
 endif()
+
+# The TUM pair's reference flow comes from OpenCV's RGB-D odometry (contrib module rgbd).
+if(TARGET kintraj_flow_eval AND TARGET opencv_rgbd)
+  target_link_libraries(kintraj_flow_eval PRIVATE opencv_rgbd)
+  target_compile_definitions(kintraj_flow_eval PRIVATE KINTRAJ_HAVE_RGBD=1)
+endif()

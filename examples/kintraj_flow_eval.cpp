@@ -1,5 +1,7 @@
 // kintraj_flow_eval: scores kintraj's presets and OpenCV's optical-flow peers (lifted to 3-D
-// through the depth maps) on Middlebury Teddy and prints a Markdown table.
+// through the depth maps) on Middlebury Teddy, on the real TUM fr2/desk pair against the rigid
+// reference flow of OpenCV's RGB-D odometry (built with opencv_rgbd), and on three rendered
+// gesture pairs with exact truth (synth::video, Kinect noise); prints one Markdown table each.
 //   kintraj_flow_eval [teddy_dir] [--repeat N]
 // Times are the median wall time of N runs (default 3) of one pair, reading excluded.
 #include <algorithm>
@@ -17,10 +19,22 @@
 #endif
 
 #include <kintraj/kintraj.hpp>
+#if defined(KINTRAJ_HAVE_RGBD)
+#include <kintraj/flow/rgbd_odometry.hpp>
+#endif
 
 namespace fs = std::filesystem;
 namespace kf = kintraj::flow;
 
+namespace {
+/// One scored frame pair: frames, true scene flow and image-plane flow, scored pixels.
+struct scored_pair {
+  kintraj::rgbd_frame t, t1;
+  kintraj::scene_flow_field gt;
+  kintraj::optical_flow_field gt_of;
+  kintraj::image<std::uint8_t> mask;
+};
+}  // namespace
 
 int main(int argc, char** argv) try {
   fs::path dir = fs::path(KINTRAJ_DEFAULT_DATA_DIR) / "middlebury-teddy";
@@ -29,61 +43,113 @@ int main(int argc, char** argv) try {
     if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
     else dir = argv[i];
   }
-  const auto cam = kintraj::io::read_camera(dir / "camera.yaml");
-  const auto t = kintraj::io::read_rgbd_frame(dir / "rgb1.png", dir / "depth1.png", cam);
-  const auto t1 = kintraj::io::read_rgbd_frame(dir / "rgb2.png", dir / "depth2.png", cam);
-  const auto gt = kintraj::io::read_pfm(dir / "gt_scene_flow.pfm");
-  const auto gt_of = kintraj::io::read_flo(dir / "gt_optical_flow.flo");
-  const auto mask = kintraj::to_image<std::uint8_t>(kintraj::io::read_image_file(dir / "gt_mask.png"));
-  const cv::Mat a = kintraj::intensity_to_mat8(t.intensity), b = kintraj::intensity_to_mat8(t1.intensity);
+  std::vector<std::pair<std::string, std::vector<scored_pair>>> sets;
+  {
+    const auto cam = kintraj::io::read_camera(dir / "camera.yaml");
+    scored_pair p{kintraj::io::read_rgbd_frame(dir / "rgb1.png", dir / "depth1.png", cam),
+                  kintraj::io::read_rgbd_frame(dir / "rgb2.png", dir / "depth2.png", cam),
+                  kintraj::io::read_pfm(dir / "gt_scene_flow.pfm"), kintraj::io::read_flo(dir / "gt_optical_flow.flo"),
+                  kintraj::to_image<std::uint8_t>(kintraj::io::read_image_file(dir / "gt_mask.png"))};
+    sets.push_back({"Middlebury Teddy", {std::move(p)}});
+  }
+#if defined(KINTRAJ_HAVE_RGBD)
+  if (const fs::path tum = dir.parent_path() / "tum-fr2-desk-pair"; fs::exists(tum / "rgb1.png")) {
+    // docs/scene_flow.md, "Accuracy on real Kinect frames": the static scene's rigid flow.
+    const auto cam = kintraj::io::read_camera(tum / "camera.yaml");
+    scored_pair p;
+    p.t = kintraj::io::read_rgbd_frame(tum / "rgb1.png", tum / "depth1.png", cam);
+    p.t1 = kintraj::io::read_rgbd_frame(tum / "rgb2.png", tum / "depth2.png", cam);
+    const kf::rigid_motion T = kf::estimate_rigid_motion(p.t, p.t1);
+    p.gt = kf::rigid_scene_flow(p.t.depth_m, cam, T);
+    p.gt_of = kintraj::to_optical_flow(p.gt, p.t.depth_m, cam);
+    p.mask = kf::rigid_reference_mask(p.t.depth_m, cam, T, &p.t1.depth_m, 0.05);  // seen in both frames
+    sets.push_back({"TUM fr2/desk pair (rigid reference)", {std::move(p)}});
+  }
+#endif
+  {
+    // Three rendered gestures, 320x240 with Kinect v1 noise, the pair in the middle of each.
+    std::vector<scored_pair> synth;
+    for (const auto g : {kintraj::synth::gesture::ring, kintraj::synth::gesture::rotation, kintraj::synth::gesture::flexion}) {
+      kintraj::synth::sequence_spec spec;
+      spec.motion.kind = g;
+      const kintraj::synth::video v(spec);
+      const int i = v.size() / 2;
+      kintraj::synth::render_buffers clean;
+      scored_pair p;
+      p.t = v.frame(i, clean);
+      p.t1 = v.frame(i + 1);
+      p.gt = v.scene_flow(i, clean, p.t);
+      p.gt_of = kintraj::to_optical_flow(p.gt, p.t.depth_m, v.camera());
+      p.mask = kintraj::image<std::uint8_t>(p.t.width(), p.t.height(), std::uint8_t{0});
+      for (int y = 0; y < p.t.height(); ++y)
+        for (int x = 0; x < p.t.width(); ++x) p.mask(x, y) = p.gt.valid(x, y) ? 255 : 0;
+      synth.push_back(std::move(p));
+    }
+    sets.push_back({"rendered gestures, exact truth (ring, rotation, flexion; mean of 3 pairs)", std::move(synth)});
+  }
 
+  using run_fn = std::function<kintraj::scene_flow_field(const kintraj::rgbd_frame&, const kintraj::rgbd_frame&)>;
   struct method {
     std::string name;
-    std::function<kintraj::scene_flow_field()> run;
+    run_fn run;
   };
   std::vector<method> methods;
   for (const auto p : {kf::preset::fast, kf::preset::realtime, kf::preset::balanced, kf::preset::accurate})
-    methods.push_back({std::string("kintraj ") + kf::to_string(p), [&, p] { return kf::estimate_scene_flow(t, t1, p); }});
-  auto lifted = [&](std::function<cv::Mat()> of) {
-    return [&, of] { return kf::lift_optical_flow(kintraj::optical_flow_from_mat(of()), t, t1); };
+    methods.push_back({std::string("kintraj ") + kf::to_string(p),
+                       [p](const kintraj::rgbd_frame& a, const kintraj::rgbd_frame& b) { return kf::estimate_scene_flow(a, b, p); }});
+  auto lifted = [](std::function<void(const cv::Mat&, const cv::Mat&, cv::Mat&)> of) -> run_fn {
+    return [of](const kintraj::rgbd_frame& a, const kintraj::rgbd_frame& b) {
+      cv::Mat f;
+      of(kintraj::intensity_to_mat8(a.intensity), kintraj::intensity_to_mat8(b.intensity), f);
+      return kf::lift_optical_flow(kintraj::optical_flow_from_mat(f), a, b);
+    };
   };
-  methods.push_back({"DIS medium + depth", lifted([&] {
-                       cv::Mat f;
+  methods.push_back({"DIS medium + depth", lifted([](const cv::Mat& a, const cv::Mat& b, cv::Mat& f) {
                        cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM)->calc(a, b, f);
-                       return f;
                      })});
-  methods.push_back({"Farneback + depth", lifted([&] {
-                       cv::Mat f;
+  methods.push_back({"Farneback + depth", lifted([](const cv::Mat& a, const cv::Mat& b, cv::Mat& f) {
                        cv::calcOpticalFlowFarneback(a, b, f, 0.5, 5, 15, 3, 5, 1.2, 0);
-                       return f;
                      })});
 #if defined(KINTRAJ_HAVE_OPTFLOW)
-  methods.push_back({"DeepFlow + depth", lifted([&] {
-                       cv::Mat f;
+  methods.push_back({"DeepFlow + depth", lifted([](const cv::Mat& a, const cv::Mat& b, cv::Mat& f) {
                        cv::optflow::createOptFlow_DeepFlow()->calc(a, b, f);
-                       return f;
                      })});
-  methods.push_back({"DualTVL1 (defaults) + depth", lifted([&] {
-                       cv::Mat f;
+  methods.push_back({"DualTVL1 (defaults) + depth", lifted([](const cv::Mat& a, const cv::Mat& b, cv::Mat& f) {
                        cv::optflow::DualTVL1OpticalFlow::create()->calc(a, b, f);
-                       return f;
                      })});
 #endif
-  std::printf("| method | EPE3D mm | RMS_OF px | AAE deg | RMS vz mm | > 5 cm | density | time ms |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
-  for (const auto& m : methods) {
-    std::vector<double> ms;
-    kintraj::scene_flow_field v;
-    for (int r = 0; r < repeat; ++r) {
-      const auto t0 = std::chrono::steady_clock::now();
-      v = m.run();
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  for (const auto& [set_name, pairs] : sets) {
+    std::printf("\n%s\n\n", set_name.c_str());
+    std::printf("| method | EPE3D mm | RMS_OF px | mean OF px | 99th pct OF px | AAE deg | RMS vz mm | > 5 cm | density | time ms |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+    for (const auto& m : methods) {
+      if (m.name.find("DualTVL1") != std::string::npos && set_name.rfind("Middlebury", 0) != 0) continue;  // 47 s a pair
+      kf::scene_flow_metrics s;
+      std::vector<double> ms;
+      for (const auto& p : pairs) {
+        kintraj::scene_flow_field v;
+        for (int r = 0; r < repeat; ++r) {
+          const auto t0 = std::chrono::steady_clock::now();
+          v = m.run(p.t, p.t1);
+          ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
+        const auto q = kf::score_scene_flow(v, p.gt, p.gt_of, p.mask, p.t.depth_m, p.t.camera);
+        const double k = 1.0 / static_cast<double>(pairs.size());
+        s.epe3d_mm += k * q.epe3d_mm;
+        s.rms_of_px += k * q.rms_of_px;
+        s.mean_of_px += k * q.mean_of_px;
+        s.p99_of_px += k * q.p99_of_px;
+        s.aae_deg += k * q.aae_deg;
+        s.rms_vz_mm += k * q.rms_vz_mm;
+        s.outliers_5cm += k * q.outliers_5cm;
+        s.density += k * q.density;
+      }
+      std::sort(ms.begin(), ms.end());
+      std::printf("| %s | %.2f | %.3f | %.3f | %.2f | %.3f | %.2f | %.2f%% | %.2f%% | %.0f |\n", m.name.c_str(), s.epe3d_mm,
+                  s.rms_of_px, s.mean_of_px, s.p99_of_px, s.aae_deg, s.rms_vz_mm, 100 * s.outliers_5cm, 100 * s.density,
+                  ms[ms.size() / 2]);
+      std::fflush(stdout);
     }
-    std::sort(ms.begin(), ms.end());
-    const auto s = kf::score_scene_flow(v, gt, gt_of, mask, t.depth_m, cam);
-    std::printf("| %s | %.2f | %.3f | %.3f | %.2f | %.2f%% | %.2f%% | %.0f |\n", m.name.c_str(), s.epe3d_mm, s.rms_of_px,
-                s.aae_deg, s.rms_vz_mm, 100 * s.outliers_5cm, 100 * s.density, ms[ms.size() / 2]);
-    std::fflush(stdout);
   }
 } catch (const std::exception& e) {
   std::fprintf(stderr, "kintraj_flow_eval: %s\n", e.what());
