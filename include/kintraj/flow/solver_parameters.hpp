@@ -88,9 +88,9 @@ struct solver_parameters {
 ///   fast:     4 levels, stop at half resolution, 2 warps x 1 IRLS x 15 SOR sweeps, 3x3 median;
 ///   realtime: DIS (medium preset) on the half-size images as the start at quarter size, then
 ///             1 warp x 1 IRLS x 6 SOR sweeps at quarter and at half size, 5x5 median (3 levels);
-///   balanced: 5 levels, stop at half resolution, 4 warps x 1 IRLS x 8 SOR sweeps, 9x9 median
-///             over the pixels with depth;
-///   accurate: as balanced but solved down to full resolution.
+///   balanced: 5 levels, stop at half resolution, 4 warps x 1 IRLS x 8 SOR sweeps, 5x5 median;
+///   accurate: as balanced but solved down to full resolution, with a 9x9 median over the
+///             pixels with depth.
 inline solver_parameters parameters_for(preset p) {
   solver_parameters s;
   switch (p) {
@@ -115,11 +115,12 @@ inline solver_parameters parameters_for(preset p) {
       s.median_radius = 2;
       break;
     case preset::accurate:
+      // A 9x9 median over the pixels with depth: Teddy 1.43 -> 1.13 mm with the depth-edge test,
+      // but 6x the 5x5 median's cost (docs/scene_flow.md), so balanced keeps the 5x5.
       s.finest_level = 0;
       s.median_radius = 4;
       break;
     case preset::balanced:
-      s.median_radius = 4;
       break;
   }
   return s;
