@@ -16,8 +16,9 @@ namespace kintraj::flow {
 ///   fast:     no SIFT term, 4 levels: small inter-frame motion only (a static camera at 30 fps,
 ///             e.g. gestures); the cheapest;
 ///   realtime: a DIS initialisation refined by one variational warp at quarter and half size,
-///             no SIFT: faster than OpenCV DIS medium + depth and more accurate (Teddy, TUM,
-///             rendered scenes; docs/performance.md);
+///             no SIFT: more accurate than OpenCV DIS medium + depth (Teddy, TUM, rendered
+///             scenes) and faster at 320x240; at 640x480 level with it within the noise of a
+///             loaded machine (docs/performance.md);
 ///   balanced: the default; accurate: solved down to full resolution, full-size SIFT.
 enum class preset { fast, realtime, balanced, accurate };
 
