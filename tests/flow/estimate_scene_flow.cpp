@@ -11,10 +11,10 @@ using namespace kintraj;
 
 TEST_CASE("estimate_scene_flow recovers a translating textured plane with every preset", "[flow]") {
   const auto scene = kintraj::test_scenes::textured_plane(96, 72, 1.5f, {0.01f, -0.005f, 0.f}, 0.f, 7);
-  // realtime leans on DIS, which needs texture that its half-size images resolve: on this
-  // 96x72 frame (f = 100 px, 6 cm texture wavelengths are 2 px at half size) its start is
-  // rejected and one warp per level from zero recovers only half the motion (5.3 mm of 11 mm;
-  // docs/scene_flow.md, "Known limits"), so it is checked on a VGA-like plane (f = 300 px).
+  // realtime leans on DIS and one warp per level: on this 96x72 frame (f = 100 px, 6 cm
+  // texture wavelengths are 2-4 px) DIS runs on the full-size images and leaves 1.7 mm of an
+  // 11 mm motion (docs/scene_flow.md, "Known limits"), so the 1.5 mm bar is checked on a
+  // VGA-like view of the plane (f = 300 px) and this frame gets 3 mm.
   const auto sharp = kintraj::test_scenes::textured_plane(320, 240, 1.5f, {0.01f, -0.005f, 0.f}, 0.f, 7, 300.0);
   for (const auto p : {flow::preset::fast, flow::preset::realtime, flow::preset::balanced, flow::preset::accurate}) {
     const auto& s = p == flow::preset::realtime ? sharp : scene;
@@ -25,7 +25,7 @@ TEST_CASE("estimate_scene_flow recovers a translating textured plane with every 
   }
   const double small = kintraj::test_scenes::mean_epe(flow::estimate_scene_flow(scene.t, scene.t1, flow::preset::realtime), scene.truth, 8);
   INFO("realtime on the 96x72 plane: " << small * 1e3 << " mm");
-  CHECK(small < 8e-3);
+  CHECK(small < 3e-3);
 }
 
 TEST_CASE("estimate_scene_flow rejects frames of different sizes and frames without depth", "[flow]") {

@@ -228,7 +228,12 @@ class scene_flow_solver {
           for (int c = 0; c < 3; ++c) v_[c] = resized(zero_nan(*src[c]), L.width(), L.height(), cv::INTER_AREA);
         } else if (params_.init == initialisation::dis) {
           const auto t_dis = clock::now();
-          dis_start(std::min(params_.dis_level, deepest), L);
+          // DIS on level dis_level, or on a finer one where that level is narrower than 128 px:
+          // its 8 px patches need the texture resolved (a 96x72 frame: 2.75 mm error from the
+          // half-size DIS, 0.90 mm from the full-size one, for a 13 mm motion).
+          int k_dis = std::min(params_.dis_level, deepest);
+          while (k_dis > 0 && levels_[static_cast<std::size_t>(k_dis)].width() < 128) --k_dis;
+          dis_start(k_dis, L);
           report_.init_ms = ms_since(t_dis);
         }
       } else {

@@ -60,7 +60,7 @@ struct solver_parameters {
   int coarsest_level = -1;       ///< first level solved (-1 = the pyramid's coarsest); coarser levels are skipped
   initialisation init = initialisation::zero;  ///< the start when `solve` gets no warm start
   int dis_preset = 1;            ///< cv::DISOpticalFlow preset: 0 ultrafast, 1 fast, 2 medium
-  int dis_level = 1;             ///< pyramid level whose images DIS runs on (clamped to the pyramid)
+  int dis_level = 1;             ///< pyramid level whose images DIS runs on (a finer one where it is < 128 px wide)
 
   /// Throws `invalid_argument` naming the first bad field.
   void validate() const {
