@@ -1,13 +1,15 @@
 // kintraj_flow_eval: scores kintraj's presets and OpenCV's optical-flow peers (lifted to 3-D
 // through the depth maps) on Middlebury Teddy, on the real TUM fr2/desk pair against the rigid
-// reference flow of OpenCV's RGB-D odometry (built with opencv_rgbd), and on three rendered
-// gesture pairs with exact truth (synth::video, Kinect noise); prints one Markdown table each.
-//   kintraj_flow_eval [teddy_dir] [--repeat N]
-// Times are the median wall time of N runs (default 3) of one pair, reading excluded.
+// reference flow of OpenCV's RGB-D odometry (built with opencv_rgbd; the pair is read from
+// TEDDY_DIR/../tum-fr2-desk-pair when present), and on three rendered gesture pairs with exact
+// truth (synth::video, Kinect noise); prints one Markdown table each.
+//   kintraj_flow_eval [TEDDY_DIR] [--repeat N]
+// Without TEDDY_DIR it reads $KINTRAJ_DATA_DIR/middlebury-teddy and says so on stderr; with
+// neither it is a usage error (exit 2).  Times are the median wall time of N runs (default 3)
+// of one pair, reading excluded.  --help lists every option.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -23,6 +25,8 @@
 #include <kintraj/flow/rgbd_odometry.hpp>
 #endif
 
+#include "cli.hpp"
+
 namespace fs = std::filesystem;
 namespace kf = kintraj::flow;
 
@@ -34,15 +38,8 @@ struct scored_pair {
   kintraj::optical_flow_field gt_of;
   kintraj::image<std::uint8_t> mask;
 };
-}  // namespace
 
-int main(int argc, char** argv) try {
-  fs::path dir = fs::path(KINTRAJ_DEFAULT_DATA_DIR) / "middlebury-teddy";
-  int repeat = 3;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
-    else dir = argv[i];
-  }
+int evaluate(const fs::path& dir, int repeat) {
   std::vector<std::pair<std::string, std::vector<scored_pair>>> sets;
   {
     const auto cam = kintraj::io::read_camera(dir / "camera.yaml");
@@ -53,7 +50,7 @@ int main(int argc, char** argv) try {
     sets.push_back({"Middlebury Teddy", {std::move(p)}});
   }
 #if defined(KINTRAJ_HAVE_RGBD)
-  if (const fs::path tum = dir.parent_path() / "tum-fr2-desk-pair"; fs::exists(tum / "rgb1.png")) {
+  if (const fs::path tum = (dir / "..").lexically_normal() / "tum-fr2-desk-pair"; fs::exists(tum / "rgb1.png")) {
     // docs/scene_flow.md, "Accuracy on real Kinect frames": the static scene's rigid flow.
     const auto cam = kintraj::io::read_camera(tum / "camera.yaml");
     scored_pair p;
@@ -151,7 +148,31 @@ int main(int argc, char** argv) try {
       std::fflush(stdout);
     }
   }
-} catch (const std::exception& e) {
-  std::fprintf(stderr, "kintraj_flow_eval: %s\n", e.what());
-  return 1;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace cli = kintraj::cli;
+  CLI::App app{"Scores kintraj's scene-flow presets and OpenCV's optical-flow peers (lifted to 3-D) on Middlebury Teddy, "
+               "the TUM fr2/desk pair (rigid reference, TEDDY_DIR/../tum-fr2-desk-pair) and rendered gestures.",
+               "kintraj_flow_eval"};
+  cli::setup(app, "kintraj_flow_eval /data/middlebury-teddy --repeat 5\n"
+                  "KINTRAJ_DATA_DIR=/data kintraj_flow_eval    (reads /data/middlebury-teddy)");
+  std::string dir;
+  int repeat = 3;
+  app.add_option("teddy_dir", dir, "Folder with rgb1/2.png, depth1/2.png, camera.yaml and the ground truth")
+      ->check(cli::existing_folder("data folder"));
+  app.add_option("--repeat", repeat, "Runs per method; the median time is reported")->check(cli::integer(1, 1000));
+  return cli::run(app, argc, argv, {}, [&] {
+    fs::path d = dir;
+    if (d.empty()) {
+      const fs::path data = cli::data_dir_from_environment();
+      if (data.empty()) throw cli::usage_error("give the Teddy folder (TEDDY_DIR) or set KINTRAJ_DATA_DIR to the shared data");
+      d = data / "middlebury-teddy";
+      std::fprintf(stderr, "kintraj_flow_eval: reading %s (from KINTRAJ_DATA_DIR)\n", d.c_str());
+    }
+    return evaluate(d, repeat);
+  });
 }

@@ -7,9 +7,12 @@
 //   --static-test noise|spread (default noise: relative to the Kinect v1 noise at the track's depth,
 //   calibrated per video; spread: the absolute --min-spread)  --region-noise on|off
 //   eval: videos with no descriptors are named in a warning; --strict on makes it an error (exit 1).
+//   A video that cannot be processed (unreadable, wrong frame rate, ...) is named in a warning, left
+//   out of the folds and listed in the report ("failed"); with --strict on eval then exits 1.
 //   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
+//                           [--track-stride PX] [--track-length FRAMES] [--min-spread METRES]
 //                           [--difficulty X] [--noise X] [--variation X] [--protocol loso|train:K|...]
-//                           [--flow-preset fast|realtime|balanced|accurate] [--roi on|off]
+//                           [--flow-preset fast|realtime|balanced|accurate] [--static-camera on|off]
 //                           [--static-test noise|spread] [--region-noise on|off] [--normalise on|off] [--strict on|off]
 // Protocols: loso (leave one subject out), kfold:K, subjects:a+b (test on those), train:K (every
 //   K-subject training set, testing on the other subjects: the paper's Table 4 is train:3 of 4);
@@ -17,14 +20,16 @@
 //   follows the report, which then counts every (fold, test video) pair.
 // --difficulty X scales the person-to-person variation and the sensor noise together (0..4);
 //   --noise X and --variation X set either scale alone (docs/synth.md).
-// Common options: --codebook K  --gestures a,b,c  --cache DIR  --preset paper|skeleton
-//   --kernel chi2|rbf|linear  --encoding hard|soft  --window L[:stride]  --channels all|0-3/4-7/...
+// Common options: --codebook K  --gestures a,b,c  --cache DIR  --feature-preset paper|skeleton
+//   --kernel chi2|rbf|linear  --encoding hard|soft  --window-frames L[:STRIDE]  --channels all|0-3/4-7/...
 //   --features kin|bkin,pos,disp,shape  --pyramid LEVELS  --normalise on|off (kin: per-video scale and tempo)
 //   --step METRES  --sigma FRAMES  --fps F  --seed N  --C c1,c2,...
+// `kintraj_gesture <command> --help` lists every option with its default (README.md, "Options").
 // docs/learning.md describes the pipeline, the cache and the report.
 #include <unistd.h>
 
 #include <algorithm>
+#include <climits>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -32,22 +37,32 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <kintraj/detail/progress.hpp>
 #include <kintraj/kintraj.hpp>
+#include <kintraj/pipeline/extraction.hpp>
+
+#include "cli.hpp"
 
 namespace fs = std::filesystem;
+namespace cli = kintraj::cli;
 using namespace kintraj;
 
 namespace {
 
 struct options {
   std::string command, dataset, protocol = "loso", report, cache, model, tracks, sequence, preset = "paper";
+  std::string extracted;  ///< eval/train: an extraction folder (extract --out) instead of --dataset
+  std::string out;        ///< extract: the extraction folder
+  pipeline::shard_spec shard{};
+  int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));  ///< videos at a time
   std::string gestures, channels = "all", kernel = "chi2", encoding = "hard", c_grid;
   /// Per-window features, comma-separated: kin (the paper's 8 scalars, metres), and in the
   /// body frame (kinematics/body_frame.hpp): bkin (the 8 scalars), pos, disp, shape.
@@ -90,7 +105,7 @@ void set_static_test(pipeline::video_tracking_params& t, const std::string& v) {
 /// sensor noise (flow/motion_region.hpp) or the absolute 3 cm; needs the static camera.
 void set_region_noise(pipeline::video_tracking_params& t, const std::string& v) {
   const bool on = on_off("--region-noise", v);
-  if (on && !t.static_camera) throw invalid_argument("--region-noise on needs --static-camera on (or --roi on)");
+  if (on && !t.static_camera) throw invalid_argument("--region-noise on needs --static-camera on");
   if (t.static_camera) t.static_camera->noise = on ? std::optional<sensor_noise>(sensor_noise{}) : std::nullopt;
 }
 
@@ -118,85 +133,6 @@ long long integer(const std::string& flag, const std::string& v, long long lo, l
   if (x != std::floor(x) || x < static_cast<double>(lo) || x > static_cast<double>(hi))
     throw invalid_argument(flag + ": '" + v + "' is not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return static_cast<long long>(x);
-}
-
-/// Presets first, so that explicit flags override them.
-void apply_preset(options& o) {
-  if (o.preset == "paper") return;  // whole trajectories, one channel, k = 250 (Castillo et al.)
-  if (o.preset == "skeleton") {     // skeleton joints: 30-frame windows, joint-group channels, body frame (docs/learning.md)
-    o.window = 30;
-    o.stride = 5;
-    o.channels = "0-3/4-7/8-11/12-19";
-    o.codebook = 100;
-    o.features = "bkin,pos,disp,shape";
-    return;
-  }
-  throw invalid_argument("--preset: unknown preset '" + o.preset + "' (expected paper or skeleton)");
-}
-
-options parse(int argc, char** argv) {
-  if (argc < 2) throw invalid_argument("usage: kintraj_gesture eval|train|predict --dataset manifest.csv ... (see docs/learning.md)");
-  options o;
-  o.tracking = default_tracking();
-  o.command = argv[1];
-  if (o.command != "eval" && o.command != "train" && o.command != "predict") throw invalid_argument("unknown command '" + o.command + "' (expected eval, train or predict)");
-  std::map<std::string, std::string> kv;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("--", 0) != 0 || i + 1 >= argc) throw invalid_argument("expected '--option value', got '" + a + "'");
-    kv[a] = argv[++i];
-  }
-  if (kv.count("--preset")) o.preset = kv["--preset"];
-  apply_preset(o);
-  for (const auto& [k, v] : kv) {
-    if (k == "--dataset") o.dataset = v;
-    else if (k == "--protocol") o.protocol = v;
-    else if (k == "--report") o.report = v;
-    else if (k == "--cache") o.cache = v;
-    else if (k == "--model") o.model = v;
-    else if (k == "--tracks") o.tracks = v;
-    else if (k == "--sequence") o.sequence = v;
-    else if (k == "--preset") continue;
-    else if (k == "--gestures") o.gestures = v;
-    else if (k == "--flow-preset") o.tracking.flow_preset = flow::preset_from_string(v);
-    else if (k == "--static-camera") {
-      if (v != "on" && v != "off") throw invalid_argument("--static-camera: expected on or off");
-      o.tracking.static_camera = v == "on" ? std::optional<flow::motion_region_params>(flow::motion_region_params{}) : std::nullopt;
-    } else if (k == "--track-stride") o.tracking.sampling.stride_px = static_cast<int>(integer(k, v, 1, 1000000));
-    else if (k == "--track-length") o.tracking.pruning.length = static_cast<int>(integer(k, v, 0, 1000000));
-    else if (k == "--min-spread") o.tracking.pruning.min_spread_m = number(k, v);
-    else if (k == "--static-test") set_static_test(o.tracking, v);
-    else if (k == "--region-noise") continue;
-    else if (k == "--strict") o.strict = on_off(k, v);
-    else if (k == "--normalise") o.normalise = on_off(k, v);
-    else if (k == "--channels") o.channels = v;
-    else if (k == "--features") o.features = v;
-    else if (k == "--pyramid") {
-      o.pyramid = static_cast<int>(integer(k, v, 1, 4));
-      // Measured 22.3% on MSRC-12 where its own whole-sample channels alone give 88.4%: a bug
-      // not found yet (docs/results.md), so the option refuses rather than give such results.
-      if (o.pyramid > 1) throw invalid_argument("--pyramid: levels above 1 are disabled until a known bug is fixed (docs/results.md, MSRC-12)");
-    }
-    else if (k == "--kernel") o.kernel = v;
-    else if (k == "--encoding") o.encoding = v;
-    else if (k == "--C") o.c_grid = v;
-    else if (k == "--codebook") o.codebook = static_cast<int>(integer(k, v, 1, 1000000));
-    else if (k == "--seed") o.seed = static_cast<unsigned>(integer(k, v, 0, 4294967295LL));
-    else if (k == "--step") o.kin.step_m = number(k, v);
-    else if (k == "--sigma") o.kin.smoothing_sigma_frames = number(k, v);
-    else if (k == "--fps") o.kin.fps = number(k, v);
-    else if (k == "--window") {
-      const auto p = split(v, ':');
-      if (p.empty()) throw invalid_argument("--window: expected L or L:stride");
-      o.window = static_cast<int>(integer(k, p[0], 0, 1000000));
-      if (p.size() > 1) o.stride = static_cast<int>(integer(k, p[1], 1, 1000000));
-    } else throw invalid_argument("unknown option '" + k + "'");
-  }
-  if (kv.count("--region-noise")) set_region_noise(o.tracking, kv["--region-noise"]);
-  if (o.codebook < 1) throw invalid_argument("--codebook must be at least 1");
-  if (o.window < 0 || o.stride < 1) throw invalid_argument("--window: need L >= 0 and stride >= 1");
-  if (!(o.kin.step_m > 0) || !(o.kin.fps > 0) || !(o.kin.smoothing_sigma_frames >= 0)) throw invalid_argument("--step and --fps must be > 0, --sigma >= 0");
-  return o;
 }
 
 /// Track id -> channel: "all" (one channel) or groups of id ranges "0-3/4-7/8".
@@ -313,46 +249,43 @@ void check_descriptors(const std::vector<learn::video_features>& videos, const s
   std::fprintf(stderr, "kintraj_gesture: warning: %s\n", msg.c_str());
 }
 
-/// Progress over videos with ETA, on stderr, only when stderr is a terminal.
-class progress_bar {
- public:
-  progress_bar(std::string what, std::size_t total) : what_(std::move(what)), total_(total), tty_(::isatty(2) != 0), t0_(clock::now()) {}
-  void update(std::size_t done) {
-    if (!tty_ || total_ == 0) return;
-    const double el = std::chrono::duration<double>(clock::now() - t0_).count();
-    const double eta = done ? el * static_cast<double>(total_ - done) / static_cast<double>(done) : 0;
-    const int w = 30, fill = static_cast<int>(w * done / total_);
-    std::fprintf(stderr, "\r%s [%s%s] %zu/%zu  ETA %.0fs ", what_.c_str(), std::string(static_cast<std::size_t>(fill), '=').c_str(),
-                 std::string(static_cast<std::size_t>(w - fill), ' ').c_str(), done, total_, eta);
-    if (done == total_) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  using clock = std::chrono::steady_clock;
-  std::string what_;
-  std::size_t total_;
-  bool tty_;
-  clock::time_point t0_;
-};
-
 struct dataset {
   std::vector<learn::video_features> videos;
   std::vector<int> labels;
   std::vector<std::string> subjects, classes;
   std::vector<std::string> names;  ///< the video paths, for messages
+  std::vector<std::pair<std::string, std::string>> failed;  ///< videos left out: (path, error)
 };
 
+/// How the videos of `m` become trajectories: its tracks files, or scene flow + the tracker
+/// with `o.tracking` over its sequence folders (refusing another frame rate than `o.kin.fps`).
+pipeline::trajectory_provider manifest_provider(const options& o, const io::manifest& m) {
+  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps);
+  return pipeline::provider_for(m, &sequences);
+}
+
+/// The settings an extraction folder is made with (its settings.txt): the trajectory
+/// provider, everything the descriptors depend on and, for sequences, the tracker's settings.
+std::string extraction_settings(const options& o, const pipeline::trajectory_provider& p) {
+  std::string s = "kintraj_extraction=1|provider=" + p.name + "|" + descriptor_key(o);
+  if (p.name == "rgbd-sequence") s += "|" + o.tracking.key();
+  return s;
+}
+
 dataset load(const options& o) {
-  if (o.dataset.empty()) throw invalid_argument("--dataset manifest.csv is required");
-  const auto m = io::read_manifest(o.dataset);
-  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking);
-  const auto provider = pipeline::provider_for(m, &sequences);
+  const bool extracted = !o.extracted.empty();
+  if (!extracted && o.dataset.empty()) throw invalid_argument("--dataset manifest.csv is required");
+  // An extraction folder carries a copy of its manifest: the same checks, no frames read.
+  const std::string manifest_path = extracted ? (fs::path(o.extracted) / "manifest.csv").string() : o.dataset;
+  if (extracted && !fs::exists(manifest_path))
+    throw file_error(o.extracted, "not an extraction folder (no manifest.csv; made by kintraj_gesture extract)");
+  const auto m = io::read_manifest(manifest_path, !extracted);
+  const auto provider = manifest_provider(o, m);
   std::set<std::string> wanted;
   for (const auto& g : split(o.gestures, ',')) wanted.insert(g);
   const auto all = m.gestures();
   for (const auto& g : wanted)
-    if (std::find(all.begin(), all.end(), g) == all.end()) throw file_error(o.dataset, "--gestures: gesture '" + g + "' is not in the manifest");
+    if (std::find(all.begin(), all.end(), g) == all.end()) throw file_error(manifest_path, "--gestures: gesture '" + g + "' is not in the manifest");
   std::vector<io::manifest_entry> entries;
   for (const auto& e : m.entries)
     if (wanted.empty() || wanted.count(e.gesture)) entries.push_back(e);
@@ -360,38 +293,138 @@ dataset load(const options& o) {
   for (const auto& e : entries) d.classes.push_back(e.gesture);
   std::sort(d.classes.begin(), d.classes.end());
   d.classes.erase(std::unique(d.classes.begin(), d.classes.end()), d.classes.end());
-  if (d.classes.size() < 2) throw file_error(o.dataset, "needs at least two gestures, found " + std::to_string(d.classes.size()));
+  if (d.classes.size() < 2) throw file_error(manifest_path, "needs at least two gestures, found " + std::to_string(d.classes.size()));
   std::map<std::string, int> per_class;
   for (const auto& e : entries) ++per_class[e.gesture];
-  if (o.command == "eval")
+  // Classes unevenly spread over the subjects bias per-subject folds: say which.
+  std::map<std::string, std::map<std::string, int>> by_subject;  // subject -> gesture -> videos
+  for (const auto& e : entries) ++by_subject[e.subject][e.gesture];
+  int uneven = 0;
+  for (const auto& g : d.classes) {
+    int lo = INT_MAX, hi = 0;
+    std::string fewest;
+    for (const auto& [subject, counts] : by_subject) {
+      const auto it = counts.find(g);
+      const int n = it == counts.end() ? 0 : it->second;
+      if (n < lo) lo = n, fewest = subject;
+      hi = std::max(hi, n);
+    }
+    if (lo != hi && by_subject.size() > 1 && ++uneven <= 5)
+      std::fprintf(stderr, "kintraj_gesture: warning: %s: gesture '%s' has %d to %d videos per subject (%s: %d); the classes are unbalanced across subjects\n",
+                   manifest_path.c_str(), g.c_str(), lo, hi, fewest.c_str(), lo);
+  }
+  if (o.command == "eval") {
     for (const auto& [g, n] : per_class)
-      if (n < 2) throw file_error(o.dataset, "gesture '" + g + "' has only one video: it cannot be both trained and tested");
-  std::optional<pipeline::descriptor_cache> cache;
-  if (!o.cache.empty()) cache.emplace(o.cache);
-  const std::string params = descriptor_key(o);
-  progress_bar bar("descriptors", entries.size());
-  std::size_t hits = 0;
+      if (n < 2) throw file_error(manifest_path, "gesture '" + g + "' has only one video: it cannot be both trained and tested");
+    // The folds from the manifest alone, before any descriptor: a protocol the data cannot
+    // serve (subjects:a+b naming an absent subject, train:K with too few subjects) fails at once.
+    std::vector<int> labels;
+    std::vector<std::string> subjects;
+    for (const auto& e : entries) {
+      labels.push_back(static_cast<int>(std::lower_bound(d.classes.begin(), d.classes.end(), e.gesture) - d.classes.begin()));
+      subjects.push_back(e.subject);
+    }
+    try {
+      (void)learn::make_folds(learn::protocol::parse(o.protocol), subjects, labels, o.seed);
+    } catch (const invalid_argument& e) {
+      throw file_error(manifest_path, e.what());
+    }
+  }
+  // Per entry: its descriptors, or why it failed.
+  std::vector<std::optional<learn::video_features>> got(entries.size());
+  std::vector<std::string> why(entries.size());
+  std::vector<std::string> names(entries.size());
+  if (extracted) {
+    auto x = pipeline::read_extracted(o.extracted, extraction_settings(o, provider));
+    std::map<std::string, std::size_t> ok, bad;
+    for (std::size_t i = 0; i < x.sources.size(); ++i) ok[x.sources[i]] = i;
+    for (std::size_t i = 0; i < x.failed.size(); ++i) bad[x.failed[i].video] = i;
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const std::string src = entries[i].source.string();
+      names[i] = src;
+      if (const auto it = ok.find(src); it != ok.end()) got[i] = std::move(x.videos[it->second]);
+      else if (const auto jt = bad.find(src); jt != bad.end()) why[i] = "extraction failed: " + x.failed[jt->second].error;
+      else why[i] = "not in the extraction's index";
+    }
+  } else {
+    std::optional<pipeline::descriptor_cache> cache;
+    if (!o.cache.empty()) cache.emplace(o.cache);
+    const std::string params = descriptor_key(o);
+    auto bar = kintraj::detail::progress_bar::on_stderr(entries.size(), "videos", "descriptors");
+    std::mutex mu;
+    std::size_t hits = 0, done = 0;
+    // Videos in parallel (--jobs), each on one thread: the same numbers for any --jobs.
+    pipeline::for_each_video(entries.size(), o.jobs, [&](std::size_t i) {
+      const auto path = m.resolve(entries[i]);
+      names[i] = path.string();
+      std::optional<learn::video_features> v;
+      bool hit = false;
+      try {
+        std::string key;
+        if (cache) {
+          key = provider.content_key(path) + "|" + params;
+          v = cache->load(key);
+          hit = v.has_value();
+        }
+        if (!v) {
+          v = describe(provider.tracks(path), o);
+          if (cache) cache->store(key, *v);
+        }
+        got[i] = std::move(v);
+      } catch (const kintraj::error& e) {
+        // One bad video (unreadable frames, a wrong frame rate, ...) is reported, not the end
+        // of the run: it is left out of the folds and listed in the report.
+        why[i] = e.what();
+      }
+      std::lock_guard lock(mu);
+      hits += hit;
+      bar.update(++done);
+    });
+    bar.finish();
+    if (cache) std::fprintf(stderr, "cache: %zu of %zu videos reused\n", hits, entries.size());
+  }
   for (std::size_t i = 0; i < entries.size(); ++i) {
-    const auto path = m.resolve(entries[i]);
-    std::optional<learn::video_features> v;
-    std::string key;
-    if (cache) {
-      key = provider.content_key(path) + "|" + params;
-      v = cache->load(key);
-      hits += v.has_value();
+    if (!got[i]) {
+      std::replace(why[i].begin(), why[i].end(), '\n', ' ');
+      // Under --strict on a failed video is an error (the run still ends with its report).
+      std::fprintf(stderr, "kintraj_gesture: %s%s: left out: %s\n", o.strict ? "" : "warning: ", names[i].c_str(), why[i].c_str());
+      d.failed.emplace_back(names[i], why[i]);
+      continue;
     }
-    if (!v) {
-      v = describe(provider.tracks(path), o);
-      if (cache) cache->store(key, *v);
-    }
-    d.videos.push_back(std::move(*v));
+    d.videos.push_back(std::move(*got[i]));
     d.labels.push_back(static_cast<int>(std::lower_bound(d.classes.begin(), d.classes.end(), entries[i].gesture) - d.classes.begin()));
     d.subjects.push_back(entries[i].subject);
-    d.names.push_back(path.string());
-    bar.update(i + 1);
+    d.names.push_back(names[i]);
   }
-  if (cache) std::fprintf(stderr, "cache: %zu of %zu videos reused\n", hits, entries.size());
+  if (!d.failed.empty()) {
+    std::vector<int> left(d.classes.size(), 0);
+    for (const int l : d.labels) ++left[static_cast<std::size_t>(l)];
+    for (std::size_t c = 0; c < d.classes.size(); ++c)
+      if (left[c] < (o.command == "eval" ? 2 : 1))
+        throw file_error(manifest_path, std::to_string(d.failed.size()) + " videos failed; gesture '" + d.classes[c] + "' has " +
+                                            std::to_string(left[c]) + " left, too few to " + (o.command == "eval" ? "train and test" : "train"));
+  }
   return d;
+}
+
+/// extract: every video's descriptors into an extraction folder (pipeline/extraction.hpp),
+/// for the shard `--shard I/N`, `--jobs` videos at a time; exit 1 when some video failed.
+int extract(const options& o) {
+  const auto m = io::read_manifest(o.dataset);
+  const auto provider = manifest_provider(o, m);
+  if (fs::exists(o.out) && !fs::is_directory(o.out)) throw file_error(o.out, "extraction folder: exists and is not a folder");
+  pipeline::extraction_folder out(o.out, extraction_settings(o, provider));
+  const std::string shard = std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count);
+  auto bar = kintraj::detail::progress_bar::on_stderr(std::nullopt, "videos", "extract " + shard);
+  const auto s = pipeline::extract(m, provider, [&](const std::vector<trajectory>& t) { return describe(t, o); }, out, o.shard,
+                                   o.jobs, [&](std::size_t done, std::size_t) { bar.update(done); });
+  bar.finish();
+  for (const auto& [video, error] : s.failures)
+    std::fprintf(stderr, "kintraj_gesture: warning: %s: failed: %s\n", video.c_str(), error.c_str());
+  std::printf("shard %s: %zu videos: %zu extracted, %zu reused, %zu failed; %s\n", shard.c_str(), s.owned, s.computed, s.reused,
+              s.failed, s.index_written ? ("index written to " + (fs::path(o.out) / "index.csv").string()).c_str()
+                                        : "the index waits for the other shards");
+  return s.failed > 0 ? 1 : 0;
 }
 
 learn::classifier_params classifier(const options& o) {
@@ -491,26 +524,38 @@ int eval(const options& o) {
   check_descriptors(d.videos, d.names, o.strict);
   const auto proto = learn::protocol::parse(o.protocol);
   const auto folds = learn::make_folds(proto, d.subjects, d.labels, o.seed);
-  progress_bar bar("folds", folds.size());
+  auto bar = kintraj::detail::progress_bar::on_stderr(folds.size(), "folds", "cross-validation");
   const auto r = learn::cross_validate(d.videos, d.labels, d.classes, folds, classifier(o), [&](std::size_t a, std::size_t) { bar.update(a); });
+  bar.finish();
+  // The first of the models' notes (e.g. a codebook clamped to the descriptors there were),
+  // and how many more there are: usually one per fold and channel, all alike.
+  if (!r.notes.empty())
+    std::fprintf(stderr, "kintraj_gesture: warning: %s%s\n", r.notes.front().c_str(),
+                 r.notes.size() > 1 ? (" (and " + std::to_string(r.notes.size() - 1) + " more such notes)").c_str() : "");
   const bool per_fold = by_fold(proto, folds);
-  const auto rep = fold_report(r, folds, per_fold, d.labels, d.subjects, d.classes, o.protocol, params_json(o));
+  auto rep = fold_report(r, folds, per_fold, d.labels, d.subjects, d.classes, o.protocol, params_json(o));
+  rep.failed = d.failed;
   learn::print_report(stdout, rep);
   if (!o.report.empty()) learn::write_report(o.report, rep);
   if (per_fold) report_folds(r, folds, d.subjects, d.videos.size(), o.report);
   if (!o.report.empty()) std::printf("\nreport written to %s\n", o.report.c_str());
+  if (o.strict && !d.failed.empty()) {
+    std::fprintf(stderr, "kintraj_gesture: %zu video%s failed (--strict on)\n", d.failed.size(), d.failed.size() == 1 ? "" : "s");
+    return 1;
+  }
   return 0;
 }
 
 int train(const options& o) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
   io::check_output_path(o.model);
-  io::refuse_output_equal_to_inputs({o.model}, {o.dataset});
+  if (!o.dataset.empty()) io::refuse_output_equal_to_inputs({o.model}, {o.dataset});
   const auto d = load(o);
   std::vector<const learn::video_features*> v;
   for (const auto& x : d.videos) v.push_back(&x);
   learn::bow_classifier m(classifier(o));
   m.fit(v, d.labels, d.classes);
+  for (const auto& n : m.notes()) std::fprintf(stderr, "kintraj_gesture: warning: %s\n", n.c_str());
   m.save(o.model, [&](cv::FileStorage& fs) {
     fs << "descriptor" << "{" << "fps" << o.kin.fps << "sigma_frames" << o.kin.smoothing_sigma_frames << "step_m" << o.kin.step_m
        << "min_speed_mps" << o.kin.min_speed_mps << "min_height_m" << o.kin.min_height_m << "compress_tails" << int(o.kin.compress_tails)
@@ -528,7 +573,8 @@ int train(const options& o) {
 
 int predict(options o) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
-  if (o.tracks.empty() == o.sequence.empty()) throw invalid_argument("predict needs exactly one of --tracks tracks.csv and --sequence DIR");
+  const int inputs = !o.tracks.empty() + !o.sequence.empty() + !o.extracted.empty();
+  if (inputs != 1) throw invalid_argument("predict needs exactly one of --tracks tracks.csv, --sequence DIR and --extracted DIR");
   const auto m = learn::bow_classifier::load(o.model, [&](const cv::FileStorage& fs) {
     const auto n = fs["descriptor"];
     if (n.empty()) throw file_error(o.model, "no 'descriptor' section");
@@ -556,7 +602,24 @@ int predict(options o) {
         set_region_noise(o.tracking, !t["region_noise"].empty() && static_cast<int>(t["region_noise"]) ? "on" : "off");
     }
   });
-  const auto tracks = o.tracks.empty() ? pipeline::rgbd_sequence_provider(o.tracking).tracks(o.sequence) : io::read_trajectories(o.tracks);
+  if (!o.extracted.empty()) {
+    // Every video of an extraction folder made with the model's descriptor settings: one
+    // line per video (video, truth, prediction), then the accuracy; no frames read.
+    const auto man = io::read_manifest(fs::path(o.extracted) / "manifest.csv", false);
+    const auto x = pipeline::read_extracted(o.extracted, extraction_settings(o, manifest_provider(o, man)));
+    std::size_t right = 0;
+    std::printf("video,gesture,predicted\n");
+    for (std::size_t i = 0; i < x.videos.size(); ++i) {
+      const auto& name = m.class_names()[static_cast<std::size_t>(m.predict(x.videos[i]).label)];
+      right += name == x.gestures[i];
+      std::printf("%s,%s,%s\n", x.sources[i].c_str(), x.gestures[i].c_str(), name.c_str());
+    }
+    for (const auto& f : x.failed) std::fprintf(stderr, "kintraj_gesture: warning: %s: not predicted (extraction failed: %s)\n", f.video.c_str(), f.error.c_str());
+    std::fprintf(stderr, "kintraj_gesture: %zu of %zu videos predicted as their gesture (%.1f%%)\n", right, x.videos.size(),
+                 x.videos.empty() ? 0.0 : 100.0 * static_cast<double>(right) / static_cast<double>(x.videos.size()));
+    return 0;
+  }
+  const auto tracks = o.tracks.empty() ? pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps).tracks(o.sequence) : io::read_trajectories(o.tracks);
   const auto p = m.predict(describe(tracks, o));
   std::printf("%s\n", m.class_names()[static_cast<std::size_t>(p.label)].c_str());
   for (std::size_t c = 0; c < m.class_names().size(); ++c)
@@ -587,57 +650,6 @@ struct demo_options {
   options learning{};
 };
 
-demo_options parse_demo(int argc, char** argv) {
-  demo_options d;
-  d.learning.command = "eval";
-  for (int i = 2; i < argc; ++i) {
-    const std::string k = argv[i];
-    if (k.rfind("--", 0) != 0 || i + 1 >= argc) throw invalid_argument("demo: expected '--option value', got '" + k + "'");
-    const std::string v = argv[++i];
-    if (k == "--report") d.report = v;
-    else if (k == "--size") {
-      const auto x = v.find('x');
-      if (x == std::string::npos) throw invalid_argument("--size: expected WxH, got '" + v + "'");
-      d.data.width = static_cast<int>(integer(k, v.substr(0, x), 1, 100000));
-      d.data.height = static_cast<int>(integer(k, v.substr(x + 1), 1, 100000));
-    } else if (k == "--subjects") d.data.subjects = static_cast<int>(integer(k, v, 1, 99));
-    else if (k == "--reps") d.data.repetitions = static_cast<int>(integer(k, v, 1, 999));
-    else if (k == "--seed") d.data.seed = static_cast<std::uint64_t>(integer(k, v, 0, 1LL << 53));
-    else if (k == "--difficulty") d.data.difficulty = number(k, v);
-    else if (k == "--noise") d.data.noise_scale = number(k, v);
-    else if (k == "--variation") d.data.variation_scale = number(k, v);
-    else if (k == "--protocol") d.protocol = v;
-    else if (k == "--fps") d.data.fps = number(k, v);
-    else if (k == "--flow-preset") d.flow_preset = flow::preset_from_string(v);
-    else if (k == "--stride") d.stride = static_cast<int>(integer(k, v, 1, 1000000));
-    else if (k == "--length") d.length = static_cast<int>(integer(k, v, 0, 1000000));
-    else if (k == "--roi") d.roi = v != "off";
-    else if (k == "--min-spread") d.min_spread_m = number(k, v);
-    else if (k == "--static-test") d.static_test = v;
-    else if (k == "--region-noise") d.region_noise = on_off(k, v);
-    else if (k == "--strict") d.strict = on_off(k, v);
-    else if (k == "--normalise") d.learning.normalise = on_off(k, v);
-    else if (k == "--encoding") d.learning.encoding = v;
-    else if (k == "--step") d.learning.kin.step_m = number(k, v);
-    else if (k == "--sigma") d.learning.kin.smoothing_sigma_frames = number(k, v);
-    else if (k == "--window") d.learning.window = static_cast<int>(integer(k, v, 0, 1000000));
-    else if (k == "--codebook") d.learning.codebook = static_cast<int>(integer(k, v, 1, 1000000));
-    else if (k == "--kernel") d.learning.kernel = v;
-    else if (k == "--gestures") {
-      d.data.gestures.clear();
-      for (const auto& g : split(v, ',')) {
-        const auto parsed = synth::parse_gesture(g);
-        if (!parsed) throw invalid_argument("--gestures: unknown gesture '" + g + "' (ring, triangle, flexion, rotation, push)");
-        d.data.gestures.push_back(*parsed);
-      }
-    } else throw invalid_argument("demo: unknown option '" + k + "'");
-  }
-  d.data.validate();
-  learn::protocol::parse(d.protocol);
-  d.learning.kin.fps = d.data.fps;
-  return d;
-}
-
 /// A synthetic video as a frame source (frames rendered on demand).
 struct rendered_source {
   const synth::video* video;
@@ -648,10 +660,9 @@ struct rendered_source {
   }
 };
 
-int demo(int argc, char** argv) {
+int demo(const demo_options& d) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
-  const demo_options d = parse_demo(argc, argv);
   const auto specs = synth::make_dataset(d.data);
   std::vector<std::string> classes;
   for (const auto g : d.data.gestures) classes.emplace_back(synth::to_string(g));
@@ -691,7 +702,7 @@ int demo(int argc, char** argv) {
   std::vector<std::size_t> track_counts(specs.size());
   std::vector<trajectory> figure_tracks;
   std::size_t done_frames = 0;
-  auto bar = kintraj::detail::progress_bar::on_stderr(total_frames);
+  auto bar = kintraj::detail::progress_bar::on_stderr(total_frames, "frames", "scene flow and tracks");
   std::exception_ptr failure;
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t i = 0; i < specs.size(); ++i) {
@@ -770,18 +781,339 @@ int demo(int argc, char** argv) {
   return 0;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The command line (examples/common/cli.hpp): every option of every subcommand is checked by
+// a validator before any work, so a bad value fails at once (exit 2) whatever the data size.
+
+/// The option texts applied after parsing (their order matters: presets first, then the
+/// static camera before the region noise).
+struct option_texts {
+  std::string flow_preset, static_camera = "off", static_test, region_noise = "off", strict = "off", normalise = "off";
+  std::string window = "0:5";  ///< --window-frames L[:STRIDE]
+  std::string feature_preset = "paper";
+};
+
+/// --window-frames L[:STRIDE]: per-window descriptors of L frames every STRIDE frames (0: whole
+/// trajectories).
+void parse_window(const std::string& v, int& window, int& stride) {
+  const auto p = split(v, ':');
+  if (p.empty() || p.size() > 2) throw invalid_argument("expected L or L:STRIDE (frames), got '" + v + "'");
+  window = static_cast<int>(integer("L", p[0], 0, 1000000));
+  if (p.size() > 1) stride = static_cast<int>(integer("STRIDE", p[1], 1, 1000000));
+}
+
+CLI::Validator window_validator() {
+  return cli::parsed_by(
+      [](const std::string& v) {
+        int w = 0, s = 5;
+        parse_window(v, w, s);
+      },
+      "L[:STRIDE]");
+}
+
+/// --features a,b: each of kin, bkin, pos, disp, shape.
+void check_features(const std::string& v) {
+  const auto names = split(v, ',');
+  if (names.empty()) throw invalid_argument("no features in '" + v + "'");
+  for (const auto& n : names)
+    if (n != "kin" && n != "bkin" && n != "pos" && n != "disp" && n != "shape")
+      throw invalid_argument("unknown feature '" + n + "' (expected kin, bkin, pos, disp, shape)");
+}
+
+/// --gestures a,b (demo): the synthetic gestures, by the library's names.
+std::vector<synth::gesture> parse_gestures(const std::string& v) {
+  std::vector<synth::gesture> out;
+  for (const auto& g : split(v, ',')) {
+    const auto parsed = synth::parse_gesture(g);
+    if (!parsed) throw invalid_argument("unknown gesture '" + g + "' (expected ring, triangle, flexion, rotation, push)");
+    out.push_back(*parsed);
+  }
+  if (out.empty()) throw invalid_argument("no gestures in '" + v + "'");
+  return out;
+}
+
+const CLI::Validator on_off_values = cli::one_of({"on", "off"});
+
+CLI::Validator kernel_validator() {
+  return cli::parsed_by(learn::kernel_from_string, cli::names_of({learn::kernel_type::chi2, learn::kernel_type::rbf,
+                                                                   learn::kernel_type::linear},
+                                                                  [](learn::kernel_type k) { return learn::to_string(k); }));
+}
+
+CLI::Validator protocol_validator() {
+  return cli::parsed_by(learn::protocol::parse, "{loso,kfold:K,subjects:a+b,train:K}");
+}
+
+/// The options of the kinematic words and the classifier (eval, train, predict).
+void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_classifier = true) {
+  if (with_classifier) c.add_option("--cache", o.cache, "Descriptor cache folder (reused across runs)");
+  c.add_option("--feature-preset", t.feature_preset,
+               "paper: whole trajectories, one channel, k = 250; skeleton: 30-frame windows, joint groups, body frame")
+      ->check(cli::one_of({"paper", "skeleton"}));
+  cli::add_flow_preset(c, t.flow_preset);
+  c.add_option("--static-camera", t.static_camera, "Solve the flow only where the frames change (a fixed camera)")
+      ->check(on_off_values);
+  cli::add_track_stride(c, o.tracking.sampling.stride_px);
+  cli::add_track_length(c, o.tracking.pruning.length);
+  cli::add_min_spread(c, o.tracking.pruning.min_spread_m);
+  c.add_option("--static-test", t.static_test, "noise: relative to the sensor noise at the track's depth; spread: --min-spread")
+      ->check(cli::one_of({"noise", "spread"}));
+  c.add_option("--region-noise", t.region_noise, "Static-camera region threshold relative to the sensor noise (needs --static-camera on)")
+          ->check(on_off_values);
+  c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(on_off_values);
+  c.add_option("--channels", o.channels, "all, or track-id groups 0-3/4-7/...")
+                       ->check(cli::parsed_by(
+          [](const std::string& v) {
+            try {
+              (void)channel_map(v);
+            } catch (const invalid_argument& e) {
+              const std::string m = e.what(), prefix = "--channels: ";
+              throw invalid_argument(m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m);
+            }
+          },
+          ""));
+  c.add_option("--features", o.features, "Per-window features, comma-separated: kin, bkin, pos, disp, shape")
+                       ->check(cli::parsed_by(check_features, ""));
+  // Measured 22.3% on MSRC-12 where its own whole-sample channels alone give 88.4%: a bug
+  // not found yet (docs/results.md), so the option refuses rather than give such results.
+  c.add_option("--pyramid", o.pyramid, "Temporal pyramid levels")
+      ->check(cli::integer(1, 4) & cli::parsed_by(
+                                       [](const std::string& v) {
+                                         if (v != "1")
+                                           throw invalid_argument("levels above 1 are disabled until a known bug is fixed "
+                                                                  "(docs/results.md, MSRC-12)");
+                                       },
+                                       ""));
+  c.add_option("--fps", o.kin.fps, "Frame rate of the data, frames per second")->check(cli::positive());
+  c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
+                     ->check(window_validator());
+  c.add_option("--jobs", o.jobs, "Videos processed at a time (each on one thread)")->check(cli::integer(1, 4096));
+  if (!with_classifier) return;
+  c.add_option("--kernel", o.kernel, "SVM kernel")->check(kernel_validator());
+  c.add_option("--encoding", o.encoding, "Word assignment")->check(cli::one_of({"hard", "soft"}));
+  c.add_option("--C", o.c_grid, "SVM C values to cross-validate, comma-separated (default: the library's grid)")
+      ->check(cli::parsed_by(
+          [](const std::string& v) {
+            for (const auto& x : split(v, ','))
+              if (!(number("C", x) > 0)) throw invalid_argument("C must be > 0, got '" + x + "'");
+          },
+          "C1,C2,..."));
+  c.add_option("--codebook", o.codebook, "Codebook size k (words)")->check(cli::integer(1, 1000000));
+  c.add_option("--seed", o.seed, "Seed of k-means and of the folds")->check(cli::integer(0, 4294967295LL));
+  c.add_option("--step", o.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
+  c.add_option("--sigma", o.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
+}
+
+/// Applies the option texts of the parsed subcommand `c` in the order the pipeline needs;
+/// `invalid_argument` from contradicting options becomes a usage error.
+void finish_learning_options(const CLI::App& c, options& o, const option_texts& t) {
+  const auto given = [&](const char* name) {
+    const CLI::Option* opt = c.get_option_no_throw(name);  // extract has no classifier options
+    return opt && opt->count() > 0;
+  };
+  try {
+    if (t.feature_preset == "skeleton") {  // skeleton joints (docs/learning.md); explicit flags win
+      if (!given("--window-frames")) {
+        o.window = 30;
+        o.stride = 5;
+      }
+      if (!given("--channels")) o.channels = "0-3/4-7/8-11/12-19";
+      if (!given("--codebook")) o.codebook = 100;
+      if (!given("--features")) o.features = "bkin,pos,disp,shape";
+    }
+    o.preset = t.feature_preset;
+    if (given("--window-frames")) parse_window(t.window, o.window, o.stride);
+    o.tracking.flow_preset = flow::preset_from_string(t.flow_preset);
+    o.tracking.static_camera =
+        t.static_camera == "on" ? std::optional<flow::motion_region_params>(flow::motion_region_params{}) : std::nullopt;
+    set_static_test(o.tracking, t.static_test);
+    if (given("--region-noise")) set_region_noise(o.tracking, t.region_noise);
+    o.strict = t.strict == "on";
+    o.normalise = t.normalise == "on";
+  } catch (const invalid_argument& e) {
+    throw cli::usage_error(e.what());
+  }
+}
+
+/// --size WxH.
+void parse_size(const std::string& v, int& w, int& h) {
+  const auto x = v.find('x');
+  if (x == std::string::npos) throw invalid_argument("expected WxH, got '" + v + "'");
+  w = static_cast<int>(integer("W", v.substr(0, x), 1, 100000));
+  h = static_cast<int>(integer("H", v.substr(x + 1), 1, 100000));
+}
+
+/// demo's options; its own learning defaults (`d.learning`) and the synthetic data's.
+struct demo_texts {
+  std::string size, gestures, flow_preset, roi = "on", region_noise = "off", strict = "off", normalise = "off";
+  std::string window = "0";
+  double noise = 1, variation = 1;
+  CLI::Option *noise_opt = nullptr, *variation_opt = nullptr, *window_opt = nullptr;
+};
+
+void add_demo_options(CLI::App& c, demo_options& d, demo_texts& t) {
+  c.add_option("--report", d.report, "Report folder (report.json, confusion.png, scene_flow.png, trajectories.png)");
+  c.add_option("--size", t.size, "Frame size WxH, pixels (4:3)")
+      ->default_str(std::to_string(d.data.width) + "x" + std::to_string(d.data.height))
+      ->check(cli::parsed_by([](const std::string& v) { int w = 0, h = 0; parse_size(v, w, h); }, "WxH"));
+  c.add_option("--subjects", d.data.subjects, "Synthetic subjects")->check(cli::integer(1, 99));
+  c.add_option("--reps", d.data.repetitions, "Repetitions of each gesture per subject")->check(cli::integer(1, 999));
+  c.add_option("--gestures", t.gestures, "Gestures, comma-separated: ring, triangle, flexion, rotation, push")
+      ->default_str("ring,triangle,flexion,rotation,push")
+      ->check(cli::parsed_by(parse_gestures, ""));
+  c.add_option("--seed", d.data.seed, "Seed of the synthetic data")->check(cli::integer(0, 1LL << 53));
+  // The ranges (0..4) are checked by synth::dataset_options::validate, before any rendering.
+  const auto finite = cli::in_range(-HUGE_VAL, HUGE_VAL, "finite");
+  c.add_option("--difficulty", d.data.difficulty, "Variation and sensor noise together (0..4)")->check(finite);
+  t.noise_opt = c.add_option("--noise", t.noise, "Sensor-noise scale alone (0..4; default: --difficulty)")->check(finite);
+  t.variation_opt = c.add_option("--variation", t.variation, "Person-to-person variation scale alone (0..4; default: --difficulty)")
+                        ->check(finite);
+  c.add_option("--fps", d.data.fps, "Frame rate, frames per second")->check(cli::positive());
+  c.add_option("--protocol", d.protocol, "Evaluation protocol")->check(protocol_validator());
+  cli::add_flow_preset(c, t.flow_preset);
+  cli::add_track_stride(c, d.stride);
+  cli::add_track_length(c, d.length);
+  cli::add_min_spread(c, d.min_spread_m);
+  c.add_option("--static-camera", t.roi, "Solve the flow only where the frames change (the motion region)")->check(on_off_values);
+  c.add_option("--static-test", d.static_test, "noise: relative to the sensor noise; spread: the absolute --min-spread")
+      ->check(cli::one_of({"noise", "spread"}));
+  c.add_option("--region-noise", t.region_noise, "Motion-region threshold relative to the sensor noise")->check(on_off_values);
+  c.add_option("--strict", t.strict, "Videos without descriptors are an error, not a warning")->check(on_off_values);
+  c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(on_off_values);
+  c.add_option("--encoding", d.learning.encoding, "Word assignment")->check(cli::one_of({"hard", "soft"}));
+  c.add_option("--kernel", d.learning.kernel, "SVM kernel")->check(kernel_validator());
+  c.add_option("--codebook", d.learning.codebook, "Codebook size k (words)")->check(cli::integer(1, 1000000));
+  c.add_option("--step", d.learning.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
+  c.add_option("--sigma", d.learning.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
+  t.window_opt = c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
+                     ->check(window_validator());
+}
+
+void finish_demo_options(demo_options& d, const demo_texts& t) {
+  try {
+    if (!t.size.empty()) parse_size(t.size, d.data.width, d.data.height);
+    if (!t.gestures.empty()) d.data.gestures = parse_gestures(t.gestures);
+    if (t.noise_opt->count() > 0) d.data.noise_scale = t.noise;
+    if (t.variation_opt->count() > 0) d.data.variation_scale = t.variation;
+    if (t.window_opt->count() > 0) parse_window(t.window, d.learning.window, d.learning.stride);
+    d.flow_preset = flow::preset_from_string(t.flow_preset);
+    d.roi = t.roi == "on";
+    d.region_noise = t.region_noise == "on";
+    d.strict = t.strict == "on";
+    d.learning.normalise = t.normalise == "on";
+    if (d.region_noise && !d.roi) throw invalid_argument("--region-noise on needs --static-camera on");
+    d.data.validate();
+    learn::protocol::parse(d.protocol);
+  } catch (const invalid_argument& e) {
+    throw cli::usage_error(e.what());
+  }
+  d.learning.kin.fps = d.data.fps;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   kintraj::io::remove_temporaries_on_signals();
-  try {
-    if (argc >= 2 && std::string(argv[1]) == "demo") return demo(argc, argv);
-    const auto o = parse(argc, argv);
-    if (o.command == "eval") return eval(o);
-    if (o.command == "train") return train(o);
+  CLI::App app{"Bag-of-kinematic-words gesture recognition (docs/learning.md).", "kintraj_gesture"};
+  cli::setup(app,
+             "kintraj_gesture demo --report kintraj-demo\n"
+             "kintraj_gesture eval --dataset manifest.csv --protocol loso --report report/\n"
+             "kintraj_gesture train --dataset manifest.csv --model model.yml\n"
+             "kintraj_gesture extract --dataset manifest.csv --out features/ --shard 0/4\n"
+             "kintraj_gesture eval --extracted features/ --report report/\n"
+             "kintraj_gesture predict --model model.yml --sequence recording/");
+  app.require_subcommand(1);
+  options o;
+  o.tracking = default_tracking();
+  option_texts t;
+  t.flow_preset = flow::to_string(o.tracking.flow_preset);
+  t.static_test = o.tracking.noise_aware ? "noise" : "spread";
+
+  CLI::App* eval_cmd = app.add_subcommand("eval", "Cross-validate on a dataset manifest and print (and write) the report");
+  cli::set_example(*eval_cmd, "kintraj_gesture eval --dataset manifest.csv --protocol train:3 --report report/ --cache cache/");
+  auto* eval_dataset = eval_cmd->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->check(cli::existing_file());
+  eval_cmd->add_option("--extracted", o.extracted, "Extraction folder (kintraj_gesture extract) instead of --dataset: no frames read")
+      ->check(cli::existing_folder("extraction folder"))
+      ->excludes(eval_dataset);
+  eval_cmd->add_option("--protocol", o.protocol,
+                       "loso (leave one subject out), kfold:K, subjects:a+b (test on those), train:K (every K-subject training set)")
+      ->check(protocol_validator());
+  eval_cmd->add_option("--report", o.report, "Report folder (report.json, confusion.png, per_fold.csv)");
+  eval_cmd->add_option("--gestures", o.gestures, "Only these gestures of the manifest, comma-separated");
+  eval_cmd->add_option("--strict", t.strict, "Videos without descriptors are an error, not a warning")->check(on_off_values);
+
+  CLI::App* train_cmd = app.add_subcommand("train", "Train on a dataset manifest and write the model");
+  cli::set_example(*train_cmd, "kintraj_gesture train --dataset manifest.csv --model model.yml");
+  auto* train_dataset = train_cmd->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->check(cli::existing_file());
+  train_cmd->add_option("--extracted", o.extracted, "Extraction folder (kintraj_gesture extract) instead of --dataset: no frames read")
+      ->check(cli::existing_folder("extraction folder"))
+      ->excludes(train_dataset);
+  train_cmd->add_option("--model", o.model, "Model to write (YAML)")->required();
+  train_cmd->add_option("--gestures", o.gestures, "Only these gestures of the manifest, comma-separated");
+
+  CLI::App* predict_cmd = app.add_subcommand("predict", "Classify one video (tracks CSV or RGB-D sequence) with a model");
+  cli::set_example(*predict_cmd, "kintraj_gesture predict --model model.yml --sequence recording/");
+  predict_cmd->add_option("--model", o.model, "Model (kintraj_gesture train)")->required()->check(cli::existing_file("model file"));
+  auto* tracks = predict_cmd->add_option("--tracks", o.tracks, "Trajectories CSV (kintraj_track)")->check(cli::existing_file());
+  auto* sequence = predict_cmd->add_option("--sequence", o.sequence, "RGB-D sequence folder")
+                       ->check(cli::existing_folder("sequence folder"))
+                       ->excludes(tracks);
+  predict_cmd->add_option("--extracted", o.extracted, "Every video of an extraction folder (kintraj_gesture extract): video,gesture,predicted")
+      ->check(cli::existing_folder("extraction folder"))
+      ->excludes(tracks)
+      ->excludes(sequence);
+  for (CLI::App* c : {eval_cmd, train_cmd, predict_cmd}) add_learning_options(*c, o, t);
+
+  CLI::App* extract_cmd = app.add_subcommand("extract", "Compute every video's trajectories and descriptors into a folder (one shard of it)");
+  cli::set_example(*extract_cmd, "kintraj_gesture extract --dataset manifest.csv --out features/ --shard 0/4 --jobs 2");
+  extract_cmd->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->required()->check(cli::existing_file());
+  extract_cmd->add_option("--out", o.out, "Extraction folder (created; shared by all shards)")->required();
+  std::string shard_text = "0/1";
+  extract_cmd->add_option("--shard", shard_text, "This process's part I/N of the manifest (entries i with i % N == I)")
+      ->check(cli::parsed_by([](const std::string& v) { (void)pipeline::shard_spec::parse(v); }, "I/N"));
+  add_learning_options(*extract_cmd, o, t, /*with_classifier=*/false);
+
+  demo_options d;
+  d.learning.command = "eval";
+  demo_texts dt;
+  dt.flow_preset = flow::to_string(d.flow_preset);
+  CLI::App* demo_cmd = app.add_subcommand("demo", "Render the synthetic RGB-D gesture dataset and run the whole pipeline on it");
+  cli::set_example(*demo_cmd, "kintraj_gesture demo --report kintraj-demo --subjects 4 --protocol train:3");
+  add_demo_options(*demo_cmd, d, dt);
+
+  const std::vector<cli::alias> aliases = {{"--preset", "--feature-preset"},
+                                           {"--window", "--window-frames"},
+                                           {"--stride", "--track-stride"},
+                                           {"--length", "--track-length"},
+                                           {"--roi", "--static-camera"}};
+  return cli::run(app, argc, argv, aliases, [&] {
+    if (demo_cmd->parsed()) {
+      finish_demo_options(d, dt);
+      return demo(d);
+    }
+    const CLI::App* parsed = eval_cmd->parsed()      ? eval_cmd
+                             : train_cmd->parsed()   ? train_cmd
+                             : extract_cmd->parsed() ? extract_cmd
+                                                     : predict_cmd;
+    finish_learning_options(*parsed, o, t);
+    if (extract_cmd->parsed()) {
+      o.command = "extract";
+      o.shard = pipeline::shard_spec::parse(shard_text);
+      return extract(o);
+    }
+    if ((eval_cmd->parsed() || train_cmd->parsed()) && o.dataset.empty() == o.extracted.empty())
+      throw cli::usage_error(std::string(eval_cmd->parsed() ? "eval" : "train") + " needs exactly one of --dataset manifest.csv and --extracted DIR");
+    if (eval_cmd->parsed()) {
+      o.command = "eval";
+      return eval(o);
+    }
+    if (train_cmd->parsed()) {
+      o.command = "train";
+      return train(o);
+    }
+    o.command = "predict";
+    if (!o.tracks.empty() + !o.sequence.empty() + !o.extracted.empty() != 1)
+      throw cli::usage_error("predict needs exactly one of --tracks tracks.csv, --sequence DIR and --extracted DIR");
     return predict(o);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "kintraj_gesture: %s\n", e.what());
-    return 1;
-  }
+  });
 }

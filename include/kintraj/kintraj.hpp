@@ -48,6 +48,7 @@
 #include "kintraj/io/input_limits.hpp"
 #include "kintraj/io/manifest.hpp"
 #include "kintraj/io/msrc12.hpp"
+#include "kintraj/io/npy.hpp"
 #include "kintraj/io/sequence.hpp"
 #include "kintraj/io/trajectory_io.hpp"
 #include "kintraj/io/vector_frame_source.hpp"
@@ -72,6 +73,7 @@
 #include "kintraj/opencv/track_drawing.hpp"
 #include "kintraj/pipeline/decision_segments.hpp"
 #include "kintraj/pipeline/descriptor_cache.hpp"
+#include "kintraj/pipeline/extraction.hpp"
 #include "kintraj/pipeline/online_recognizer.hpp"
 #include "kintraj/pipeline/rgbd_provider.hpp"
 #include "kintraj/pipeline/track_video.hpp"
@@ -94,5 +96,6 @@
 #include "kintraj/track/surface_depth.hpp"
 #include "kintraj/track/track_step.hpp"
 #include "kintraj/track/trajectory_pruning.hpp"
+#include "kintraj/version.hpp"
 
 #endif  // KINTRAJ_KINTRAJ_HPP

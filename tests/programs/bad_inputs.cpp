@@ -6,7 +6,8 @@
 // Every bad input is generated here, in WORK_DIR (nothing big is committed).  Rule checked
 // for each case: the program exits with a non-zero status (a signal is a failure), within
 // 30 s (a timeout is a failure), and its stderr is ONE line (programs with several bad files
-// may print one line per file and a summary; `max_lines`) that names the offending file or
+// may print one line per file and a summary; `max_lines`; the informational lines of a run,
+// progress, warnings and the camera/units line, are not counted) that names the offending file or
 // option and the problem (`expect`, a regular expression), with no sanitizer report, no
 // "terminate called" and no stack trace.  Cases may also require that no output appeared.
 #include <fcntl.h>
@@ -203,7 +204,7 @@ std::vector<bad_case> kintraj_flow_cases(const inputs& in, const fs::path& out) 
   const std::string o = (out / "flow.pfm").string();
   auto pair = [&](const std::string& r1, const std::string& d1, const std::string& r2, const std::string& d2) {
     return std::vector<std::string>{"--rgb1", in.at(r1), "--depth1", in.at(d1), "--rgb2", in.at(r2), "--depth2",
-                                    in.at(d2), "--camera", in.at("camera.yaml"), "--preset", "realtime", "--out", o};
+                                    in.at(d2), "--camera", in.at("camera.yaml"), "--flow-preset", "realtime", "--out", o};
   };
   auto with = [](std::vector<std::string> a, std::initializer_list<std::string> more) {
     a.insert(a.end(), more);
@@ -248,7 +249,7 @@ std::vector<bad_case> kintraj_flow_cases(const inputs& in, const fs::path& out) 
       {"Inf depth scale", {"--rgb1", in.at("rgb1.png"), "--depth1", in.at("depth1.png"), "--rgb2", in.at("rgb2.png"),
                            "--depth2", in.at("depth2.png"), "--intrinsics", "40,40,23.5,17.5", "--depth-scale", "inf",
                            "--out", o},
-       "depth_scale", {o}},
+       "--depth-scale: 'inf' is not a finite number", {o}},
       {"output folder missing", with(good, {"--out", (out / "no_such_dir" / "flow.pfm").string()}),
        "no_such_dir/flow\\.pfm: ", {(out / "no_such_dir").string()}},
       {"output folder is a file", with(good, {"--out", in.at("not_a_folder") + "/flow.pfm"}), "not_a_folder/flow\\.pfm: ", {}},
@@ -330,7 +331,7 @@ std::vector<bad_case> kintraj_track_cases(const inputs& in, const fs::path& out)
   const fs::path seq = in.dir / "track_seq", flows = in.dir / "track_flows";
   const std::string o = (out / "tracks.csv").string();
   auto track = [&](const fs::path& s, std::vector<std::string> more = {}) {
-    std::vector<std::string> a{"--sequence", s.string(), "--out", o, "--preset", "realtime"};
+    std::vector<std::string> a{"--sequence", s.string(), "--out", o, "--flow-preset", "realtime"};
     a.insert(a.end(), more.begin(), more.end());
     return a;
   };
@@ -391,7 +392,7 @@ std::vector<bad_case> kintraj_track_cases(const inputs& in, const fs::path& out)
        })},
       {"output folder missing", {"--sequence", seq.string(), "--out", (out / "no_dir" / "t.csv").string()},
        "no_dir/t\\.csv: ", {(out / "no_dir").string()}, 1, sequence(3, 48, 36)},
-      {"stride not a number", track(seq, {"--stride", "nan"}), "--stride needs an integer", {o}, 1, sequence(3, 48, 36)},
+      {"stride not a number", track(seq, {"--track-stride", "nan"}), "--track-stride", {o}, 1, sequence(3, 48, 36)},
   };
 }
 
@@ -419,6 +420,8 @@ std::vector<bad_case> kintraj_gesture_cases(const inputs& in, const fs::path& ou
   };
   const std::string first = (data / "p0_circle0.csv").string();
   const std::vector<std::string> eval = {"eval", "--dataset", manifest, "--codebook", "4", "--protocol", "loso"};
+  // A bad video is left out with a warning and the run goes on (issue 18); with --strict on it
+  // is an error: its line names the file, and the run ends with exit 1 and a count (2 lines).
   auto with = [](std::vector<std::string> a, std::initializer_list<std::string> more) {
     a.insert(a.end(), more);
     return a;
@@ -432,19 +435,19 @@ std::vector<bad_case> kintraj_gesture_cases(const inputs& in, const fs::path& ou
        dataset([=] { write_text(manifest, "tracks,subject,gesture\ngone.csv,p0,circle\n"); })},
       {"manifest with one gesture", eval, "manifest\\.csv: needs at least two gestures", {}, 1,
        dataset([=] { write_text(manifest, "tracks,subject,gesture\np0_circle0.csv,p0,circle\np1_circle0.csv,p1,circle\n"); })},
-      {"tracks file truncated", eval, "p0_circle0\\.csv, line [0-9]+: expected 7 fields", {}, 1,
+      {"tracks file truncated", with(eval, {"--strict", "on"}), "p0_circle0\\.csv, line [0-9]+: expected 7 fields", {}, 2,
        dataset([=] {
          const std::string t = slurp(first);
          write_text(first, t.substr(0, t.size() / 2 + 3));
        })},
-      {"tracks file empty", eval, "p0_circle0\\.csv: empty file", {}, 1, dataset([=] { write_text(first, ""); })},
-      {"tracks with NaN", eval, "p0_circle0\\.csv, line 2: column 'x': 'nan' is not a finite number", {}, 1,
+      {"tracks file empty", with(eval, {"--strict", "on"}), "p0_circle0\\.csv: empty file", {}, 2, dataset([=] { write_text(first, ""); })},
+      {"tracks with NaN", with(eval, {"--strict", "on"}), "p0_circle0\\.csv, line 2: column 'x': 'nan' is not a finite number", {}, 2,
        dataset([=] { write_text(first, "track_id,frame,x,y,z,u,v\n0,0,nan,0,1,,\n"); })},
-      {"tracks with Inf", eval, "p0_circle0\\.csv, line 2: column 'z': 'inf' is not a finite number", {}, 1,
+      {"tracks with Inf", with(eval, {"--strict", "on"}), "p0_circle0\\.csv, line 2: column 'z': 'inf' is not a finite number", {}, 2,
        dataset([=] { write_text(first, "track_id,frame,x,y,z,u,v\n0,0,0,0,inf,,\n"); })},
       {"codebook too large", with(eval, {"--codebook", "1e10"}), "--codebook", {}, 1, dataset()},
       {"seed negative", with(eval, {"--seed", "-1"}), "--seed", {}, 1, dataset()},
-      {"window not finite", with(eval, {"--window", "inf"}), "--window", {}, 1, dataset()},
+      {"window not finite", with(eval, {"--window-frames", "inf"}), "--window-frames", {}, 1, dataset()},
       {"fps NaN", with(eval, {"--fps", "nan"}), "--fps", {}, 1, dataset()},
       {"step Inf", with(eval, {"--step", "inf"}), "--step", {}, 1, dataset()},
       {"model missing", {"predict", "--model", (out / "none.yml").string(), "--tracks", first}, "none\\.yml: ", {}, 1, dataset()},
@@ -511,7 +514,13 @@ int run_cases(const std::string& program, const std::string& path, const std::ve
     if (r.timed_out) problems.push_back("no exit within 30 s (hang)");
     else if (r.signalled) problems.push_back("killed by signal " + std::to_string(r.status) + " (" + strsignal(r.status) + ")");
     else if (r.status == 0) problems.push_back("exit status 0");
-    const auto ls = lines_of(r.err);
+    // The rule counts the error's lines: what a program says while it works (the line naming
+    // the camera, units and frame rate in use, warnings, progress lines in a log) is not an error.
+    static const std::regex informational("^(.*: warning: .*|[^ ]+: .*: [0-9]+ frames of [0-9]+x[0-9]+; camera .*|"
+                                          "([^:]+: )?[0-9]+(/[0-9]+)? [a-z]+, elapsed .*)$");
+    std::vector<std::string> ls;
+    for (const auto& l : lines_of(r.err))
+      if (!std::regex_match(l, informational)) ls.push_back(l);
     if (ls.empty()) problems.push_back("nothing on stderr");
     if (static_cast<int>(ls.size()) > c.max_lines)
       problems.push_back(std::to_string(ls.size()) + " lines on stderr (at most " + std::to_string(c.max_lines) + ")");
@@ -563,7 +572,7 @@ int atomic_test(const fs::path& work, const std::string& prog) {
   const std::vector<fs::path> outputs = {out / "flow.pfm", out / "flow.flo", out / "flow.png"};
   const std::vector<std::string> args = {prog, "--rgb1", in.at("big_rgb1.png"), "--depth1", in.at("big_depth1.png"),
                                          "--rgb2", in.at("big_rgb2.png"), "--depth2", in.at("big_depth2.png"),
-                                         "--camera", in.at("big_camera.yaml"), "--preset", "realtime",
+                                         "--camera", in.at("big_camera.yaml"), "--flow-preset", "realtime",
                                          "--out", outputs[0].string(), "--optical-flow", outputs[1].string(),
                                          "--visualize", outputs[2].string()};
   int failures = 0;

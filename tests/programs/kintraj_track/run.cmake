@@ -34,13 +34,16 @@ endfunction()
 
 execute_process(
   COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --flows "${WORK_DIR}/flows"
-          --out "${WORK_DIR}/tracks.csv" --length 1 --visualize "${WORK_DIR}/tracks.png" --video "${WORK_DIR}/tracks.avi"
+          --out "${WORK_DIR}/tracks.csv" --track-length 1 --visualize "${WORK_DIR}/tracks.png" --video "${WORK_DIR}/tracks.avi"
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "kintraj_track failed (${rc}): ${err}")
 endif()
-if(NOT err STREQUAL "")
-  message(FATAL_ERROR "stderr is not a terminal, the program must be quiet there, got: ${err}")
+# stderr is not a terminal: one line saying the camera, units and frame rate in use, then
+# progress as plain lines (never a bar redrawn with carriage returns), ending with 2/2.
+if(NOT err MATCHES "^kintraj_track: [^\n]*seq: 2 frames of 450x375; camera fx 450 fy 450 cx 224.5 cy 187, depth 1000 units/m \\(given\\); 30 fps \\(assumed\\)\n"
+   OR NOT err MATCHES "2/2 frames, elapsed [0-9]+:[0-9][0-9]" OR err MATCHES "\r")
+  message(FATAL_ERROR "stderr is not a terminal: expected the setup line and plain progress lines, got: ${err}")
 endif()
 
 file(STRINGS "${WORK_DIR}/tracks.csv" rows)
@@ -78,8 +81,8 @@ endforeach()
 
 # The same pair through the built-in solver (realtime preset) instead of the exact flow.
 execute_process(
-  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --preset realtime
-          --out "${WORK_DIR}/solved.csv" --length 1
+  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --flow-preset realtime
+          --out "${WORK_DIR}/solved.csv" --track-length 1
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "kintraj_track with the solver failed (${rc}): ${err}")
@@ -91,11 +94,17 @@ if(n_solved LESS 201)
 endif()
 
 expect_failure("missing sequence" "nowhere.*not found" --sequence "${WORK_DIR}/nowhere" --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/flows")
-expect_failure("bad stride" "--stride needs an integer" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --stride zero)
-expect_failure("bad preset" "--preset must be" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --preset fastest)
-expect_failure("unknown option" "unknown option --frobnicate" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --frobnicate 1)
+expect_failure("bad stride" "--track-stride: 'zero' is not an integer" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --track-stride zero)
+expect_failure("fractional length" "--track-length: '2.5' is not an integer" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --track-length 2.5)
+expect_failure("bad preset" "--flow-preset: unknown preset 'fastest'" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --flow-preset fastest)
+expect_failure("unknown option" "unknown option '--frobnicate'" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --frobnicate 1)
 file(MAKE_DIRECTORY "${WORK_DIR}/noflows")
-expect_failure("too few flows" "noflows.*need 1 .pfm flows, found 0" --sequence "${seq}" --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/noflows")
+expect_failure("too few flows" "noflows.*need 1 .pfm flows, found 0" --sequence "${seq}" --camera "${teddy}/camera.yaml"
+               --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/noflows")
+# No camera.yaml in the sequence folder or above it, and none given: the depth units are
+# unknown, so the run is refused naming the folder (issue 18: no silent Kinect defaults).
+expect_failure("no camera" "no camera.yaml in this folder or any folder above it" --sequence "${seq}" --out "${WORK_DIR}/x.csv"
+               --flows "${WORK_DIR}/flows")
 if(EXISTS "${WORK_DIR}/x.csv")
   message(FATAL_ERROR "a failed run left an output file")
 endif()
@@ -103,7 +112,7 @@ endif()
 # Safe outputs (issue 20): "--out -" streams the CSV to stdout (the summary line goes to
 # stderr); an output naming an input frame is refused before the work; an image cannot stream.
 execute_process(
-  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --flows "${WORK_DIR}/flows" --out - --length 1
+  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --flows "${WORK_DIR}/flows" --out - --track-length 1
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0 OR NOT out MATCHES "^track_id,frame,x,y,z,u,v\n[0-9]+,0," OR NOT err MATCHES "trajectories written to -")
   message(FATAL_ERROR "--out - (${rc}): stdout does not start with the CSV or the summary is not on stderr: ${err}")
@@ -111,12 +120,66 @@ endif()
 if(EXISTS "${WORK_DIR}/-" OR EXISTS "${CMAKE_CURRENT_BINARY_DIR}/-")
   message(FATAL_ERROR "--out - wrote a file named '-'")
 endif()
+# A sequence shorter than the track length gives no track, and says why (issue 18).
+execute_process(
+  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${teddy}/camera.yaml" --flows "${WORK_DIR}/flows" --out "${WORK_DIR}/short.csv"
+  RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "has 2 frames, but accepted tracks are 15 steps long.*need 16 frames: no track can be accepted")
+  message(FATAL_ERROR "a 2-frame sequence with the default track length (${rc}) did not warn: ${err}")
+endif()
 file(SHA256 "${seq}/rgb/0.png" before)
-expect_failure("output is an input" "0.png: is the same file as the input" --sequence "${seq}" --flows "${WORK_DIR}/flows"
+expect_failure("output is an input" "0.png: is the same file as the input" --sequence "${seq}" --camera "${teddy}/camera.yaml"
+               --flows "${WORK_DIR}/flows"
                --out "${seq}/rgb/0.png")
 file(SHA256 "${seq}/rgb/0.png" after)
 if(NOT before STREQUAL after)
   message(FATAL_ERROR "the input frame was changed")
 endif()
-expect_failure("image to stdout" "-: standard output is not available" --sequence "${seq}" --flows "${WORK_DIR}/flows"
+expect_failure("image to stdout" "-: standard output is not available" --sequence "${seq}" --camera "${teddy}/camera.yaml"
+               --flows "${WORK_DIR}/flows"
                --out "${WORK_DIR}/x.csv" --visualize -)
+
+# Cameras and units (issue 18): a folder without camera.yaml needs a camera or a named sensor;
+# the sensor's intrinsics only fit frames of its aspect ratio (Teddy is 450x375).
+expect_failure("sensor for another aspect" "450x375 are not a scaled 640x480 image" --sequence "${seq}" --sensor kinect-v1
+               --out "${WORK_DIR}/x.csv" --flows "${WORK_DIR}/flows")
+expect_failure("unknown sensor" "--sensor: unknown sensor 'kinect'" --sequence "${seq}" --sensor kinect --out "${WORK_DIR}/x.csv")
+# Real TUM frames (depth in 1/5000 m) in the folder layout: named as TUM they read at their true
+# depth (the desk at about 1-2 m), and the line that says what was used names the sensor.
+set(tum "${DATA_DIR}/tum-fr2-desk-pair")
+if(EXISTS "${tum}/rgb1.png")
+  set(tseq "${WORK_DIR}/tum")
+  file(MAKE_DIRECTORY "${tseq}/rgb" "${tseq}/depth")
+  file(COPY_FILE "${tum}/rgb1.png" "${tseq}/rgb/0.png")
+  file(COPY_FILE "${tum}/rgb2.png" "${tseq}/rgb/1.png")
+  file(COPY_FILE "${tum}/depth1.png" "${tseq}/depth/0.png")
+  file(COPY_FILE "${tum}/depth2.png" "${tseq}/depth/1.png")
+  expect_failure("TUM frames without a camera" "no camera.yaml in this folder or any folder above it" --sequence "${tseq}"
+                 --out "${WORK_DIR}/x.csv")
+  execute_process(
+    COMMAND "${PROGRAM}" --sequence "${tseq}" --sensor tum --fps 30 --flow-preset fast --track-length 1 --track-stride 16
+            --out "${WORK_DIR}/tum.csv"
+    RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT err MATCHES "640x480; camera fx 525 fy 525 cx 319.5 cy 239.5, depth 5000 units/m \\(sensor tum\\); 30 fps \\(given\\)")
+    message(FATAL_ERROR "kintraj_track --sensor tum (${rc}): ${err}")
+  endif()
+  file(STRINGS "${WORK_DIR}/tum.csv" rows)
+  list(LENGTH rows n_rows)
+  if(n_rows LESS 101)
+    message(FATAL_ERROR "expected at least 50 tracks on the TUM pair, got ${n_rows} rows")
+  endif()
+  # Median depth of the tracked points: the desk scene, not 5 times too far.
+  set(z "")
+  foreach(r IN LISTS rows)
+    if(r MATCHES "^[0-9]+,0,[^,]+,[^,]+,([^,]+),")
+      list(APPEND z "${CMAKE_MATCH_1}")
+    endif()
+  endforeach()
+  list(SORT z COMPARE NATURAL)
+  list(LENGTH z nz)
+  math(EXPR mid "${nz} / 2")
+  list(GET z ${mid} zmed)
+  if(zmed LESS 0.5 OR zmed GREATER 3.5)
+    message(FATAL_ERROR "median depth of the TUM tracks is ${zmed} m, expected the desk at 0.5-3.5 m")
+  endif()
+endif()
