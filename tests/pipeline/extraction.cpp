@@ -36,7 +36,7 @@ io::manifest make_dataset(const fs::path& root, int n) {
   return m;
 }
 
-trajectory_provider fake_provider() {
+pipeline::trajectory_provider fake_provider() {
   return {"fake",
           [](const fs::path& p) {
             const std::string text = slurp(p);
