@@ -192,6 +192,35 @@ TEST_CASE("a pixel without regulariser weight does not make the solve diverge", 
   CHECK(worst < 0.5f);  // metres per frame: anything near it is a blow-up, the truth is 1 cm
 }
 
+TEST_CASE("the proximal damping moves the SOR iterates and not the fixed point", "[flow]") {
+  // d (v_p - v_p^current) vanishes at the solution of each warp's linear system: solved to
+  // convergence, damped and undamped solves agree; cut short, they differ (the damping slows
+  // the sweeps), which is why the fast preset, tuned undamped, keeps damping = 0.
+  const auto s = test_scenes::textured_plane(64, 48, 1.5f, {0.008f, -0.004f, 0.f}, 0.f, 11);
+  auto solve = [&](float damping, int sweeps) {
+    auto p = flow::parameters_for(flow::preset::fast);
+    p.damping = damping;
+    p.sor_iterations = sweeps;
+    return solver_t(flow::make_default_energy(flow::preset::fast), p).solve(s.t, s.t1);
+  };
+  auto mean_diff = [](const scene_flow_field& a, const scene_flow_field& b) {
+    double sum = 0;
+    int n = 0;
+    for (int y = 0; y < a.height(); ++y)
+      for (int x = 0; x < a.width(); ++x)
+        if (a.valid(x, y) && b.valid(x, y)) sum += (a(x, y) - b(x, y)).norm(), ++n;
+    return n ? sum / n : std::numeric_limits<double>::infinity();
+  };
+  const double converged = mean_diff(solve(0.f, 400), solve(0.05f, 400));
+  const double short_run = mean_diff(solve(0.f, 3), solve(0.05f, 3));
+  INFO("mean |v_undamped - v_damped|: 400 sweeps " << converged * 1e6 << " um, 3 sweeps " << short_run * 1e6 << " um");
+  CHECK(converged < 1e-6);
+  CHECK(short_run > 1e-5);
+  CHECK(flow::parameters_for(flow::preset::fast).damping == 0.f);
+  for (const auto p : {flow::preset::realtime, flow::preset::balanced, flow::preset::accurate})
+    CHECK(flow::parameters_for(p).damping > 0.f);
+}
+
 TEST_CASE("solve_report times the stages", "[flow]") {
   const auto s = test_scenes::textured_plane(64, 48, 1.5f, {0.01f, 0.f, 0.f}, 0.f, 2);
   auto solver = make_solver();

@@ -32,6 +32,9 @@ TEST_CASE("solver_parameters::validate names the bad field", "[flow]") {
   p = {};
   p.finest_level = p.pyramid.max_levels;
   CHECK_THROWS_WITH(p.validate(), Catch::Contains("finest_level"));
+  p = {};
+  p.damping = -1e-3f;
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("damping"));
 }
 
 TEST_CASE("solver_parameters::validate checks the level range and the DIS start", "[flow]") {

@@ -457,9 +457,11 @@ class scene_flow_solver {
         // weight vanishes (omega = exp(-alpha |grad Z|) ~ 1e-9 at a far depth edge) is left
         // with a rank-1 brightness matrix, its float inverse is garbage and the flow diverged
         // (the TUM pair, realtime preset: |v| ~ 1e19 m).
-        const float d = damping_ * (a00 + a11 + a22) + 1e-12f;
+        // solver_parameters::damping = 0 (the fast preset) leaves damp_ exactly 0: the undamped
+        // solver, bit for bit.
+        const float d = params_.damping * (a00 + a11 + a22);
         damp_(x, y) = d;
-        sw += d;
+        sw += d + 1e-12f;
         a00 += sw;
         a11 += sw;
         a22 += sw;
@@ -544,7 +546,6 @@ class scene_flow_solver {
   std::array<image<float>, C> r0_;
   std::array<image<float>, 3 * C> J_;
   image<float> g_, damp_, omega_, tmp_;
-  float damping_ = 1e-3f;  // proximal damping per unit of the data terms' trace (update_weights)
   std::vector<float> term_weight_;  // each data term's weight at the current level
   cv::Ptr<cv::DISOpticalFlow> dis_;  // created on the first DIS initialisation, then reused
 };

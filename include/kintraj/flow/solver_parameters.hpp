@@ -57,6 +57,7 @@ struct solver_parameters {
   float sor_relaxation = 1.6f;   ///< SOR over-relaxation omega, in (0, 2)
   int median_radius = 2;         ///< (2r+1)^2 median filter of the flow after each warp (r > 2: over the pixels with depth); 0 = off
   bool record_energy = false;    ///< evaluate E(v) after each warp into solve_report::energy (costs time)
+  float damping = 1e-3f;         ///< proximal damping of each pixel's 3x3 system, per unit of its data trace (>= 0; 0 = off)
   int coarsest_level = -1;       ///< first level solved (-1 = the pyramid's coarsest); coarser levels are skipped
   initialisation init = initialisation::zero;  ///< the start when `solve` gets no warm start
   int dis_preset = 1;            ///< cv::DISOpticalFlow preset: 0 ultrafast, 1 fast, 2 medium
@@ -75,6 +76,7 @@ struct solver_parameters {
     if (!(sor_relaxation > 0.f && sor_relaxation < 2.f))
       throw invalid_argument("solver_parameters: sor_relaxation must be in (0, 2)");
     if (median_radius < 0) throw invalid_argument("solver_parameters: median_radius must be >= 0");
+    if (!(damping >= 0.f && damping < 1.f)) throw invalid_argument("solver_parameters: damping must be in [0, 1)");
     if (coarsest_level < -1 || coarsest_level >= pyramid.max_levels)
       throw invalid_argument("solver_parameters: coarsest_level must be -1 or in [0, max_levels)");
     if (coarsest_level >= 0 && coarsest_level < finest_level)
@@ -86,7 +88,8 @@ struct solver_parameters {
 };
 
 /// The solver parameters of a preset (docs/scene_flow.md, "Presets"):
-///   fast:     4 levels, stop at half resolution, 2 warps x 1 IRLS x 15 SOR sweeps, 3x3 median;
+///   fast:     4 levels, stop at half resolution, 2 warps x 1 IRLS x 15 SOR sweeps, 3x3 median,
+///             no damping;
 ///   realtime: DIS (medium preset) on the half-size images as the start at quarter size, then
 ///             1 warp x 1 IRLS x 6 SOR sweeps at quarter and at half size, 5x5 median (3 levels);
 ///   balanced: 5 levels, stop at half resolution, 4 warps x 1 IRLS x 8 SOR sweeps, 5x5 median;
@@ -96,6 +99,10 @@ inline solver_parameters parameters_for(preset p) {
   solver_parameters s;
   switch (p) {
     case preset::fast:
+      // No damping: the online recogniser and the gesture demo run this preset on small
+      // motions and were tuned on its undamped iterates; with the damping the online test's
+      // boundaries moved (within 1 s: 3 of 4 correct instead of 4 of 4).
+      s.damping = 0.f;
       s.pyramid = {4, 0.5f, 16, 0.f};
       s.finest_level = 1;
       s.warps = 2;
