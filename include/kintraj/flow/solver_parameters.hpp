@@ -17,8 +17,8 @@ namespace kintraj::flow {
 ///             e.g. gestures); the cheapest;
 ///   realtime: a DIS initialisation refined by one variational warp at quarter and half size,
 ///             no SIFT: more accurate than OpenCV DIS medium + depth (Teddy, TUM, rendered
-///             scenes) and faster at 320x240; at 640x480 level with it within the noise of a
-///             loaded machine (docs/performance.md);
+///             scenes) and faster at 320x240 and 640x480 on a lightly loaded machine (1.08-1.36x
+///             in three runs; the ratio swings both ways on a loaded one; docs/performance.md);
 ///   balanced: the default; accurate: solved down to full resolution, full-size SIFT.
 enum class preset { fast, realtime, balanced, accurate };
 
