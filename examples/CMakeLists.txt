@@ -68,6 +68,12 @@ if(TARGET kintraj_capture)
   target_link_libraries(kintraj_capture PRIVATE opencv_highgui)
 endif()
 
+# The TUM pair's reference flow comes from OpenCV's RGB-D odometry (contrib module rgbd).
+if(TARGET kintraj_flow_eval AND TARGET opencv_rgbd)
+  target_link_libraries(kintraj_flow_eval PRIVATE opencv_rgbd)
+  target_compile_definitions(kintraj_flow_eval PRIVATE KINTRAJ_HAVE_RGBD=1)
+endif()
+
 # The programs are installed to bin/ (component "programs"): every kintraj_* tool configured
 # above; quickstart_* and custom_term are examples to read, not tools. OPTIONAL: a build of a
 # few targets installs what it built (tests/package checks that each built program is there).
