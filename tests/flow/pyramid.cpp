@@ -97,3 +97,40 @@ TEST_CASE("every pyramid level is the downsampled level above, with its derivati
     CHECK(std::isnan(levels[0].Z2x(8, 9)));  // next to the hole
   }
 }
+
+TEST_CASE("the derivative stencils never weigh their own pixel, at the border neither, and are exact on ramps", "[flow]") {
+  // The law that keeps the linearised data terms unbiased under sensor noise: the derivative at
+  // p does not depend on the value at p (a unit impulse at p gives 0 there), at every pixel
+  // including the border rows and columns (docs/scene_flow.md, "Image borders").
+  const int w = 7, h = 6;
+  for (int py = 0; py < h; ++py)
+    for (int px = 0; px < w; ++px) {
+      image<float> delta(w, h, 0.f);
+      delta(px, py) = 1.f;
+      image<float> ix, iy, zx, zy;
+      flow::detail::derivative_5pt(delta, ix, iy);
+      flow::detail::derivative_central(delta, zx, zy);
+      CAPTURE(px, py);
+      CHECK(ix(px, py) == 0.f);
+      CHECK(iy(px, py) == 0.f);
+      CHECK(zx(px, py) == 0.f);
+      CHECK(zy(px, py) == 0.f);
+    }
+  // A plane a x + b y + c: both stencils give (a, b) exactly away from the border row/column,
+  // 0 across the border (the image reflected about it).
+  image<float> ramp(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) ramp(x, y) = 0.25f * x - 0.5f * y + 1.f;
+  image<float> ix, iy, zx, zy;
+  flow::detail::derivative_5pt(ramp, ix, iy);
+  flow::detail::derivative_central(ramp, zx, zy);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      CAPTURE(x, y);
+      const bool bx = x == 0 || x == w - 1, by = y == 0 || y == h - 1;
+      CHECK(ix(x, y) == Approx(bx ? 0.f : 0.25f).margin(1e-6));
+      CHECK(zx(x, y) == Approx(bx ? 0.f : 0.25f).margin(1e-6));
+      CHECK(iy(x, y) == Approx(by ? 0.f : -0.5f).margin(1e-6));
+      CHECK(zy(x, y) == Approx(by ? 0.f : -0.5f).margin(1e-6));
+    }
+}

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <random>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -96,6 +97,48 @@ TEST_CASE("zero motion gives zero flow and identical frames give exactly none", 
   for (int y = 0; y < 72; ++y)
     for (int x = 0; x < 96; ++x) worst = std::max(worst, same(x, y).norm());
   CHECK(worst < 1e-4f);
+}
+
+TEST_CASE("sensor noise on a static plane does not pull the flow into the image at its borders", "[flow]") {
+  // A static low-contrast textured plane at 2.6 m with independent noise in both frames
+  // (intensity sigma 0.01; depth sigma 2 cm, twice Kinect v1's at that range, Nguyen 2012).  The
+  // true flow is 0; a border derivative that weighs its own pixel correlates with the residual
+  // and biases the flow inwards (here 0.05 px/frame with fast, 0.03 with balanced; on the
+  // renderer's wall 0.31: docs/scene_flow.md, "Image borders").  The mean inward optical flow
+  // over the 4-pixel bands along the four borders, 6 noise draws, stays below 0.02 px.
+  const int w = 160, h = 120;
+  std::mt19937 rng(11);
+  std::normal_distribution<float> g(0.f, 1.f);
+  // balanced and realtime as shipped; fast with pyramid_parameters::unbiased_borders switched
+  // on (the preset keeps the replicated borders: 0.052 px here).
+  for (const auto p : {flow::preset::fast, flow::preset::balanced, flow::preset::realtime}) {
+    CAPTURE(flow::to_string(p));
+    auto params = flow::parameters_for(p);
+    CHECK(params.pyramid.unbiased_borders == (p != flow::preset::fast));
+    params.pyramid.unbiased_borders = true;
+    solver_t solver(flow::make_default_energy(p), params);
+    double inward = 0;
+    long n = 0;
+    for (int draw = 0; draw < 6; ++draw) {
+      auto s = test_scenes::textured_plane(w, h, 2.6f, {0.f, 0.f, 0.f}, 0.f, 7);
+      const image<float> texture = s.t.intensity;
+      for (rgbd_frame* f : {&s.t, &s.t1})
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) {
+            f->intensity(x, y) = 0.5f + 0.3f * (texture(x, y) - 0.5f) + 0.01f * g(rng);
+            f->depth_m(x, y) += 0.02f * g(rng);
+          }
+      const auto of = to_optical_flow(solver.solve(s.t, s.t1), s.t.depth_m, s.t.camera);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          if (x < 4) inward += of.u(x, y), ++n;
+          if (x >= w - 4) inward -= of.u(x, y), ++n;
+          if (y < 4) inward += of.v(x, y), ++n;
+          if (y >= h - 4) inward -= of.v(x, y), ++n;
+        }
+    }
+    CHECK(std::abs(inward / n) < 0.02);
+  }
 }
 
 TEST_CASE("constant images give finite flow and no crash", "[flow]") {

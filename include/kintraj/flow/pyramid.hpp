@@ -45,6 +45,10 @@ struct pyramid_parameters {
   float scale_factor = 0.5f;   ///< size ratio between consecutive levels, in (0.3, 0.95]
   int min_width = 20;          ///< no level narrower (or lower) than this, pixels
   float presmooth_sigma = 0.f; ///< Gaussian sigma on the full-resolution intensities, pixels (0 = none)
+  /// Border derivatives that never weigh their own pixel (0 on the border row and column):
+  /// unbiased under noise (see detail::derivative_5pt).  false: replicated / one-sided border
+  /// stencils, biased inwards under noise; kept by the `fast` preset (docs/scene_flow.md, "Image borders").
+  bool unbiased_borders = true;
 };
 
 namespace detail {
@@ -82,50 +86,100 @@ inline image<float> downsample_intensity(const image<float>& I, int w, int h) {
   return out;
 }
 
-/// d/dx and d/dy with the 5-point stencil (I(x-2) - 8 I(x-1) + 8 I(x+1) - I(x+2)) / 12,
-/// borders replicated.
-inline void derivative_5pt(const image<float>& I, image<float>& dx, image<float>& dy) {
+// Both derivative planes below use stencils that never weigh the pixel they are centred on,
+// also at the image border: the stencil shrinks to the central difference one pixel from the
+// border and to 0 on it (the derivative of the image reflected about its border row, OpenCV's
+// BORDER_REFLECT_101).  A replicated or one-sided border stencil weighs its own pixel, so under
+// sensor noise the gradient d I_{t+1} correlates with the residual I_{t+1}(x) - I_t(x) there, and
+// the linearised data terms of a static scene push the flow into the image (measured on the
+// renderer's static wall at 2x Kinect noise, fast preset: 0.31 px/frame at the border column,
+// decaying over ~40 px; docs/scene_flow.md, "Image borders").
+
+/// d/dx and d/dy with the 5-point stencil (I(x-2) - 8 I(x-1) + 8 I(x+1) - I(x+2)) / 12;
+/// (I(x+1) - I(x-1)) / 2 one pixel from the border, 0 on it.  With `unbiased_borders` false:
+/// the 5-point stencil everywhere on the image with its border replicated.
+inline void derivative_5pt(const image<float>& I, image<float>& dx, image<float>& dy, bool unbiased_borders = true) {
   const int w = I.width(), h = I.height();
   dx = image<float>(w, h);
   dy = image<float>(w, h);
-  auto cx = [w](int x) { return std::clamp(x, 0, w - 1); };
-  auto cy = [h](int y) { return std::clamp(y, 0, h - 1); };
+  if (!unbiased_borders) {
+    auto cx = [w](int x) { return std::clamp(x, 0, w - 1); };
+    auto cy = [h](int y) { return std::clamp(y, 0, h - 1); };
+    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light)
+    for (int y = 0; y < h; ++y) {
+      const float* r = I.row(y);
+      const float *um2 = I.row(cy(y - 2)), *um1 = I.row(cy(y - 1)), *up1 = I.row(cy(y + 1)), *up2 = I.row(cy(y + 2));
+      float* ox = dx.row(y);
+      float* oy = dy.row(y);
+      for (int x = 0; x < w; ++x) {
+        ox[x] = (r[cx(x - 2)] - 8 * r[cx(x - 1)] + 8 * r[cx(x + 1)] - r[cx(x + 2)]) * (1.f / 12.f);
+        oy[x] = (um2[x] - 8 * um1[x] + 8 * up1[x] - up2[x]) * (1.f / 12.f);
+      }
+    }
+    return;
+  }
   KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light)
   for (int y = 0; y < h; ++y) {
+    const int ky = std::min({2, y, h - 1 - y});
     const float* r = I.row(y);
-    const float *um2 = I.row(cy(y - 2)), *um1 = I.row(cy(y - 1)), *up1 = I.row(cy(y + 1)), *up2 = I.row(cy(y + 2));
     float* ox = dx.row(y);
     float* oy = dy.row(y);
     for (int x = 0; x < w; ++x) {
-      ox[x] = (r[cx(x - 2)] - 8 * r[cx(x - 1)] + 8 * r[cx(x + 1)] - r[cx(x + 2)]) * (1.f / 12.f);
-      oy[x] = (um2[x] - 8 * um1[x] + 8 * up1[x] - up2[x]) * (1.f / 12.f);
+      const int kx = std::min({2, x, w - 1 - x});
+      ox[x] = kx == 2   ? (r[x - 2] - 8 * r[x - 1] + 8 * r[x + 1] - r[x + 2]) * (1.f / 12.f)
+              : kx == 1 ? (r[x + 1] - r[x - 1]) * 0.5f
+                        : 0.f;
+    }
+    if (ky == 2) {
+      const float *m2 = I.row(y - 2), *m1 = I.row(y - 1), *p1 = I.row(y + 1), *p2 = I.row(y + 2);
+      for (int x = 0; x < w; ++x) oy[x] = (m2[x] - 8 * m1[x] + 8 * p1[x] - p2[x]) * (1.f / 12.f);
+    } else if (ky == 1) {
+      const float *m1 = I.row(y - 1), *p1 = I.row(y + 1);
+      for (int x = 0; x < w; ++x) oy[x] = (p1[x] - m1[x]) * 0.5f;
+    } else {
+      for (int x = 0; x < w; ++x) oy[x] = 0.f;
     }
   }
 }
 
-/// Central differences (Z(x+1) - Z(x-1)) / 2, one-sided at the border; NaN propagates.
-inline void derivative_central(const image<float>& Z, image<float>& dx, image<float>& dy) {
+/// Central differences (Z(x+1) - Z(x-1)) / 2, 0 on the border; a missing neighbour (NaN)
+/// propagates.  With `unbiased_borders` false: one-sided differences on the border.
+inline void derivative_central(const image<float>& Z, image<float>& dx, image<float>& dy, bool unbiased_borders = true) {
   const int w = Z.width(), h = Z.height();
   dx = image<float>(w, h);
   dy = image<float>(w, h);
+  if (!unbiased_borders) {
+    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light)
+    for (int y = 0; y < h; ++y) {
+      const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, h - 1);
+      const float* r = Z.row(y);
+      const float* u = Z.row(y0);
+      const float* d = Z.row(y1);
+      for (int x = 0; x < w; ++x) {
+        const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, w - 1);
+        dx(x, y) = x1 > x0 ? (r[x1] - r[x0]) / static_cast<float>(x1 - x0) : 0.f;
+        dy(x, y) = y1 > y0 ? (d[x] - u[x]) / static_cast<float>(y1 - y0) : 0.f;
+      }
+    }
+    return;
+  }
   KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light)
   for (int y = 0; y < h; ++y) {
-    const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, h - 1);
+    const bool inner_y = y > 0 && y < h - 1;
     const float* r = Z.row(y);
-    const float* u = Z.row(y0);
-    const float* d = Z.row(y1);
+    const float* u = inner_y ? Z.row(y - 1) : r;
+    const float* d = inner_y ? Z.row(y + 1) : r;
     for (int x = 0; x < w; ++x) {
-      const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, w - 1);
-      dx(x, y) = x1 > x0 ? (r[x1] - r[x0]) / static_cast<float>(x1 - x0) : 0.f;
-      dy(x, y) = y1 > y0 ? (d[x] - u[x]) / static_cast<float>(y1 - y0) : 0.f;
+      dx(x, y) = x > 0 && x < w - 1 ? (r[x + 1] - r[x - 1]) * 0.5f : 0.f;
+      dy(x, y) = inner_y ? (d[x] - u[x]) * 0.5f : 0.f;
     }
   }
 }
 
 /// The derivative planes of a level whose four planes are set.
-inline void finish_level(level_data& L) {
-  derivative_5pt(L.I2, L.I2x, L.I2y);
-  derivative_central(L.Z2, L.Z2x, L.Z2y);
+inline void finish_level(level_data& L, bool unbiased_borders = true) {
+  derivative_5pt(L.I2, L.I2x, L.I2y, unbiased_borders);
+  derivative_central(L.Z2, L.Z2x, L.Z2y, unbiased_borders);
 }
 
 }  // namespace detail
@@ -189,11 +243,11 @@ inline std::vector<level_data> build_pyramid(const rgbd_frame& t, const rgbd_fra
     switch (j) {
       case 0:
         depth_chain(t1.depth_m, &level_data::Z2);
-        for (auto& L : levels) detail::derivative_central(L.Z2, L.Z2x, L.Z2y);
+        for (auto& L : levels) detail::derivative_central(L.Z2, L.Z2x, L.Z2y, p.unbiased_borders);
         break;
       case 1:
         intensity_chain(t1.intensity, &level_data::I2);
-        for (auto& L : levels) detail::derivative_5pt(L.I2, L.I2x, L.I2y);
+        for (auto& L : levels) detail::derivative_5pt(L.I2, L.I2x, L.I2y, p.unbiased_borders);
         break;
       case 2: depth_chain(t.depth_m, &level_data::Z1); break;
       default: intensity_chain(t.intensity, &level_data::I1); break;

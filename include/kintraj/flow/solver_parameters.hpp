@@ -89,7 +89,7 @@ struct solver_parameters {
 
 /// The solver parameters of a preset (docs/scene_flow.md, "Presets"):
 ///   fast:     4 levels, stop at half resolution, 2 warps x 1 IRLS x 15 SOR sweeps, 3x3 median,
-///             no damping;
+///             no damping, replicated border derivatives (pyramid_parameters::unbiased_borders);
 ///   realtime: DIS (medium preset) on the half-size images as the start at quarter size, then
 ///             1 warp x 1 IRLS x 6 SOR sweeps at quarter and at half size, 5x5 median (3 levels);
 ///   balanced: 5 levels, stop at half resolution, 4 warps x 1 IRLS x 8 SOR sweeps, 5x5 median;
@@ -103,7 +103,11 @@ inline solver_parameters parameters_for(preset p) {
       // motions and were tuned on its undamped iterates; with the damping the online test's
       // boundaries moved (within 1 s: 3 of 4 correct instead of 4 of 4).
       s.damping = 0.f;
-      s.pyramid = {4, 0.5f, 16, 0.f};
+      // The replicated border stencils too (docs/scene_flow.md, "Image borders"): the unbiased
+      // ones took the flow's inward drift at the border away (0.31 -> 0.01 px/frame at 2x noise)
+      // but moved what this preset's tuned users see: the static-surface test's wall at 4 m, x1
+      // noise, 2.6% -> 16% of tracks; the online test's boundaries 3 of 4 within 1 s.
+      s.pyramid = {4, 0.5f, 16, 0.f, false};
       s.finest_level = 1;
       s.warps = 2;
       s.irls_iterations = 1;
