@@ -31,10 +31,10 @@
 #include "kintraj/flow/estimate_scene_flow.hpp"
 #include "kintraj/flow/scene_flow_solver.hpp"
 #include "kintraj/flow/solver_parameters.hpp"
-#include "kintraj/kinematics/body_frame.hpp"
 #include "kintraj/kinematics/descriptor.hpp"
 #include "kintraj/kinematics/path.hpp"
 #include "kintraj/learn/bow_classifier.hpp"
+#include "kintraj/pipeline/feature_spec.hpp"
 #include "kintraj/pipeline/track_video.hpp"
 #include "kintraj/pipeline/video_tracker.hpp"
 
@@ -53,15 +53,17 @@ struct descriptor_settings {
   std::string features = "kin";
   double depth_sigma_frames = 0;       ///< kinematics::smooth_depth before the features (0: off)
 
-  /// The names of `features`, in order (comma-separated; an empty name stays in the list).
-  std::vector<std::string> feature_names() const {
-    std::vector<std::string> names;
-    for (std::size_t at = 0; at <= features.size();) {
-      const std::size_t comma = std::min(features.find(',', at), features.size());
-      names.push_back(features.substr(at, comma - at));
-      at = comma + 1;
-    }
-    return names;
+  /// The same settings as a `feature_spec` (feature_spec.hpp): one pyramid level, no
+  /// motion normalisation.
+  feature_spec spec() const {
+    feature_spec s;
+    s.kin = kin;
+    s.window = window;
+    s.stride = stride;
+    s.channels = channels;
+    s.features = features;
+    s.depth_sigma_frames = depth_sigma_frames;
+    return s;
   }
 
   /// Writes the `descriptor` map at top level of `fs`.
@@ -87,13 +89,17 @@ struct descriptor_settings {
     d.channels = n["channels"].empty() ? std::string("all") : static_cast<std::string>(n["channels"]);
     if (!n["features"].empty()) d.features = static_cast<std::string>(n["features"]);  // older models: kin
     if (!n["depth_sigma_frames"].empty()) d.depth_sigma_frames = static_cast<double>(n["depth_sigma_frames"]);
-    for (const auto& f : d.feature_names())
-      if (f != "kin" && f != "tshape")
-        throw file_error(file, "features '" + d.features + "': " +
-                                   (f == "bkin" || f == "pos" || f == "disp" || f == "shape"
-                                        ? "'" + f + "' needs skeleton joints; "
-                                        : "unknown feature '" + f + "'; ") +
-                                   "online recognition describes dense tracks with kin and tshape only");
+    std::vector<track_feature> parsed;
+    try {
+      parsed = parse_features(d.features);
+    } catch (const invalid_argument& e) {
+      throw file_error(file, "features '" + d.features + "': " + e.what() +
+                                 "; online recognition describes dense tracks with kin and tshape only");
+    }
+    for (const track_feature f : parsed)
+      if (in_body_frame(f))
+        throw file_error(file, "features '" + d.features + "': '" + to_string(f) +
+                                   "' needs skeleton joints; online recognition describes dense tracks with kin and tshape only");
     if (!(d.depth_sigma_frames >= 0)) throw file_error(file, "bad 'descriptor' section (depth_sigma_frames must be >= 0)");
     if (!(d.kin.fps > 0) || !(d.kin.step_m > 0) || d.window < 0 || d.stride < 1)
       throw file_error(file, "bad 'descriptor' section (fps and step_m must be > 0, window >= 0, stride >= 1)");
@@ -221,32 +227,16 @@ inline std::vector<trajectory> window_parts(const std::vector<trajectory>& track
 }
 
 /// One-channel features of track parts (per part or per descriptor window of it): the
-/// features of `d.features` side by side, after `d.depth_sigma_frames` of depth smoothing.
+/// features of `d.features` side by side, after `d.depth_sigma_frames` of depth smoothing
+/// (`feature_rows` of `d.spec()` over all the parts, whatever `d.channels`).  Throws
+/// `invalid_argument` on an unknown feature or a body-frame one (dense tracks have no joints).
 inline learn::video_features describe_parts(const std::vector<trajectory>& input, const descriptor_settings& d) {
-  const std::vector<trajectory> parts = kinematics::smooth_depth(input, d.depth_sigma_frames);
-  const std::vector<std::string> names = d.feature_names();
-  // One minimum length for all features, so that their rows describe the same windows.
-  const bool shape = std::find(names.begin(), names.end(), "tshape") != names.end();
-  const int min_points = std::max({4, int(kinematics::paper_descriptor::min_points),
-                                   shape ? int(kinematics::displacement_shape<5>::min_points) : 1});
-  std::vector<Eigen::MatrixXd> m;
-  for (const auto& name : names) {
-    if (name == "kin")
-      m.push_back(kinematics::descriptor_matrix(kinematics::make_paper_descriptor(d.kin), parts, d.window, d.stride, min_points));
-    else if (name == "tshape")
-      m.push_back(kinematics::descriptor_matrix(kinematics::displacement_shape<5>{}, parts, d.window, d.stride, min_points));
-    else throw invalid_argument("describe_parts: unknown feature '" + name + "' (expected kin, tshape)");
-  }
-  Eigen::Index cols = 0;
-  for (const auto& x : m) cols += x.cols();
-  Eigen::MatrixXd X(m.front().rows(), cols);
-  cols = 0;
-  for (const auto& x : m) {
-    X.middleCols(cols, x.cols()) = x;
-    cols += x.cols();
-  }
+  const feature_spec s = d.spec();
+  for (const track_feature f : s.parsed_features())
+    if (in_body_frame(f))
+      throw invalid_argument(std::string("describe_parts: '") + to_string(f) + "' needs skeleton joints (expected kin, tshape)");
   learn::video_features v;
-  v.channels.push_back(std::move(X));
+  v.channels.push_back(std::move(feature_rows(s, kinematics::smooth_depth(input, s.depth_sigma_frames), {}).front()));
   return v;
 }
 
