@@ -48,6 +48,7 @@
 #include <kintraj/detail/progress.hpp>
 #include <kintraj/kintraj.hpp>
 #include <kintraj/pipeline/extraction.hpp>
+#include <kintraj/pipeline/feature_spec.hpp>
 #include <kintraj/pipeline/tracking_section.hpp>
 
 #include "cli.hpp"
@@ -113,110 +114,28 @@ long long integer(const std::string& flag, const std::string& v, long long lo, l
   return static_cast<long long>(x);
 }
 
-/// Track id -> channel: "all" (one channel) or groups of id ranges "0-3/4-7/8".
-struct channel_map {
-  std::vector<std::vector<std::pair<long long, long long>>> groups;
-  explicit channel_map(const std::string& spec) {
-    if (spec == "all") return;
-    for (const auto& g : split(spec, '/')) {
-      groups.emplace_back();
-      for (const auto& r : split(g, ',')) {
-        const auto d = r.find('-', 1);
-        const long long a = integer("--channels", r.substr(0, d), -(1LL << 53), 1LL << 53);
-        const long long b = d == std::string::npos ? a : integer("--channels", r.substr(d + 1), -(1LL << 53), 1LL << 53);
-        groups.back().emplace_back(a, b);
-      }
-    }
-    if (groups.empty()) throw invalid_argument("--channels: no groups in '" + spec + "'");
-  }
-  std::size_t count() const { return groups.empty() ? 1 : groups.size(); }
-  int of(long long id) const {
-    if (groups.empty()) return 0;
-    for (std::size_t g = 0; g < groups.size(); ++g)
-      for (const auto& [a, b] : groups[g])
-        if (id >= a && id <= b) return static_cast<int>(g);
-    return -1;
-  }
-};
+/// The options that decide the descriptors, as the library's feature spec
+/// (kintraj/pipeline/feature_spec.hpp: the features, the channels, the cache key).
+pipeline::feature_spec feature_spec(const options& o) {
+  pipeline::feature_spec s;
+  s.kin = o.kin;
+  s.window = o.window;
+  s.stride = o.stride;
+  s.pyramid = o.pyramid;
+  s.channels = o.channels;
+  s.features = o.features;
+  s.depth_sigma_frames = o.depth_sigma;
+  s.normalise = o.normalise;
+  return s;
+}
 
 /// Everything that determines a video's descriptors (the cache key besides the input).
-std::string descriptor_key(const options& o) {
-  char b[256];
-  std::snprintf(b, sizeof b, "paper8|fps=%.9g|sigma=%.9g|step=%.9g|vmin=%.9g|hmin=%.9g|log=%d|win=%d:%d|ch=%s", o.kin.fps,
-                o.kin.smoothing_sigma_frames, o.kin.step_m, o.kin.min_speed_mps, o.kin.min_height_m, int(o.kin.compress_tails),
-                o.window, o.stride, o.channels.c_str());
-  std::string key = b;
-  if (o.features != "kin" || o.pyramid != 1) key += "|feat=" + o.features + "|pyr=" + std::to_string(o.pyramid);
-  if (o.normalise) key += "|norm=extent,speed";
-  if (o.depth_sigma > 0) {
-    std::snprintf(b, sizeof b, "|zsigma=%.9g", o.depth_sigma);
-    key += b;
-  }
-  return key;
-}
+std::string descriptor_key(const options& o) { return feature_spec(o).key(); }
 
-/// The per-window feature matrices of one group of tracks (one per pyramid cell),
-/// the parts of `o.features` side by side.
-std::vector<Eigen::MatrixXd> group_matrices(const std::vector<trajectory>& raw, const std::vector<trajectory>& body, const options& o) {
-  const int cells = (1 << o.pyramid) - 1;
-  std::vector<std::vector<Eigen::MatrixXd>> parts;
-  // One minimum length for all parts, so that their rows describe the same windows.
-  int min_points = 4;
-  for (const auto& name : split(o.features, ','))
-    min_points = std::max(min_points, name == "kin" || name == "bkin" ? int(kinematics::paper_descriptor::min_points)
-                                      : name == "shape" || name == "tshape" ? int(kinematics::displacement_shape<5>::min_points)
-                                                                            : 1);
-  auto add = [&](const auto& f, const std::vector<trajectory>& ts) {
-    parts.push_back(kinematics::pyramid_descriptor_matrices(f, ts, o.window, o.stride, o.pyramid, min_points));
-  };
-  for (const auto& name : split(o.features, ',')) {
-    if (name == "kin" && o.normalise) {
-      const auto m = kinematics::estimate_motion_normaliser(raw, o.kin.fps, o.kin.smoothing_sigma_frames);
-      kinematics::kinematic_params k = o.kin;
-      k.fps = m.fps_for(o.kin.fps);
-      add(kinematics::make_paper_descriptor(k), m.apply(raw));
-    } else if (name == "kin") add(kinematics::make_paper_descriptor(o.kin), raw);
-    else if (name == "tshape") add(kinematics::displacement_shape<5>{}, raw);
-    else if (name == "bkin") add(kinematics::make_paper_descriptor(o.kin), body);
-    else if (name == "pos") add(kinematics::centroid{}, body);
-    else if (name == "disp") add(kinematics::displacement{}, body);
-    else if (name == "shape") add(kinematics::displacement_shape<5>{}, body);
-    else throw invalid_argument("--features: unknown feature '" + name + "' (expected kin, tshape, bkin, pos, disp, shape)");
-  }
-  if (parts.empty()) throw invalid_argument("--features: no features in '" + o.features + "'");
-  std::vector<Eigen::MatrixXd> out;
-  for (int c = 0; c < cells; ++c) {
-    Eigen::Index cols = 0;
-    for (const auto& p : parts) cols += p[static_cast<std::size_t>(c)].cols();
-    Eigen::MatrixXd X(parts.front()[static_cast<std::size_t>(c)].rows(), cols);
-    Eigen::Index at = 0;
-    for (const auto& p : parts) {
-      X.middleCols(at, p[static_cast<std::size_t>(c)].cols()) = p[static_cast<std::size_t>(c)];
-      at += p[static_cast<std::size_t>(c)].cols();
-    }
-    out.push_back(std::move(X));
-  }
-  return out;
-}
-
-/// Channels: per joint group (`--channels`), per temporal-pyramid cell (`--pyramid`).
-/// With `o.depth_sigma` > 0 every track's depth is smoothed first (kinematics::smooth_depth).
-learn::video_features describe(const std::vector<trajectory>& input, const options& o) {
-  const channel_map cm(o.channels);
-  const std::vector<trajectory> tracks = kinematics::smooth_depth(input, o.depth_sigma);
-  bool needs_body = false;
-  for (const auto& f : split(o.features, ',')) needs_body = needs_body || (f != "kin" && f != "tshape");
-  const auto frame = needs_body ? kinematics::estimate_body_frame(tracks) : kinematics::body_frame{};
-  std::vector<std::vector<trajectory>> by(cm.count()), by_body(cm.count());
-  for (const auto& t : tracks)
-    if (const int c = cm.of(t.id); c >= 0) {
-      by[static_cast<std::size_t>(c)].push_back(t);
-      if (needs_body) by_body[static_cast<std::size_t>(c)].push_back(frame.apply(t));
-    }
-  learn::video_features v;
-  for (std::size_t g = 0; g < by.size(); ++g)
-    for (auto& m : group_matrices(by[g], by_body[g], o)) v.channels.push_back(std::move(m));
-  return v;
+/// A video's descriptors: channels per joint group (`--channels`) and temporal-pyramid cell
+/// (`--pyramid`), the features of `--features` side by side (pipeline::describe_tracks).
+learn::video_features describe(const std::vector<trajectory>& tracks, const options& o) {
+  return pipeline::describe_tracks(tracks, feature_spec(o));
 }
 
 /// True when a video gave no descriptor in any channel.
@@ -788,14 +707,8 @@ CLI::Validator window_validator() {
       "L[:STRIDE]");
 }
 
-/// --features a,b: each of kin, bkin, pos, disp, shape.
-void check_features(const std::string& v) {
-  const auto names = split(v, ',');
-  if (names.empty()) throw invalid_argument("no features in '" + v + "'");
-  for (const auto& n : names)
-    if (n != "kin" && n != "tshape" && n != "bkin" && n != "pos" && n != "disp" && n != "shape")
-      throw invalid_argument("unknown feature '" + n + "' (expected kin, tshape, bkin, pos, disp, shape)");
-}
+/// --features a,b: each of kin, tshape, bkin, pos, disp, shape (pipeline::parse_features).
+void check_features(const std::string& v) { (void)pipeline::parse_features(v); }
 
 /// --gestures a,b (demo): the synthetic gestures, by the library's names.
 std::vector<synth::gesture> parse_gestures(const std::string& v) {
@@ -834,9 +747,9 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_cl
                        ->check(cli::parsed_by(
           [](const std::string& v) {
             try {
-              (void)channel_map(v);
+              (void)pipeline::channel_map(v);
             } catch (const invalid_argument& e) {
-              const std::string m = e.what(), prefix = "--channels: ";
+              const std::string m = e.what(), prefix = "channels: ";
               throw invalid_argument(m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m);
             }
           },
@@ -953,9 +866,10 @@ void add_demo_options(CLI::App& c, demo_options& d, demo_texts& t) {
   c.add_option("--features", d.learning.features, "Per-window features, comma-separated: kin, tshape")
       ->check(cli::parsed_by(
           [](const std::string& v) {
-            for (const auto& n : split(v, ','))
-              if (n != "kin" && n != "tshape") throw invalid_argument("unknown feature '" + n + "' (the demo's tracks: kin, tshape)");
-            if (split(v, ',').empty()) throw invalid_argument("no features in '" + v + "'");
+            for (const auto f : pipeline::parse_features(v))
+              if (pipeline::in_body_frame(f))
+                throw invalid_argument(std::string("feature '") + pipeline::to_string(f) +
+                                       "' needs skeleton joints (the demo's tracks: kin, tshape)");
           },
           ""));
   c.add_option("--depth-sigma", d.learning.depth_sigma, "Depth smoothing along the tracks before the features, frames (0: off)")
