@@ -49,6 +49,7 @@
 #include <kintraj/kintraj.hpp>
 #include <kintraj/pipeline/extraction.hpp>
 #include <kintraj/pipeline/tracking_section.hpp>
+#include <kintraj/pipeline/video_descriptors.hpp>
 
 #include "cli.hpp"
 #include "tracking_options.hpp"
@@ -113,110 +114,27 @@ long long integer(const std::string& flag, const std::string& v, long long lo, l
   return static_cast<long long>(x);
 }
 
-/// Track id -> channel: "all" (one channel) or groups of id ranges "0-3/4-7/8".
-struct channel_map {
-  std::vector<std::vector<std::pair<long long, long long>>> groups;
-  explicit channel_map(const std::string& spec) {
-    if (spec == "all") return;
-    for (const auto& g : split(spec, '/')) {
-      groups.emplace_back();
-      for (const auto& r : split(g, ',')) {
-        const auto d = r.find('-', 1);
-        const long long a = integer("--channels", r.substr(0, d), -(1LL << 53), 1LL << 53);
-        const long long b = d == std::string::npos ? a : integer("--channels", r.substr(d + 1), -(1LL << 53), 1LL << 53);
-        groups.back().emplace_back(a, b);
-      }
-    }
-    if (groups.empty()) throw invalid_argument("--channels: no groups in '" + spec + "'");
-  }
-  std::size_t count() const { return groups.empty() ? 1 : groups.size(); }
-  int of(long long id) const {
-    if (groups.empty()) return 0;
-    for (std::size_t g = 0; g < groups.size(); ++g)
-      for (const auto& [a, b] : groups[g])
-        if (id >= a && id <= b) return static_cast<int>(g);
-    return -1;
-  }
-};
+/// The descriptor settings of `o` (the library's struct; the program keeps its own fields).
+pipeline::video_descriptor_params descriptor_params(const options& o) {
+  pipeline::video_descriptor_params p;
+  p.kin = o.kin;
+  p.window = o.window;
+  p.stride = o.stride;
+  p.pyramid = o.pyramid;
+  p.channels = o.channels;
+  p.features = o.features;
+  p.depth_sigma_frames = o.depth_sigma;
+  p.normalise = o.normalise;
+  return p;
+}
 
 /// Everything that determines a video's descriptors (the cache key besides the input).
-std::string descriptor_key(const options& o) {
-  char b[256];
-  std::snprintf(b, sizeof b, "paper8|fps=%.9g|sigma=%.9g|step=%.9g|vmin=%.9g|hmin=%.9g|log=%d|win=%d:%d|ch=%s", o.kin.fps,
-                o.kin.smoothing_sigma_frames, o.kin.step_m, o.kin.min_speed_mps, o.kin.min_height_m, int(o.kin.compress_tails),
-                o.window, o.stride, o.channels.c_str());
-  std::string key = b;
-  if (o.features != "kin" || o.pyramid != 1) key += "|feat=" + o.features + "|pyr=" + std::to_string(o.pyramid);
-  if (o.normalise) key += "|norm=extent,speed";
-  if (o.depth_sigma > 0) {
-    std::snprintf(b, sizeof b, "|zsigma=%.9g", o.depth_sigma);
-    key += b;
-  }
-  return key;
-}
+std::string descriptor_key(const options& o) { return descriptor_params(o).key(); }
 
-/// The per-window feature matrices of one group of tracks (one per pyramid cell),
-/// the parts of `o.features` side by side.
-std::vector<Eigen::MatrixXd> group_matrices(const std::vector<trajectory>& raw, const std::vector<trajectory>& body, const options& o) {
-  const int cells = (1 << o.pyramid) - 1;
-  std::vector<std::vector<Eigen::MatrixXd>> parts;
-  // One minimum length for all parts, so that their rows describe the same windows.
-  int min_points = 4;
-  for (const auto& name : split(o.features, ','))
-    min_points = std::max(min_points, name == "kin" || name == "bkin" ? int(kinematics::paper_descriptor::min_points)
-                                      : name == "shape" || name == "tshape" ? int(kinematics::displacement_shape<5>::min_points)
-                                                                            : 1);
-  auto add = [&](const auto& f, const std::vector<trajectory>& ts) {
-    parts.push_back(kinematics::pyramid_descriptor_matrices(f, ts, o.window, o.stride, o.pyramid, min_points));
-  };
-  for (const auto& name : split(o.features, ',')) {
-    if (name == "kin" && o.normalise) {
-      const auto m = kinematics::estimate_motion_normaliser(raw, o.kin.fps, o.kin.smoothing_sigma_frames);
-      kinematics::kinematic_params k = o.kin;
-      k.fps = m.fps_for(o.kin.fps);
-      add(kinematics::make_paper_descriptor(k), m.apply(raw));
-    } else if (name == "kin") add(kinematics::make_paper_descriptor(o.kin), raw);
-    else if (name == "tshape") add(kinematics::displacement_shape<5>{}, raw);
-    else if (name == "bkin") add(kinematics::make_paper_descriptor(o.kin), body);
-    else if (name == "pos") add(kinematics::centroid{}, body);
-    else if (name == "disp") add(kinematics::displacement{}, body);
-    else if (name == "shape") add(kinematics::displacement_shape<5>{}, body);
-    else throw invalid_argument("--features: unknown feature '" + name + "' (expected kin, tshape, bkin, pos, disp, shape)");
-  }
-  if (parts.empty()) throw invalid_argument("--features: no features in '" + o.features + "'");
-  std::vector<Eigen::MatrixXd> out;
-  for (int c = 0; c < cells; ++c) {
-    Eigen::Index cols = 0;
-    for (const auto& p : parts) cols += p[static_cast<std::size_t>(c)].cols();
-    Eigen::MatrixXd X(parts.front()[static_cast<std::size_t>(c)].rows(), cols);
-    Eigen::Index at = 0;
-    for (const auto& p : parts) {
-      X.middleCols(at, p[static_cast<std::size_t>(c)].cols()) = p[static_cast<std::size_t>(c)];
-      at += p[static_cast<std::size_t>(c)].cols();
-    }
-    out.push_back(std::move(X));
-  }
-  return out;
-}
-
-/// Channels: per joint group (`--channels`), per temporal-pyramid cell (`--pyramid`).
-/// With `o.depth_sigma` > 0 every track's depth is smoothed first (kinematics::smooth_depth).
+/// Channels: per joint group (`--channels`), per temporal-pyramid cell (`--pyramid`)
+/// (pipeline::describe_video, shared with the Python module's extract_video).
 learn::video_features describe(const std::vector<trajectory>& input, const options& o) {
-  const channel_map cm(o.channels);
-  const std::vector<trajectory> tracks = kinematics::smooth_depth(input, o.depth_sigma);
-  bool needs_body = false;
-  for (const auto& f : split(o.features, ',')) needs_body = needs_body || (f != "kin" && f != "tshape");
-  const auto frame = needs_body ? kinematics::estimate_body_frame(tracks) : kinematics::body_frame{};
-  std::vector<std::vector<trajectory>> by(cm.count()), by_body(cm.count());
-  for (const auto& t : tracks)
-    if (const int c = cm.of(t.id); c >= 0) {
-      by[static_cast<std::size_t>(c)].push_back(t);
-      if (needs_body) by_body[static_cast<std::size_t>(c)].push_back(frame.apply(t));
-    }
-  learn::video_features v;
-  for (std::size_t g = 0; g < by.size(); ++g)
-    for (auto& m : group_matrices(by[g], by_body[g], o)) v.channels.push_back(std::move(m));
-  return v;
+  return pipeline::describe_video(input, descriptor_params(o));
 }
 
 /// True when a video gave no descriptor in any channel.
@@ -256,12 +174,9 @@ pipeline::trajectory_provider manifest_provider(const options& o, const io::mani
   return pipeline::provider_for(m, &sequences);
 }
 
-/// The settings an extraction folder is made with (its settings.txt): the trajectory
-/// provider, everything the descriptors depend on and, for sequences, the tracker's settings.
+/// The settings an extraction folder is made with (its settings.txt): pipeline::extraction_settings.
 std::string extraction_settings(const options& o, const pipeline::trajectory_provider& p) {
-  std::string s = "kintraj_extraction=1|provider=" + p.name + "|" + descriptor_key(o);
-  if (p.name == "rgbd-sequence") s += "|" + o.tracking.key();
-  return s;
+  return pipeline::extraction_settings(descriptor_params(o), p, o.tracking);
 }
 
 dataset load(const options& o) {
@@ -834,7 +749,7 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_cl
                        ->check(cli::parsed_by(
           [](const std::string& v) {
             try {
-              (void)channel_map(v);
+              (void)pipeline::channel_map(v);
             } catch (const invalid_argument& e) {
               const std::string m = e.what(), prefix = "--channels: ";
               throw invalid_argument(m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m);

@@ -78,6 +78,7 @@
 #include "kintraj/pipeline/rgbd_provider.hpp"
 #include "kintraj/pipeline/track_video.hpp"
 #include "kintraj/pipeline/tracking_section.hpp"
+#include "kintraj/pipeline/video_descriptors.hpp"
 #include "kintraj/pipeline/video_source.hpp"
 #include "kintraj/pipeline/video_tracker.hpp"
 #include "kintraj/synth/body.hpp"
