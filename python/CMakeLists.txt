@@ -48,12 +48,13 @@ elseif(NOT pybind11_FOUND)
 endif()
 message(STATUS "kintraj Python module: ${Python3_EXECUTABLE} (${Python3_VERSION}, numpy ${Python3_NumPy_VERSION}), pybind11 ${pybind11_VERSION}")
 
-# Two translation units (each includes most of the library: ~1-2 min and ~1.5 GB to compile):
-# frames, flow and tracking in one, kinematics and the classifier in the other.
+# Three translation units (each includes most of the library: ~1-2 min and ~1.5 GB to compile):
+# frames, flow and tracking; kinematics and the classifier; one video's extraction.
 # NO_EXTRAS: no LTO or strip (LTO of these TUs costs more memory than the build machine spares).
 pybind11_add_module(kintraj_python MODULE NO_EXTRAS
   src/kintraj_module.cpp
-  src/learn_bindings.cpp)
+  src/learn_bindings.cpp
+  src/extraction_bindings.cpp)
 target_link_libraries(kintraj_python PRIVATE kintraj::kintraj)
 set_target_properties(kintraj_python PROPERTIES
   OUTPUT_NAME _kintraj
@@ -93,8 +94,17 @@ if(KINTRAJ_BUILD_TESTS)
     # -p no:cacheprovider and PYTHONDONTWRITEBYTECODE: nothing is written into the source tree.
     add_test(NAME python.pytest
       COMMAND "${Python3_EXECUTABLE}" -m pytest -v -rs -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+    # The programs the extraction tests run (when the examples are built; else those tests skip).
+    set(_kintraj_programs "")
+    foreach(prog IN ITEMS kintraj_gesture kintraj_synth)
+      if(TARGET ${prog})
+        string(TOUPPER "${prog}" var)
+        string(REPLACE "KINTRAJ_" "KINTRAJ_PROGRAM_" var "${var}")
+        string(APPEND _kintraj_programs ";${var}=$<TARGET_FILE:${prog}>")
+      endif()
+    endforeach()
     set_tests_properties(python.pytest PROPERTIES
-      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;KINTRAJ_DATA_DIR=${KINTRAJ_DATA_DIR};KINTRAJ_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;KINTRAJ_DATA_DIR=${KINTRAJ_DATA_DIR};KINTRAJ_SOURCE_DIR=${PROJECT_SOURCE_DIR}${_kintraj_programs}"
       TIMEOUT 600 LABELS python)
     # `cmake --install --component python` into a scratch prefix, then import from there.
     add_test(NAME python.install_component

@@ -25,6 +25,8 @@ from ._kintraj import (  # noqa: F401  (the public API)
     Sequence,
     Trajectory,
     descriptors,
+    extract_video,
+    extraction_settings,
     pyramid_descriptors,
     shape_descriptors,
     read_camera,
@@ -59,7 +61,8 @@ def read_sequence(folder, camera=None, sensor=None, fps=None):
 
 __all__ = [
     "DESCRIPTOR_COLUMNS", "FLOW_PRESETS", "BowClassifier", "Camera", "FileError", "Frame",
-    "KinematicParams", "Sequence", "Trajectory", "descriptors", "pyramid_descriptors", "shape_descriptors",
+    "KinematicParams", "Sequence", "Trajectory", "descriptors", "extract_video", "extraction_settings",
+    "pyramid_descriptors", "shape_descriptors",
     "read_camera", "read_extracted", "read_frame", "read_image", "read_sequence", "scene_flow", "track",
     "write_camera",
 ]

@@ -2,7 +2,7 @@
 #define KINTRAJ_PYTHON_BINDINGS_HPP
 
 /// \file
-/// What the two translation units of the `kintraj._kintraj` extension share: the module's
+/// What the three translation units of the `kintraj._kintraj` extension share: the module's
 /// conventions, and the entry point of the second unit.
 ///
 /// Conventions: numpy arrays in and out; images are (H, W) float32 views of the frame's
@@ -28,6 +28,9 @@ namespace py = pybind11;
 /// Binds kinematic descriptors and the bag-of-words classifier (learn_bindings.cpp) into `m`;
 /// needs `kintraj.Trajectory` bound first.
 void bind_learn(py::module_& m);
+
+/// Binds one video's extraction (extraction_bindings.cpp: `extract_video`, `extraction_settings`) into `m`.
+void bind_extraction(py::module_& m);
 
 /// "(375, 450)": an array's shape for error messages.
 inline std::string shape_text(const py::array& a) {

@@ -533,4 +533,5 @@ PYBIND11_MODULE(_kintraj, m) {
 
   kp::bind_core(m);
   kp::bind_learn(m);
+  kp::bind_extraction(m);
 }

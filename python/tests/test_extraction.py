@@ -1,0 +1,133 @@
+"""kintraj.extract_video against `kintraj_gesture extract`, kintraj.read_extracted on a real
+extraction folder, on a
+small rendered dataset (kintraj_synth: 3 subjects x 3 gestures x 2 repetitions)."""
+import csv
+import os
+import re
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+import kintraj
+from conftest import python_progress_during
+
+GESTURES = ("ring", "push", "flexion")
+
+
+def program(name):
+    p = os.environ.get(f"KINTRAJ_PROGRAM_{name.upper()}")
+    if not p or not os.path.exists(p):
+        pytest.skip(f"SKIPPED: kintraj_{name} not built (KINTRAJ_PROGRAM_{name.upper()} unset)")
+    return p
+
+
+def run(*cmd):
+    r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, f"{cmd}: exit {r.returncode}\n{r.stdout}\n{r.stderr}"
+    return r.stdout
+
+
+@pytest.fixture(scope="module")
+def extracted(tmp_path_factory):
+    """The rendered dataset, its manifest rows and its extraction folder (kintraj_gesture
+    extract with the defaults: the dense preset, the library's tracker)."""
+    gesture, synth = program("gesture"), program("synth")
+    root = tmp_path_factory.mktemp("extraction")
+    data, out = root / "data", root / "x"
+    t0 = time.perf_counter()
+    run(synth, "--out", data, "--subjects", 3, "--reps", 2, "--gestures", ",".join(GESTURES), "--size", "160x120",
+        "--seed", 5)
+    run(gesture, "extract", "--dataset", data / "manifest.csv", "--out", out, "--jobs", 2)
+    with open(data / "manifest.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    print(f"rendered and extracted {len(rows)} videos in {time.perf_counter() - t0:.1f} s")
+    return data, out, rows
+
+
+def index_rows(folder):
+    with open(folder / "index.csv", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_extract_video_equals_the_file_kintraj_gesture_extract_wrote(extracted):
+    data, out, rows = extracted
+    index = {r["video"]: r for r in index_rows(out)}
+    for row in rows[:2] + rows[-1:]:
+        video = data / row["sequence"]
+        assert kintraj.extraction_settings(video) == (out / "settings.txt").read_text()
+        got = kintraj.extract_video(video)
+        r = index[row["sequence"]]
+        a = np.load(out / r["file"])
+        assert len(got) == int(r["channels"]) == 1
+        assert sum(len(c) for c in got) == int(r["descriptors"]) > 0
+        for c, x in enumerate(got):
+            assert x.dtype == np.float64 and x.shape[1] == 23  # dense: 8 kinematic + 15 tshape
+            np.testing.assert_array_equal(x, a[a[:, 0] == c, 1:])  # same numbers, bit for bit
+
+
+def test_extract_video_settings_follow_the_preset_and_reach_the_numbers(extracted):
+    data, _, rows = extracted
+    video = data / rows[0]["sequence"]
+    paper = kintraj.extract_video(video, feature_preset="paper")
+    assert paper[0].shape[1] == 8
+    assert "feat=" not in kintraj.extraction_settings(video, feature_preset="paper")
+    assert "zsigma=3" in kintraj.extraction_settings(video)
+    assert "fps=15" in kintraj.extraction_settings(video, fps=15)
+
+
+def test_extract_video_releases_the_gil(extracted):
+    data, _, rows = extracted
+    video = data / rows[0]["sequence"]
+    took, inside = python_progress_during(lambda: kintraj.extract_video(video, flow_preset="balanced"))
+    assert took > 0.3, f"the call took only {took:.3f} s: too short to tell"
+    assert inside > 0
+
+
+def test_extract_video_bad_input_names_the_file(extracted, tmp_path):
+    missing = tmp_path / "no_such_video"
+    with pytest.raises(kintraj.FileError, match="no_such_video: video not found") as e:
+        kintraj.extract_video(missing)
+    assert e.value.path == str(missing)
+    data, _, rows = extracted
+    # A sequence whose second colour frame is not an image: the error names that file.
+    import shutil
+    bad = tmp_path / "bad"
+    shutil.copytree(data / rows[0]["sequence"], bad)
+    shutil.copy(data / "camera.yaml", bad / "camera.yaml")
+    frame = sorted((bad / "rgb").iterdir())[1]
+    frame.write_bytes(b"not a png")
+    with pytest.raises(kintraj.FileError) as e:
+        kintraj.extract_video(bad)
+    assert frame.name in str(e.value)
+    with pytest.raises(ValueError, match="feature preset 'dance'"):
+        kintraj.extract_video(data / rows[0]["sequence"], feature_preset="dance")
+    with pytest.raises(ValueError, match="unknown feature 'speed'"):
+        kintraj.extract_video(data / rows[0]["sequence"], features="kin,speed")
+
+
+def test_read_extracted_gives_every_descriptor_with_labels_and_subjects(extracted):
+    _, out, rows = extracted
+    X, y, groups, failed = kintraj.read_extracted(out)
+    index = index_rows(out)
+    assert failed == []
+    assert sum(len(x) for x in X) == sum(int(r["descriptors"]) for r in index)
+    assert [len(x) for x in X] == [int(r["descriptors"]) for r in index]
+    assert y == [r["gesture"] for r in rows] and groups == [r["subject"] for r in rows]
+    assert sorted(set(groups)) == ["s01", "s02", "s03"]
+    Xc, _, _, _ = kintraj.read_extracted(out, split_channels=True)
+    assert all(len(v) == 1 for v in Xc)
+    for v, x in zip(Xc, X):
+        np.testing.assert_array_equal(v[0], x)
+
+
+def test_read_extracted_names_a_missing_descriptor_file(extracted, tmp_path):
+    import shutil
+    _, out, _ = extracted
+    copy = tmp_path / "x"
+    shutil.copytree(out, copy)
+    victim = index_rows(copy)[1]["file"]
+    (copy / victim).unlink()
+    with pytest.raises(FileNotFoundError, match=re.escape(victim)):
+        kintraj.read_extracted(copy)
