@@ -6,7 +6,7 @@
 #                                         runtimes come with g++)
 set -euo pipefail
 pkgs=(cmake g++ make libeigen3-dev libopencv-dev libopencv-contrib-dev catch2 libbenchmark-dev libopenni2-dev libcli11-dev
-      pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-distributed parallel)
+      pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-distributed python3-sklearn parallel)
 for a in "$@"; do
   case "$a" in
     --reliability) pkgs+=(clang libclang-rt-14-dev) ;;

@@ -1,17 +1,19 @@
 """kintraj.extract_video against `kintraj_gesture extract`, kintraj.read_extracted on a real
-extraction folder, on a
+extraction folder, and examples/python/sklearn_eval.py against `kintraj_gesture eval`, on a
 small rendered dataset (kintraj_synth: 3 subjects x 3 gestures x 2 repetitions)."""
 import csv
+import json
 import os
 import re
 import subprocess
+import sys
 import time
 
 import numpy as np
 import pytest
 
 import kintraj
-from conftest import python_progress_during
+from conftest import SOURCE_DIR, python_progress_during
 
 GESTURES = ("ring", "push", "flexion")
 
@@ -131,3 +133,30 @@ def test_read_extracted_names_a_missing_descriptor_file(extracted, tmp_path):
     (copy / victim).unlink()
     with pytest.raises(FileNotFoundError, match=re.escape(victim)):
         kintraj.read_extracted(copy)
+
+
+def test_sklearn_example_is_well_above_chance_as_kintraj_gesture_eval(extracted):
+    pytest.importorskip("sklearn", reason="SKIPPED: python3 has no scikit-learn (Debian: python3-sklearn)")
+    gesture = program("gesture")
+    _, out, rows = extracted
+    chance = 1 / len(GESTURES)
+    t0 = time.perf_counter()
+    report = out.parent / "report"
+    run(gesture, "eval", "--extracted", out, "--report", report)
+    ours = json.loads((report / "report.json").read_text())["accuracy"]
+    t1 = time.perf_counter()
+    env = dict(os.environ)
+    r = subprocess.run([sys.executable, str(SOURCE_DIR / "examples" / "python" / "sklearn_eval.py"), str(out)],
+                       capture_output=True, text=True, timeout=300, env=env)
+    t2 = time.perf_counter()
+    assert r.returncode == 0, r.stderr
+    m = re.search(r"leave-one-subject-out accuracy \(GroupKFold\): ([0-9.]+)%", r.stdout)
+    assert m, r.stdout
+    theirs = float(m.group(1)) / 100
+    assert f"{len(rows)} videos, {len(GESTURES)} gestures, 3 subjects" in r.stdout
+    # Different codebooks (OpenCV's k-means vs scikit-learn's MiniBatchKMeans) and SVMs: not
+    # equal, but both far from chance.
+    print(f"accuracy: kintraj_gesture eval {100 * ours:.1f}% ({t1 - t0:.1f} s), "
+          f"sklearn_eval.py {100 * theirs:.1f}% ({t2 - t1:.1f} s), chance {100 * chance:.1f}%")
+    assert ours >= chance + 0.3
+    assert theirs >= chance + 0.3
