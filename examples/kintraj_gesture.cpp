@@ -798,19 +798,16 @@ void finish_learning_options(const CLI::App& c, options& o, const option_texts& 
     return opt && opt->count() > 0;
   };
   try {
-    if (t.feature_preset == "skeleton") {  // skeleton joints (docs/learning.md); explicit flags win
-      if (!given("--window-frames")) {
-        o.window = 30;
-        o.stride = 5;
-      }
-      if (!given("--channels")) o.channels = "0-3/4-7/8-11/12-19";
-      if (!given("--codebook")) o.codebook = 100;
-      if (!given("--features")) o.features = "bkin,pos,disp,shape";
-      if (!given("--depth-sigma")) o.depth_sigma = 0;
-    } else if (t.feature_preset == "paper") {  // Castillo et al.: the 8 scalars of the raw tracks
-      if (!given("--features")) o.features = "kin";
-      if (!given("--depth-sigma")) o.depth_sigma = 0;
+    // The library's presets (pipeline::video_descriptor_params::preset); explicit flags win.
+    const auto preset = pipeline::video_descriptor_params::preset(t.feature_preset);
+    if (!given("--window-frames")) {
+      o.window = preset.window;
+      o.stride = preset.stride;
     }
+    if (!given("--channels")) o.channels = preset.channels;
+    if (!given("--codebook")) o.codebook = pipeline::video_descriptor_params::default_codebook(t.feature_preset);
+    if (!given("--features")) o.features = preset.features;
+    if (!given("--depth-sigma")) o.depth_sigma = preset.depth_sigma_frames;
     o.preset = t.feature_preset;
     if (given("--window-frames")) parse_window(t.window, o.window, o.stride);
     cli::apply_tracking_options(t.tracking, o.tracking);
