@@ -50,6 +50,7 @@
 #include <kintraj/pipeline/extraction.hpp>
 #include <kintraj/pipeline/feature_spec.hpp>
 #include <kintraj/pipeline/tracking_section.hpp>
+#include <kintraj/pipeline/video_descriptors.hpp>
 
 #include "cli.hpp"
 #include "tracking_options.hpp"
@@ -114,28 +115,27 @@ long long integer(const std::string& flag, const std::string& v, long long lo, l
   return static_cast<long long>(x);
 }
 
-/// The options that decide the descriptors, as the library's feature spec
-/// (kintraj/pipeline/feature_spec.hpp: the features, the channels, the cache key).
-pipeline::feature_spec feature_spec(const options& o) {
-  pipeline::feature_spec s;
-  s.kin = o.kin;
-  s.window = o.window;
-  s.stride = o.stride;
-  s.pyramid = o.pyramid;
-  s.channels = o.channels;
-  s.features = o.features;
-  s.depth_sigma_frames = o.depth_sigma;
-  s.normalise = o.normalise;
-  return s;
+/// The descriptor settings of `o` (the library's struct; the program keeps its own fields).
+pipeline::video_descriptor_params descriptor_params(const options& o) {
+  pipeline::video_descriptor_params p;
+  p.kin = o.kin;
+  p.window = o.window;
+  p.stride = o.stride;
+  p.pyramid = o.pyramid;
+  p.channels = o.channels;
+  p.features = o.features;
+  p.depth_sigma_frames = o.depth_sigma;
+  p.normalise = o.normalise;
+  return p;
 }
 
 /// Everything that determines a video's descriptors (the cache key besides the input).
-std::string descriptor_key(const options& o) { return feature_spec(o).key(); }
+std::string descriptor_key(const options& o) { return descriptor_params(o).key(); }
 
-/// A video's descriptors: channels per joint group (`--channels`) and temporal-pyramid cell
-/// (`--pyramid`), the features of `--features` side by side (pipeline::describe_tracks).
-learn::video_features describe(const std::vector<trajectory>& tracks, const options& o) {
-  return pipeline::describe_tracks(tracks, feature_spec(o));
+/// Channels: per joint group (`--channels`), per temporal-pyramid cell (`--pyramid`)
+/// (pipeline::describe_video, shared with the Python module's extract_video).
+learn::video_features describe(const std::vector<trajectory>& input, const options& o) {
+  return pipeline::describe_video(input, descriptor_params(o));
 }
 
 /// True when a video gave no descriptor in any channel.
@@ -175,12 +175,9 @@ pipeline::trajectory_provider manifest_provider(const options& o, const io::mani
   return pipeline::provider_for(m, &sequences);
 }
 
-/// The settings an extraction folder is made with (its settings.txt): the trajectory
-/// provider, everything the descriptors depend on and, for sequences, the tracker's settings.
+/// The settings an extraction folder is made with (its settings.txt): pipeline::extraction_settings.
 std::string extraction_settings(const options& o, const pipeline::trajectory_provider& p) {
-  std::string s = "kintraj_extraction=1|provider=" + p.name + "|" + descriptor_key(o);
-  if (p.name == "rgbd-sequence") s += "|" + o.tracking.key();
-  return s;
+  return pipeline::extraction_settings(descriptor_params(o), p, o.tracking);
 }
 
 dataset load(const options& o) {
@@ -796,19 +793,16 @@ void finish_learning_options(const CLI::App& c, options& o, const option_texts& 
     return opt && opt->count() > 0;
   };
   try {
-    if (t.feature_preset == "skeleton") {  // skeleton joints (docs/learning.md); explicit flags win
-      if (!given("--window-frames")) {
-        o.window = 30;
-        o.stride = 5;
-      }
-      if (!given("--channels")) o.channels = "0-3/4-7/8-11/12-19";
-      if (!given("--codebook")) o.codebook = 100;
-      if (!given("--features")) o.features = "bkin,pos,disp,shape";
-      if (!given("--depth-sigma")) o.depth_sigma = 0;
-    } else if (t.feature_preset == "paper") {  // Castillo et al.: the 8 scalars of the raw tracks
-      if (!given("--features")) o.features = "kin";
-      if (!given("--depth-sigma")) o.depth_sigma = 0;
+    // The library's presets (pipeline::video_descriptor_params::preset); explicit flags win.
+    const auto preset = pipeline::video_descriptor_params::preset(t.feature_preset);
+    if (!given("--window-frames")) {
+      o.window = preset.window;
+      o.stride = preset.stride;
     }
+    if (!given("--channels")) o.channels = preset.channels;
+    if (!given("--codebook")) o.codebook = pipeline::video_descriptor_params::default_codebook(t.feature_preset);
+    if (!given("--features")) o.features = preset.features;
+    if (!given("--depth-sigma")) o.depth_sigma = preset.depth_sigma_frames;
     o.preset = t.feature_preset;
     if (given("--window-frames")) parse_window(t.window, o.window, o.stride);
     cli::apply_tracking_options(t.tracking, o.tracking);

@@ -72,12 +72,10 @@ def translating_plane(frames=20, width=160, height=120, shift_px=2, depth_m=1.0,
     return out, cam, np.array([shift_px * depth_m / f_px, 0.0, 0.0])
 
 
-def python_progress_during(fn, margin_s=0.1):
-    """Runs fn() while another thread runs Python code, and returns (seconds fn took, how many
-    progress stamps that thread made strictly inside the call, margin_s after its start and
-    before its end).  A call that holds the GIL lets the thread run only around its ends (at
-    most one 5 ms switch interval), so the inside count is 0; one that releases it lets the
-    thread run all along."""
+def python_stamps_during(fn):
+    """Runs fn() while another thread runs Python code; returns (start, end, stamps): when
+    fn was called and returned, and the perf_counter times at which the other thread made
+    progress."""
     stamps = []
     stop = threading.Event()
 
@@ -98,8 +96,27 @@ def python_progress_during(fn, margin_s=0.1):
     finally:
         stop.set()
         th.join()
+    return start, end, stamps
+
+
+def python_progress_during(fn, margin_s=0.1):
+    """(seconds fn() took, how many progress stamps another thread running Python code made
+    strictly inside the call, margin_s after its start and before its end).  A call that
+    releases the GIL lets the thread run all along.  (A call that holds it lets the thread
+    run only around its ends; but on a loaded machine the return can wait for the GIL for
+    longer than the margin, so use python_longest_pause_during to show that a call holds it.)"""
+    start, end, stamps = python_stamps_during(fn)
     inside = sum(1 for s in stamps if start + margin_s < s < end - margin_s)
     return end - start, inside
+
+
+def python_longest_pause_during(fn):
+    """(seconds fn() took, the longest time inside the call during which another thread
+    running Python code made no progress).  A call that holds the GIL throughout pauses
+    the thread for about its whole duration (up to the wait for the GIL on return)."""
+    start, end, stamps = python_stamps_during(fn)
+    inside = [start] + [s for s in stamps if start < s < end] + [end]
+    return end - start, max(b - a for a, b in zip(inside, inside[1:]))
 
 
 def teddy_sequence(folder, teddy_dir, camera=True):

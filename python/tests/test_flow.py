@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import kintraj
-from conftest import python_progress_during
+from conftest import python_longest_pause_during, python_progress_during
 
 
 def read_pfm(path):
@@ -71,9 +71,10 @@ def test_the_gil_measure_sees_a_call_that_holds_the_gil():
     # Control for the test above: sorting Python floats is C code that keeps the GIL throughout.
     rng = random.Random(0)
     data = [rng.random() for _ in range(2_000_000)]
-    elapsed, inside = python_progress_during(lambda: sorted(data))
+    elapsed, pause = python_longest_pause_during(lambda: sorted(data))
+    print(f"sorting paused the other thread for {pause * 1000:.0f} of {elapsed * 1000:.0f} ms")
     assert elapsed > 0.3
-    assert inside == 0
+    assert pause > 0.5 * elapsed
 
 
 def test_two_threads_solve_at_once_and_agree(teddy):
