@@ -16,6 +16,7 @@
 
 #include <string>
 
+#include <Eigen/Core>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
@@ -47,6 +48,15 @@ inline py::array require_array(const py::handle& obj, const std::string& what) {
   if (!py::isinstance<py::array>(obj))
     throw invalid_argument(what + ": expected a numpy array, got " + py::str(py::type::handle_of(obj).attr("__name__")).cast<std::string>());
   return py::reinterpret_borrow<py::array>(obj);
+}
+
+/// A row-major float64 numpy copy of `X` (descriptor matrices, histograms, scores).
+inline py::array_t<double> to_array(const Eigen::MatrixXd& X) {
+  py::array_t<double> out({static_cast<py::ssize_t>(X.rows()), static_cast<py::ssize_t>(X.cols())});
+  auto r = out.mutable_unchecked<2>();
+  for (Eigen::Index i = 0; i < X.rows(); ++i)
+    for (Eigen::Index j = 0; j < X.cols(); ++j) r(i, j) = X(i, j);
+  return out;
 }
 
 }  // namespace kintraj::python

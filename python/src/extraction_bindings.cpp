@@ -75,15 +75,6 @@ std::string settings_text(const std::filesystem::path& video, const extraction_a
   return text;
 }
 
-/// A row-major float64 copy of `X`.
-py::array_t<double> to_array(const Eigen::MatrixXd& X) {
-  py::array_t<double> out({static_cast<py::ssize_t>(X.rows()), static_cast<py::ssize_t>(X.cols())});
-  auto r = out.mutable_unchecked<2>();
-  for (Eigen::Index i = 0; i < X.rows(); ++i)
-    for (Eigen::Index j = 0; j < X.cols(); ++j) r(i, j) = X(i, j);
-  return out;
-}
-
 const char* const settings_doc =
     "feature_preset: 'dense' (kin + tshape on depth-smoothed whole tracks), 'paper' (the 8 kinematic scalars) or "
     "'skeleton'; fps: the frame rate the descriptors assume (a sequence recorded at another rate is refused); "

@@ -30,15 +30,6 @@ namespace {
 
 using namespace pybind11::literals;
 
-/// A row-major numpy copy of `X` (float64).
-py::array_t<double> to_array(const Eigen::MatrixXd& X) {
-  py::array_t<double> out({static_cast<py::ssize_t>(X.rows()), static_cast<py::ssize_t>(X.cols())});
-  auto r = out.mutable_unchecked<2>();
-  for (Eigen::Index i = 0; i < X.rows(); ++i)
-    for (Eigen::Index j = 0; j < X.cols(); ++j) r(i, j) = X(i, j);
-  return out;
-}
-
 /// `obj` as a 2-D float64 Eigen matrix (copied); `invalid_argument` naming `what` otherwise.
 Eigen::MatrixXd matrix_of(const py::handle& obj, const std::string& what) {
   const py::array a0 = require_array(obj, what);
