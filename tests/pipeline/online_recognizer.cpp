@@ -109,6 +109,29 @@ TEST_CASE("model files keep the dense features and depth smoothing, and refuse b
   std::filesystem::remove(path);
 }
 
+TEST_CASE("model files trained with per-video normalisation or a temporal pyramid are refused, naming the file", "[pipeline]") {
+  // kintraj_gesture train writes these keys; online recognition cannot compute such descriptors,
+  // so a model with them must not load as if they were off.
+  const pipeline::online_model m = tiny_model();
+  const auto path = std::filesystem::temp_directory_path() / "kintraj_online_model_norm_test.yml";
+  const auto save_with = [&](int normalise, int pyramid) {
+    m.classifier.save(path, [&](cv::FileStorage& fs) {
+      const auto& d = m.descriptors;
+      fs << "descriptor" << "{" << "fps" << d.kin.fps << "sigma_frames" << d.kin.smoothing_sigma_frames << "step_m"
+         << d.kin.step_m << "min_speed_mps" << d.kin.min_speed_mps << "min_height_m" << d.kin.min_height_m
+         << "compress_tails" << int(d.kin.compress_tails) << "window" << d.window << "stride" << d.stride << "channels"
+         << d.channels << "features" << d.features << "pyramid" << pyramid << "normalise" << normalise << "}";
+    });
+  };
+  save_with(0, 1);
+  CHECK_NOTHROW(pipeline::load_online_model(path));
+  save_with(1, 1);
+  CHECK_THROWS_WITH(pipeline::load_online_model(path), Catch::Contains("--normalise on") && Catch::Contains(path.string()));
+  save_with(0, 2);
+  CHECK_THROWS_WITH(pipeline::load_online_model(path), Catch::Contains("--pyramid 2") && Catch::Contains(path.string()));
+  std::filesystem::remove(path);
+}
+
 TEST_CASE("describe_parts puts the features side by side on the same windows, after depth smoothing", "[pipeline]") {
   // Tracks of 5 points (too short for tshape, which needs 6) and of 20: only the long ones give rows.
   std::vector<trajectory> parts{line_track(0, 0, 5, {0.01, 0, 0}), line_track(1, 0, 20, {0.01, 0.002, 0.005}),

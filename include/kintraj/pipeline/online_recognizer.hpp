@@ -100,6 +100,14 @@ struct descriptor_settings {
       if (in_body_frame(f))
         throw file_error(file, "features '" + d.features + "': '" + to_string(f) +
                                    "' needs skeleton joints; online recognition describes dense tracks with kin and tshape only");
+    // Settings of `kintraj_gesture train` that online recognition cannot reproduce: refused,
+    // not ignored (the descriptors would silently differ from the training ones).
+    if (!n["normalise"].empty() && static_cast<int>(n["normalise"]) != 0)
+      throw file_error(file, "trained with --normalise on: online recognition has no whole video to take the scale and "
+                             "tempo from; train the model with --normalise off");
+    if (!n["pyramid"].empty() && static_cast<int>(n["pyramid"]) != 1)
+      throw file_error(file, "trained with --pyramid " + std::to_string(static_cast<int>(n["pyramid"])) +
+                                 ": online recognition describes a sliding window without a temporal pyramid; train with --pyramid 1");
     if (!(d.depth_sigma_frames >= 0)) throw file_error(file, "bad 'descriptor' section (depth_sigma_frames must be >= 0)");
     if (!(d.kin.fps > 0) || !(d.kin.step_m > 0) || d.window < 0 || d.stride < 1)
       throw file_error(file, "bad 'descriptor' section (fps and step_m must be > 0, window >= 0, stride >= 1)");
