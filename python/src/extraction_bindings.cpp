@@ -87,7 +87,14 @@ const char* const settings_doc =
 void bind_extraction(py::module_& m) {
   const pipeline::video_tracking_params tracking_default{};
   const std::string preset_default = flow::to_string(tracking_default.flow_preset);
-  m.def(
+  // Both calls take the same settings keywords, with extract's defaults.
+  const auto def_with_settings = [&](const char* name, auto fn, const std::string& doc) {
+    m.def(name, fn, "video"_a, py::kw_only(), "feature_preset"_a = "dense", "fps"_a = 30.0, "features"_a = py::none(),
+          "depth_sigma_frames"_a = py::none(), "window"_a = py::none(), "stride"_a = py::none(), "channels"_a = py::none(),
+          "normalise"_a = false, "flow_preset"_a = preset_default,
+          "static_camera"_a = tracking_default.static_camera.has_value(), "static_test"_a = "noise", (doc + settings_doc).c_str());
+  };
+  def_with_settings(
       "extract_video",
       [](const std::filesystem::path& video, const std::string& feature_preset, double fps, const std::optional<std::string>& features,
          std::optional<double> depth_sigma_frames, std::optional<int> window, std::optional<int> stride,
@@ -104,18 +111,12 @@ void bind_extraction(py::module_& m) {
         for (const auto& c : v.channels) out.append(to_array(c));
         return out;
       },
-      "video"_a, py::kw_only(), "feature_preset"_a = "dense", "fps"_a = 30.0, "features"_a = py::none(),
-      "depth_sigma_frames"_a = py::none(), "window"_a = py::none(), "stride"_a = py::none(), "channels"_a = py::none(),
-      "normalise"_a = false, "flow_preset"_a = preset_default, "static_camera"_a = tracking_default.static_camera.has_value(),
-      "static_test"_a = "noise",
-      (std::string("One video's descriptors, as kintraj_gesture extract computes them: a list with one (n_c, d) float64 "
-                   "array per channel (d = 23 for the dense preset: the 8 kinematic scalars, then the 15 of tshape).  "
-                   "`video` is an RGB-D sequence folder (kintraj_synth renders them; scene flow + the dense tracker) or a "
-                   "tracks CSV file.  Runs without the GIL.  A missing or unreadable video raises kintraj.FileError "
-                   "naming it; bad settings ValueError.  ") +
-       settings_doc)
-          .c_str());
-  m.def(
+      "One video's descriptors, as kintraj_gesture extract computes them: a list with one (n_c, d) float64 "
+      "array per channel (d = 23 for the dense preset: the 8 kinematic scalars, then the 15 of tshape).  "
+      "`video` is an RGB-D sequence folder (kintraj_synth renders them; scene flow + the dense tracker) or a "
+      "tracks CSV file.  Runs without the GIL.  A missing or unreadable video raises kintraj.FileError "
+      "naming it; bad settings ValueError.  ");
+  def_with_settings(
       "extraction_settings",
       [](const std::filesystem::path& video, const std::string& feature_preset, double fps, const std::optional<std::string>& features,
          std::optional<double> depth_sigma_frames, std::optional<int> window, std::optional<int> stride,
@@ -124,15 +125,9 @@ void bind_extraction(py::module_& m) {
         return settings_text(video, make_args(feature_preset, fps, features, depth_sigma_frames, window, stride, channels, normalise,
                                               flow_preset, static_camera, static_test));
       },
-      "video"_a, py::kw_only(), "feature_preset"_a = "dense", "fps"_a = 30.0, "features"_a = py::none(),
-      "depth_sigma_frames"_a = py::none(), "window"_a = py::none(), "stride"_a = py::none(), "channels"_a = py::none(),
-      "normalise"_a = false, "flow_preset"_a = preset_default, "static_camera"_a = tracking_default.static_camera.has_value(),
-      "static_test"_a = "noise",
-      (std::string("The settings.txt text (one key=value per line) that kintraj_gesture extract writes for `video`'s kind "
-                   "(sequence folder or tracks file) with these settings: equal to an extraction folder's settings.txt "
-                   "when extract_video(video, same settings) gives that folder's numbers.  ") +
-       settings_doc)
-          .c_str());
+      "The settings.txt text (one key=value per line) that kintraj_gesture extract writes for `video`'s kind "
+      "(sequence folder or tracks file) with these settings: equal to an extraction folder's settings.txt "
+      "when extract_video(video, same settings) gives that folder's numbers.  ");
 }
 
 }  // namespace kintraj::python
