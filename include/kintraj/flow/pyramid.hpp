@@ -95,83 +95,72 @@ inline image<float> downsample_intensity(const image<float>& I, int w, int h) {
 // renderer's static wall at 2x Kinect noise, fast preset: 0.31 px/frame at the border column,
 // decaying over ~40 px; docs/scene_flow.md, "Image borders").
 
-/// d/dx and d/dy with the 5-point stencil (I(x-2) - 8 I(x-1) + 8 I(x+1) - I(x+2)) / 12;
+/// The 5-point derivative (v(i-2) - 8 v(i-1) + 8 v(i+1) - v(i+2)) / 12 at index i of a line of
+/// n samples `at(j)`; within two samples of an end either the samples are replicated
+/// (`unbiased_borders` false) or the stencil shrinks to the central difference one sample in
+/// and to 0 on the end.
+template <class At>
+float stencil_5pt(int i, int n, bool unbiased_borders, const At& at) {
+  const int k = std::min({2, i, n - 1 - i});
+  if (k == 2 || !unbiased_borders) {
+    const auto c = [n](int j) { return std::clamp(j, 0, n - 1); };
+    return (at(c(i - 2)) - 8 * at(c(i - 1)) + 8 * at(c(i + 1)) - at(c(i + 2))) * (1.f / 12.f);
+  }
+  return k == 1 ? (at(i + 1) - at(i - 1)) * 0.5f : 0.f;
+}
+
+/// The central difference (v(i+1) - v(i-1)) / 2 at index i of a line of n samples; on an end
+/// 0 (`unbiased_borders`) or the one-sided difference.
+template <class At>
+float stencil_central(int i, int n, bool unbiased_borders, const At& at) {
+  if (i > 0 && i < n - 1) return (at(i + 1) - at(i - 1)) * 0.5f;
+  if (unbiased_borders || n < 2) return 0.f;
+  return i == 0 ? at(1) - at(0) : at(n - 1) - at(n - 2);
+}
+
+/// d/dx and d/dy with `stencil_5pt`: (I(x-2) - 8 I(x-1) + 8 I(x+1) - I(x+2)) / 12;
 /// (I(x+1) - I(x-1)) / 2 one pixel from the border, 0 on it.  With `unbiased_borders` false:
 /// the 5-point stencil everywhere on the image with its border replicated.
 inline void derivative_5pt(const image<float>& I, image<float>& dx, image<float>& dy, bool unbiased_borders = true) {
   const int w = I.width(), h = I.height();
   dx = image<float>(w, h);
   dy = image<float>(w, h);
-  if (!unbiased_borders) {
-    auto cx = [w](int x) { return std::clamp(x, 0, w - 1); };
-    auto cy = [h](int y) { return std::clamp(y, 0, h - 1); };
-    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light)
-    for (int y = 0; y < h; ++y) {
-      const float* r = I.row(y);
-      const float *um2 = I.row(cy(y - 2)), *um1 = I.row(cy(y - 1)), *up1 = I.row(cy(y + 1)), *up2 = I.row(cy(y + 2));
-      float* ox = dx.row(y);
-      float* oy = dy.row(y);
-      for (int x = 0; x < w; ++x) {
-        ox[x] = (r[cx(x - 2)] - 8 * r[cx(x - 1)] + 8 * r[cx(x + 1)] - r[cx(x + 2)]) * (1.f / 12.f);
-        oy[x] = (um2[x] - 8 * um1[x] + 8 * up1[x] - up2[x]) * (1.f / 12.f);
-      }
-    }
-    return;
-  }
   KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light)
   for (int y = 0; y < h; ++y) {
-    const int ky = std::min({2, y, h - 1 - y});
     const float* r = I.row(y);
     float* ox = dx.row(y);
     float* oy = dy.row(y);
-    for (int x = 0; x < w; ++x) {
-      const int kx = std::min({2, x, w - 1 - x});
-      ox[x] = kx == 2   ? (r[x - 2] - 8 * r[x - 1] + 8 * r[x + 1] - r[x + 2]) * (1.f / 12.f)
-              : kx == 1 ? (r[x + 1] - r[x - 1]) * 0.5f
-                        : 0.f;
-    }
-    if (ky == 2) {
+    const auto row = [r](int j) { return r[j]; };
+    for (int x = 0; x < w; ++x)  // the whole stencil inside the row: no index clamping
+      ox[x] = x >= 2 && x < w - 2 ? (r[x - 2] - 8 * r[x - 1] + 8 * r[x + 1] - r[x + 2]) * (1.f / 12.f)
+                                  : stencil_5pt(x, w, unbiased_borders, row);
+    if (y >= 2 && y < h - 2) {
       const float *m2 = I.row(y - 2), *m1 = I.row(y - 1), *p1 = I.row(y + 1), *p2 = I.row(y + 2);
       for (int x = 0; x < w; ++x) oy[x] = (m2[x] - 8 * m1[x] + 8 * p1[x] - p2[x]) * (1.f / 12.f);
-    } else if (ky == 1) {
-      const float *m1 = I.row(y - 1), *p1 = I.row(y + 1);
-      for (int x = 0; x < w; ++x) oy[x] = (p1[x] - m1[x]) * 0.5f;
     } else {
-      for (int x = 0; x < w; ++x) oy[x] = 0.f;
+      for (int x = 0; x < w; ++x) oy[x] = stencil_5pt(y, h, unbiased_borders, [&I, x](int j) { return I(x, j); });
     }
   }
 }
 
-/// Central differences (Z(x+1) - Z(x-1)) / 2, 0 on the border; a missing neighbour (NaN)
-/// propagates.  With `unbiased_borders` false: one-sided differences on the border.
+/// `stencil_central` differences (Z(x+1) - Z(x-1)) / 2, 0 on the border; a missing neighbour
+/// (NaN) propagates.  With `unbiased_borders` false: one-sided differences on the border.
 inline void derivative_central(const image<float>& Z, image<float>& dx, image<float>& dy, bool unbiased_borders = true) {
   const int w = Z.width(), h = Z.height();
   dx = image<float>(w, h);
   dy = image<float>(w, h);
-  if (!unbiased_borders) {
-    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light)
-    for (int y = 0; y < h; ++y) {
-      const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, h - 1);
-      const float* r = Z.row(y);
-      const float* u = Z.row(y0);
-      const float* d = Z.row(y1);
-      for (int x = 0; x < w; ++x) {
-        const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, w - 1);
-        dx(x, y) = x1 > x0 ? (r[x1] - r[x0]) / static_cast<float>(x1 - x0) : 0.f;
-        dy(x, y) = y1 > y0 ? (d[x] - u[x]) / static_cast<float>(y1 - y0) : 0.f;
-      }
-    }
-    return;
-  }
   KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light)
   for (int y = 0; y < h; ++y) {
-    const bool inner_y = y > 0 && y < h - 1;
     const float* r = Z.row(y);
-    const float* u = inner_y ? Z.row(y - 1) : r;
-    const float* d = inner_y ? Z.row(y + 1) : r;
-    for (int x = 0; x < w; ++x) {
-      dx(x, y) = x > 0 && x < w - 1 ? (r[x + 1] - r[x - 1]) * 0.5f : 0.f;
-      dy(x, y) = inner_y ? (d[x] - u[x]) * 0.5f : 0.f;
+    float* ox = dx.row(y);
+    float* oy = dy.row(y);
+    const auto row = [r](int j) { return r[j]; };
+    for (int x = 0; x < w; ++x) ox[x] = x > 0 && x < w - 1 ? (r[x + 1] - r[x - 1]) * 0.5f : stencil_central(x, w, unbiased_borders, row);
+    if (y > 0 && y < h - 1) {
+      const float *u = Z.row(y - 1), *d = Z.row(y + 1);
+      for (int x = 0; x < w; ++x) oy[x] = (d[x] - u[x]) * 0.5f;
+    } else {
+      for (int x = 0; x < w; ++x) oy[x] = stencil_central(y, h, unbiased_borders, [&Z, x](int j) { return Z(x, j); });
     }
   }
 }
