@@ -55,6 +55,7 @@ struct run_result {
   int status = 0;  // exit status, or the signal number when signalled
   std::string out, err;
   double seconds = 0;
+  double handler_seconds = -1;  // when SIGINT's handler was first seen installed (-1: never)
 };
 
 std::string slurp(const fs::path& p) {
@@ -64,6 +65,18 @@ std::string slurp(const fs::path& p) {
 
 /// Starts `argv` with stdout/stderr to files; `kill_after` > 0 sends `signal` after that
 /// many seconds, otherwise a SIGKILL after `timeout_s` counts as a hang.
+/// True when process `pid` has a handler installed for `sig` (the SigCgt mask of
+/// /proc/PID/status, Linux).
+bool catches(pid_t pid, int sig) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("SigCgt:", 0) == 0) {
+      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+      return (mask >> (sig - 1)) & 1ULL;
+    }
+  return false;
+}
+
 run_result run(const std::vector<std::string>& args, const fs::path& work, double timeout_s = 30,
                double kill_after = 0, int signal = SIGKILL) {
   const fs::path out_file = work / ".stdout", err_file = work / ".stderr";
@@ -100,10 +113,16 @@ run_result run(const std::vector<std::string>& args, const fs::path& work, doubl
     const pid_t w = waitpid(pid, &st, WNOHANG);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (w == pid) break;
-    if (r.seconds > limit) {
-      kill(pid, kill_after > 0 ? signal : SIGKILL);
+    if (r.handler_seconds < 0 && catches(pid, SIGINT)) r.handler_seconds = r.seconds;
+    // A SIGINT / SIGTERM is sent only once the program has installed its handler: before
+    // that (the dynamic loader and static initialisation, which take a good part of a short
+    // run on a loaded machine) it dies by the default action with nothing written yet, which
+    // is not what the signal runs test.
+    const bool ready = kill_after <= 0 || signal == SIGKILL || catches(pid, signal) || r.seconds > timeout_s;
+    if (r.seconds > limit && ready) {
+      kill(pid, kill_after > 0 && r.seconds <= timeout_s ? signal : SIGKILL);
       waitpid(pid, &st, 0);
-      r.timed_out = kill_after <= 0;
+      r.timed_out = kill_after <= 0 || r.seconds > timeout_s;
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -610,7 +629,7 @@ int atomic_test(const fs::path& work, const std::string& prog) {
       ++failures;
     }
   }
-  std::printf("full run: %.2f s\n", full.seconds);
+  std::printf("full run: %.2f s (handlers installed at %.2f s)\n", full.seconds, full.handler_seconds);
   // SIGKILL at 24 moments over the run, denser near its end where the files are written;
   // the previous run's complete outputs are removed first so a kill mid-write would show.
   std::mt19937 rng(20240611);
@@ -653,8 +672,10 @@ int atomic_test(const fs::path& work, const std::string& prog) {
   for (int k = 0; k < 8; ++k) {
     const int sig = k % 2 ? SIGTERM : SIGINT;
     for (const auto& p : outputs) fs::remove(p);
+    // Moments over the part of the run after the handler is installed (the full run's).
     const double f = k < 2 ? U(rng) : 0.85 + 0.2 * U(rng);
-    const run_result r = run(args, work, 300, std::max(0.01, f * full.seconds), sig);
+    const double from = std::max(0.0, full.handler_seconds);
+    const run_result r = run(args, work, 300, std::max(0.01, from + f * (full.seconds - from)), sig);
     if (r.signalled || (r.status != 0 && r.status != 128 + sig)) {
       std::printf("FAIL %s at %.3f s: %s %d, expected exit %d or 0\n", strsignal(sig), r.seconds,
                   r.signalled ? "killed by signal" : "exit", r.status, 128 + sig);
@@ -674,6 +695,10 @@ int atomic_test(const fs::path& work, const std::string& prog) {
         ++failures;
       }
     }
+  }
+  if (interrupted == 0) {
+    std::printf("FAIL no SIGINT/SIGTERM run exited 130/143: the handler never ran\n");
+    ++failures;
   }
   std::printf("%s atomic output: %d runs killed, %d completed, %d leftover temporaries after SIGKILL, "
               "%d of 8 runs stopped by SIGINT/SIGTERM (exit 130/143, no temporary left), %d failures\n",
