@@ -96,3 +96,15 @@ add_test(NAME version.check_names_a_drift
           -DHEADER=${CMAKE_CURRENT_SOURCE_DIR}/core/version_drift/version.hpp -P ${CMAKE_CURRENT_SOURCE_DIR}/core/check_version.cmake)
 set_tests_properties(version.check_names_a_drift PROPERTIES
   PASS_REGULAR_EXPRESSION "version_minor is 2")
+
+# Scale-out on a real engine: scripts/slurm/*.sbatch on a Slurm cluster of one node that the
+# script starts on this machine (munged, slurmctld, slurmd; docs/performance.md, "Slurm").
+# Skipped (77) without Debian's slurm-wlm and munge or when not root.
+find_program(KINTRAJ_BASH bash)
+mark_as_advanced(KINTRAJ_BASH)
+if(KINTRAJ_BASH AND TARGET kintraj_gesture AND TARGET kintraj_synth)
+  add_test(NAME scale.slurm_localhost
+    COMMAND "${KINTRAJ_BASH}" "${CMAKE_CURRENT_SOURCE_DIR}/scale/slurm_localhost.sh"
+            $<TARGET_FILE:kintraj_gesture> $<TARGET_FILE:kintraj_synth> "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(scale.slurm_localhost PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS scale)
+endif()
