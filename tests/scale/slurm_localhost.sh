@@ -38,6 +38,7 @@ pids=()
 cleanup() {
   local rc=$?
   trap - EXIT
+  cd /  # out of the job folder: the last step below kills what runs there
   if [ -n "${SLURM_CONF:-}" ] && [ -f "$SLURM_CONF" ] && [ -n "${ctld_pid:-}" ]; then
     scancel --full --quiet --partition=kintraj > /dev/null 2>&1 || true
     for _ in $(seq 20); do [ -z "$(squeue -h 2> /dev/null)" ] && break; sleep 0.5; done
