@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Evaluation on an extracted folder (after scripts/slurm/extract.sbatch): completes the index
-# if the last tasks finished together, then `kintraj_gesture eval --features OUT_DIR`.
+# Evaluation on an extracted folder (after scripts/slurm/extract.sbatch):
+# `kintraj_gesture eval --extracted OUT_DIR`, which reads no frames and first completes the
+# index if the last array tasks finished together.
 #   sbatch --dependency=afterany:<array job id> scripts/slurm/eval.sbatch OUT_DIR REPORT_DIR [eval options...]
 #SBATCH --job-name=kintraj-eval
 #SBATCH --cpus-per-task=2
@@ -12,4 +13,4 @@ set -euo pipefail
 prog=${KINTRAJ_GESTURE:-kintraj_gesture}
 out=$1 report=$2
 shift 2
-exec "$prog" eval --features "$out" --report "$report" "$@"
+exec "$prog" eval --extracted "$out" --report "$report" "$@"
