@@ -114,6 +114,34 @@ folder_digest("${WORK}/slurm" slurm)
 if(NOT one STREQUAL slurm)
   message(FATAL_ERROR "the Slurm array's shards differ from one process")
 endif()
+# A step (--array=0-4:2: task 4 is the third shard), a resubmitted task (--array=1 with
+# KINTRAJ_SHARDS=3: its index is the shard), and a list that is not a range (refused).
+foreach(case "4;0;2;3;-;2/3" "1;1;1;1;3;1/3" "9;0;1;3;-;-")  # id;min;step;count;KINTRAJ_SHARDS;shard
+  list(GET case 0 id)
+  list(GET case 1 min)
+  list(GET case 2 step)
+  list(GET case 3 count)
+  list(GET case 4 shards)
+  list(GET case 5 expect)
+  string(REPLACE "-" "" shards "${shards}")
+  string(REPLACE "-" "" expect "${expect}")
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env "KINTRAJ_GESTURE=${PROG}" SLURM_ARRAY_TASK_ID=${id} SLURM_ARRAY_TASK_MIN=${min}
+                          SLURM_ARRAY_TASK_STEP=${step} SLURM_ARRAY_TASK_COUNT=${count} "KINTRAJ_SHARDS=${shards}"
+                          bash "${SOURCE_DIR}/scripts/slurm/extract.sbatch" "${manifest}" "${WORK}/slurm"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(expect AND (NOT rc EQUAL 0 OR NOT out MATCHES "shard ${expect}: 12 videos: 0 extracted, 12 reused"))
+    message(FATAL_ERROR "extract.sbatch as task ${id} of ${min}-...:${step} (${rc}): ${out}\n${err}")
+  elseif(NOT expect AND (NOT rc EQUAL 2 OR NOT err MATCHES "array task 9 is not one of 3 shards"))
+    message(FATAL_ERROR "extract.sbatch accepted task 9 of 3 (${rc}): ${out}\n${err}")
+  endif()
+endforeach()
+# eval.sbatch as the dependent job runs it (scale.slurm_localhost runs both under a real Slurm).
+execute_process(COMMAND ${CMAKE_COMMAND} -E env "KINTRAJ_GESTURE=${PROG}"
+                        bash "${SOURCE_DIR}/scripts/slurm/eval.sbatch" "${WORK}/slurm" "${WORK}/rep_slurm" --codebook 16 --C 1,100
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS "${WORK}/rep_slurm/report.json")
+  message(FATAL_ERROR "eval.sbatch (${rc}): ${out}\n${err}")
+endif()
 
 # A killed extraction (SIGKILL at some point) resumes to the same bytes.
 find_program(TIMEOUT timeout)
