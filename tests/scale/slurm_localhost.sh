@@ -6,8 +6,9 @@
 # /etc touched), renders a small dataset with kintraj_synth, and submits
 #   1. scripts/slurm/submit.sh: the extraction array of 3 shards (--array=0-2) and the dependent
 #      eval job, as a user would;
-#   2. extract.sbatch directly as --array=1-5:2 (shards from Slurm's own SLURM_ARRAY_TASK_MIN,
-#      _STEP and _COUNT, no KINTRAJ_SHARDS), then eval.sbatch with --dependency=afterany;
+#   2. extract.sbatch directly as --array=1-5:2 --cpus-per-task=1 (shards from Slurm's own
+#      SLURM_ARRAY_TASK_MIN, _STEP and _COUNT, no KINTRAJ_SHARDS; two tasks at once on 2 CPUs),
+#      then eval.sbatch with --dependency=afterany;
 #   3. extract.sbatch --array=1 with KINTRAJ_SHARDS=3 into a folder missing shard 1 (the
 #      resubmission of a lost task, as the script's comment tells), then eval.sbatch;
 # waits for every job (Slurm's own record: COMPLETED, exit 0:0), and checks each folder equals
@@ -59,6 +60,7 @@ cleanup() {
   for d in /proc/[0-9]*; do
     case "$(readlink "$d/cwd" 2> /dev/null)" in "$tmp"/*) kill -9 "${d#/proc/}" 2> /dev/null || true ;; esac
   done
+  say "stopped"
   if [ "${KINTRAJ_SLURM_TEST_KEEP:-0}" = 1 ]; then echo "kept $tmp"; else rm -rf "$tmp"; fi
   exit "$rc"
 }
@@ -161,8 +163,9 @@ cd "$tmp/jobs"
 export KINTRAJ_GESTURE=$prog
 # 1. submit.sh: --array=0-2 with KINTRAJ_SHARDS=3, then eval with afterany (prints its id).
 eval1=$(bash "$src/scripts/slurm/submit.sh" "$manifest" "$tmp/arr" "$tmp/report_arr" 3)
-# 2. extract.sbatch over an array that starts at 1 with a step of 2 (tasks 1, 3, 5).
-step=$(sbatch --parsable --array=1-5:2 "$src/scripts/slurm/extract.sbatch" "$manifest" "$tmp/step")
+# 2. extract.sbatch over an array that starts at 1 with a step of 2 (tasks 1, 3, 5), one CPU
+#    each (the command line overrides the script's #SBATCH lines), so two run at once.
+step=$(sbatch --parsable --array=1-5:2 --cpus-per-task=1 "$src/scripts/slurm/extract.sbatch" "$manifest" "$tmp/step")
 step=${step%%;*}
 eval2=$(sbatch --parsable --dependency=afterany:"$step" "$src/scripts/slurm/eval.sbatch" "$tmp/step" "$tmp/report_step")
 # 3. A lost task resubmitted: shards 0 and 2 of 3 done by hand, shard 1 by --array=1.
