@@ -161,8 +161,9 @@ say "node idle"
 # --- the jobs, as a user submits them -------------------------------------------------------
 cd "$tmp/jobs"
 export KINTRAJ_GESTURE=$prog
-# 1. submit.sh: --array=0-2 with KINTRAJ_SHARDS=3, then eval with afterany (prints its id).
-eval1=$(bash "$src/scripts/slurm/submit.sh" "$manifest" "$tmp/arr" "$tmp/report_arr" 3)
+# 1. submit.sh: --array=0-2 with KINTRAJ_SHARDS=3, then eval with afterany (prints its id);
+#    SBATCH_TIMELIMIT (as docs/performance.md tells) overrides both scripts' --time.
+eval1=$(SBATCH_TIMELIMIT=00:30:00 bash "$src/scripts/slurm/submit.sh" "$manifest" "$tmp/arr" "$tmp/report_arr" 3)
 # 2. extract.sbatch over an array that starts at 1 with a step of 2 (tasks 1, 3, 5), one CPU
 #    each (the command line overrides the script's #SBATCH lines), so two run at once.
 step=$(sbatch --parsable --array=1-5:2 --cpus-per-task=1 "$src/scripts/slurm/extract.sbatch" "$manifest" "$tmp/step")
@@ -189,6 +190,8 @@ njobs=$(grep -c '^JobId=' <<< "$jobs" || true)
 [ "$njobs" -eq 10 ] || { echo "$jobs"; fail "expected 10 jobs (3 + 1, 3 + 1, 1 + 1), Slurm knows $njobs"; }
 bad=$(grep -v 'JobState=COMPLETED .*ExitCode=0:0' <<< "$jobs" || true)
 [ -z "$bad" ] || { echo "$bad" | grep -o 'JobId=[^ ]* .*JobName=[^ ]*\|JobState=[^ ]*\|ExitCode=[^ ]*'; fail "some jobs did not complete with exit 0"; }
+n30=$(grep -c 'JobName=kintraj-.* TimeLimit=00:30:00 ' <<< "$jobs" || true)
+[ "$n30" -eq 4 ] || fail "SBATCH_TIMELIMIT reached $n30 of submit.sh's 4 jobs"
 for j in "$eval1" "$eval2" "$eval3"; do
   grep "^JobId=$j " <<< "$jobs" | grep -q 'Dependency=(null)' || fail "eval job $j: dependency not met?"
 done
