@@ -76,8 +76,8 @@ say "rendering the dataset (kintraj_synth: 3 subjects x 2 gestures x 2 repetitio
   { cat "$tmp/synth.err" >&2; fail "kintraj_synth"; }
 manifest=$tmp/data/manifest.csv
 say "reference: kintraj_gesture extract --shard 0/1, then eval --extracted"
-"$prog" extract --dataset "$manifest" --out "$tmp/one" --shard 0/1 --jobs 2 2> /dev/null | grep -q "12 videos: 12 extracted, 0 reused, 0 failed; index written" ||
-  fail "the single-process extraction"
+out=$("$prog" extract --dataset "$manifest" --out "$tmp/one" --shard 0/1 --jobs 2 2> /dev/null) || fail "the single-process extraction: $out"
+[[ $out == *"12 videos: 12 extracted, 0 reused, 0 failed; index written"* ]] || fail "the single-process extraction: $out"
 "$prog" eval --extracted "$tmp/one" --report "$tmp/report_one" > /dev/null 2>&1 || fail "eval --extracted on the reference"
 one=$(digest "$tmp/one")
 
@@ -193,7 +193,7 @@ bad=$(grep -v 'JobState=COMPLETED .*ExitCode=0:0' <<< "$jobs" || true)
 n30=$(grep -c 'JobName=kintraj-.* TimeLimit=00:30:00 ' <<< "$jobs" || true)
 [ "$n30" -eq 4 ] || fail "SBATCH_TIMELIMIT reached $n30 of submit.sh's 4 jobs"
 for j in "$eval1" "$eval2" "$eval3"; do
-  grep "^JobId=$j " <<< "$jobs" | grep -q 'Dependency=(null)' || fail "eval job $j: dependency not met?"
+  [[ $(grep "^JobId=$j " <<< "$jobs") == *"Dependency=(null)"* ]] || fail "eval job $j: its dependency is not met"
 done
 
 # --- the results ----------------------------------------------------------------------------
