@@ -9,8 +9,8 @@
 #   2. extract.sbatch directly as --array=1-5:2 --cpus-per-task=1 (shards from Slurm's own
 #      SLURM_ARRAY_TASK_MIN, _STEP and _COUNT, no KINTRAJ_SHARDS; two tasks at once on 2 CPUs),
 #      then eval.sbatch with --dependency=afterany;
-#   3. extract.sbatch --array=1 with KINTRAJ_SHARDS=3 into a folder missing shard 1 (the
-#      resubmission of a lost task, as the script's comment tells), then eval.sbatch;
+#   3. extract.sbatch --array=1 with KINTRAJ_SHARDS=3 into a folder missing shard 1's files
+#      (the resubmission of a lost task, as the script's comment tells), then eval.sbatch;
 # waits for every job (Slurm's own record: COMPLETED, exit 0:0), and checks each folder equals
 # the one of a single `kintraj_gesture extract --shard 0/1` byte for byte, and each eval
 # report equals the report of `kintraj_gesture eval --extracted` on that folder.  Everything
@@ -71,8 +71,8 @@ trap 'exit 143' TERM INT
 digest() { (cd "$1" && find . -maxdepth 1 -type f ! -name '.*.kintraj-tmp-*' -printf '%f\n' | LC_ALL=C sort | xargs -d '\n' sha256sum); }
 
 # --- the dataset and the single-process reference -------------------------------------------
-say "rendering the dataset (kintraj_synth: 3 subjects x 2 gestures x 2 repetitions, 160x120)"
-"$synth" --out "$tmp/data" --subjects 3 --reps 2 --gestures ring,push --size 160x120 > /dev/null 2> "$tmp/synth.err" ||
+say "rendering the dataset (kintraj_synth: 3 subjects x 2 gestures x 2 repetitions, 128x96)"
+"$synth" --out "$tmp/data" --subjects 3 --reps 2 --gestures ring,push --size 128x96 > /dev/null 2> "$tmp/synth.err" ||
   { cat "$tmp/synth.err" >&2; fail "kintraj_synth"; }
 manifest=$tmp/data/manifest.csv
 say "reference: kintraj_gesture extract --shard 0/1, then eval --extracted"
@@ -169,17 +169,25 @@ eval1=$(SBATCH_TIMELIMIT=00:30:00 bash "$src/scripts/slurm/submit.sh" "$manifest
 step=$(sbatch --parsable --array=1-5:2 --cpus-per-task=1 "$src/scripts/slurm/extract.sbatch" "$manifest" "$tmp/step")
 step=${step%%;*}
 eval2=$(sbatch --parsable --dependency=afterany:"$step" "$src/scripts/slurm/eval.sbatch" "$tmp/step" "$tmp/report_step")
-# 3. A lost task resubmitted: shards 0 and 2 of 3 done by hand, shard 1 by --array=1.
-"$prog" extract --dataset "$manifest" --out "$tmp/resub" --shard 0/3 > /dev/null 2>&1 || fail "shard 0/3 by hand"
-"$prog" extract --dataset "$manifest" --out "$tmp/resub" --shard 2/3 > /dev/null 2>&1 || fail "shard 2/3 by hand"
+# 3. A lost task resubmitted: the reference folder without index.csv and without the files of
+#    shard 1 of 3 (manifest entries 1, 4, 7, 10: <sequence>-<key>.npy/.row), then --array=1.
+cp -a "$tmp/one" "$tmp/resub"
+rm "$tmp/resub/index.csv"
+mapfile -t seqs < <(tail -n +2 "$manifest" | cut -d, -f1)
+for ((i = 1; i < ${#seqs[@]}; i += 3)); do
+  lost=("$tmp/resub/${seqs[i]}"-*)
+  [[ ${#lost[@]} -eq 2 && -f ${lost[0]} ]] || fail "resub: expected ${seqs[i]}'s .npy and .row, found ${lost[*]}"
+  rm "${lost[@]}"
+done
 resub=$(sbatch --parsable --array=1 --export=ALL,KINTRAJ_SHARDS=3 "$src/scripts/slurm/extract.sbatch" "$manifest" "$tmp/resub")
 resub=${resub%%;*}
 eval3=$(sbatch --parsable --dependency=afterany:"$resub" "$src/scripts/slurm/eval.sbatch" "$tmp/resub" "$tmp/report_resub")
 say "submitted: submit.sh (eval job $eval1), array $step + eval $eval2, array $resub + eval $eval3"
 
-timeout=${KINTRAJ_SLURM_TEST_TIMEOUT:-300}
+timeout=${KINTRAJ_SLURM_TEST_TIMEOUT:-420}  # from here: about 40 s, 4-5 times that under ASan
+t_submitted=$SECONDS
 while [ -n "$(squeue -h -o %i)" ]; do
-  ((SECONDS - t0 < timeout)) || { squeue; fail "jobs still queued or running after ${timeout} s"; }
+  ((SECONDS - t_submitted < timeout)) || { squeue; fail "jobs still queued or running ${timeout} s after submission"; }
   sleep 1
 done
 say "every job left the queue"
