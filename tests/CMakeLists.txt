@@ -106,6 +106,6 @@ if(KINTRAJ_BASH AND TARGET kintraj_gesture AND TARGET kintraj_synth)
   add_test(NAME scale.slurm_localhost
     COMMAND "${KINTRAJ_BASH}" "${CMAKE_CURRENT_SOURCE_DIR}/scale/slurm_localhost.sh"
             $<TARGET_FILE:kintraj_gesture> $<TARGET_FILE:kintraj_synth> "${PROJECT_SOURCE_DIR}")
-  # About 90 s in the dev build; up to 6 min under ASan on a loaded machine.
+  # About 75 s in the dev build, 4 min in the ASan build (both measured at load 9).
   set_tests_properties(scale.slurm_localhost PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 LABELS scale)
 endif()
