@@ -67,7 +67,7 @@ struct options {
   std::string out;        ///< extract: the extraction folder
   pipeline::shard_spec shard{};
   int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));  ///< videos at a time
-  std::string gestures, channels = "all", kernel = "chi2", encoding = "hard", c_grid;
+  std::string gestures, channels = "all", kernel = "chi2", encoding = "soft", c_grid;  // encoding: the dense preset's
   /// Per-window features, comma-separated: kin (the paper's 8 scalars, metres), tshape (the
   /// trajectory shape of Wang et al., displacement_shape<5>, in camera coordinates), and in the
   /// body frame (kinematics/body_frame.hpp): bkin (the 8 scalars), pos, disp, shape.
@@ -771,7 +771,7 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_cl
   c.add_option("--jobs", o.jobs, "Videos processed at a time (each on one thread)")->check(cli::integer(1, 4096));
   if (!with_classifier) return;
   c.add_option("--kernel", o.kernel, "SVM kernel")->check(kernel_validator());
-  c.add_option("--encoding", o.encoding, "Word assignment")->check(cli::one_of({"hard", "soft"}));
+  c.add_option("--encoding", o.encoding, "Word assignment (default: the feature preset's: soft for dense, hard for paper and skeleton)")->check(cli::one_of({"hard", "soft"}));
   c.add_option("--C", o.c_grid, "SVM C values to cross-validate, comma-separated (default: the library's grid)")
       ->check(cli::parsed_by(
           [](const std::string& v) {
@@ -801,6 +801,8 @@ void finish_learning_options(const CLI::App& c, options& o, const option_texts& 
     }
     if (!given("--channels")) o.channels = preset.channels;
     if (!given("--codebook")) o.codebook = pipeline::video_descriptor_params::default_codebook(t.feature_preset);
+    if (!given("--encoding"))
+      o.encoding = pipeline::video_descriptor_params::default_encoding(t.feature_preset) == bow::assignment::soft ? "soft" : "hard";
     if (!given("--features")) o.features = preset.features;
     if (!given("--depth-sigma")) o.depth_sigma = preset.depth_sigma_frames;
     o.preset = t.feature_preset;

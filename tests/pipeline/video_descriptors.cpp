@@ -20,6 +20,9 @@ TEST_CASE("video_descriptor_params key is the one existing extraction folders ho
   CHECK(s.window == 30);
   CHECK(s.channels == "0-3/4-7/8-11/12-19");
   CHECK(pipeline::video_descriptor_params::default_codebook("skeleton") == 100);
+  CHECK(pipeline::video_descriptor_params::default_encoding("dense") == kintraj::bow::assignment::soft);
+  CHECK(pipeline::video_descriptor_params::default_encoding("paper") == kintraj::bow::assignment::hard);
+  CHECK(pipeline::video_descriptor_params::default_encoding("skeleton") == kintraj::bow::assignment::hard);
   CHECK_THROWS_WITH(pipeline::video_descriptor_params::preset("dance"), Contains("feature preset 'dance'"));
   pipeline::video_descriptor_params bad;
   bad.features = "kin,speed";

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/bow/encoding.hpp"
 #include "kintraj/core/trajectory.hpp"
 #include "kintraj/learn/bow_classifier.hpp"
 #include "kintraj/pipeline/extraction.hpp"
@@ -59,6 +60,17 @@ struct video_descriptor_params : feature_spec {
 
   /// The codebook size k each preset's classifier uses by default (skeleton 100, else 250).
   static int default_codebook(std::string_view preset_name) { return preset_name == "skeleton" ? 100 : 250; }
+
+  /// The word assignment each preset's classifier uses by default: soft (kernel codebook,
+  /// bow::soft_histogram at `classifier_params::soft_sigma` = 1 standardised unit) for the dense
+  /// preset, hard for paper and skeleton.  Soft votes keep the histograms of videos with few tracks
+  /// (a far or small person) from being a handful of isolated words: at difficulty 2 the demo gains
+  /// 78.4% -> 83.2% (docs/results.md, "Robust recognition"), and a leave-one-subject-out search
+  /// inside every training fold preferred soft to hard in all five folds.  paper and skeleton keep
+  /// the assignment they were measured with.
+  static bow::assignment default_encoding(std::string_view preset_name) {
+    return preset_name == "dense" ? bow::assignment::soft : bow::assignment::hard;
+  }
 
   /// Checks the features' names and the numbers; throws `invalid_argument` naming the option.
   void validate() const {
