@@ -50,6 +50,7 @@
 #include "kintraj/io/msrc12.hpp"
 #include "kintraj/io/npy.hpp"
 #include "kintraj/io/sequence.hpp"
+#include "kintraj/io/sequence_setup.hpp"
 #include "kintraj/io/trajectory_io.hpp"
 #include "kintraj/io/vector_frame_source.hpp"
 #include "kintraj/kinematics/body_frame.hpp"

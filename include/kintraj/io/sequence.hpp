@@ -78,6 +78,16 @@ struct sequence_options {
   double max_time_difference_s = 0.02;
 };
 
+/// The camera of a sequence folder cannot be set up: no camera.yaml and no camera or sensor
+/// given, a sensor whose aspect ratio is not the frames', or a principal point outside the
+/// frames.  A `file_error` naming the folder (or its first frame); programs that open many
+/// folders treat it as a setting to fix before any work (`survey_sequences`), not as one bad
+/// video.
+class camera_setup_error : public file_error {
+ public:
+  using file_error::file_error;
+};
+
 /// (first index, second index) pairs matched by `associate_by_time`.
 using time_matches = std::vector<std::pair<std::size_t, std::size_t>>;
 
@@ -227,7 +237,8 @@ inline std::vector<frame_files> frame_files_from_pairs(const std::vector<std::fi
 /// (frames / duration), else the sensor's, else 30 (`fps_source()` then says it was assumed).
 /// `setup()` describes both in one line for programs to print.
 ///
-/// Errors are `file_error`s naming the file: a missing folder or file, a folder that
+/// A camera that cannot be set up is a `camera_setup_error` (a `file_error`).  Errors are
+/// `file_error`s naming the file: a missing folder or file, a folder that
 /// is no known layout, no frames, a colour image without a depth image of the same
 /// stem (or the reverse), malformed TUM list lines (with line number), no colour
 /// image with a depth image within the tolerance, undecodable or 8-bit depth
@@ -277,6 +288,8 @@ class rgbd_sequence {
   const pinhole_camera<double>& camera() const noexcept { return camera_; }
   /// The camera.yaml used, or nullopt when the camera came from the caller or a sensor model.
   const std::optional<std::filesystem::path>& camera_file() const noexcept { return camera_file_; }
+  /// Width and height of the first frame, pixels, as its file header announces them.
+  std::pair<int, int> frame_size() const noexcept { return size_; }
   /// Frames per second (see the class comment for where it comes from).
   double fps() const noexcept { return fps_; }
   /// Where the camera came from: "given", "camera.yaml <path>", "sensor <name>" or
@@ -425,14 +438,18 @@ class rgbd_sequence {
       camera_file_ = *p;
       camera_source_ = "camera.yaml " + p->string();
     } else if (sensor) {
-      camera_ = sensor->camera_for(size_.first, size_.second);
+      try {
+        camera_ = sensor->camera_for(size_.first, size_.second);
+      } catch (const invalid_argument& e) {
+        throw camera_setup_error(folder_, e.what());
+      }
       camera_source_ = "sensor " + std::string(sensor->name);
     } else if (layout_ == sequence_layout::tum) {
       sensor = &sensor_model_named("tum");
       camera_ = sensor->camera_for(size_.first, size_.second);
       camera_source_ = "TUM defaults";
     } else {
-      throw file_error(folder_, "no camera.yaml in this folder or any folder above it, so the depth units and intrinsics "
+      throw camera_setup_error(folder_, "no camera.yaml in this folder or any folder above it, so the depth units and intrinsics "
                                 "are unknown; give a camera file or intrinsics and depth scale, or name the sensor (" +
                                     sensor_model_names() + ")");
     }
@@ -440,7 +457,7 @@ class rgbd_sequence {
       char b[200];
       std::snprintf(b, sizeof b, "the camera's principal point (%.6g, %.6g) lies outside the %dx%d frames: intrinsics for another image size? (%s)",
                     camera_.cx, camera_.cy, size_.first, size_.second, camera_source_.c_str());
-      throw file_error(first, b);
+      throw camera_setup_error(first, b);
     }
     if (options_.fps) {
       fps_ = *options_.fps;
