@@ -91,6 +91,27 @@ TEST_CASE("model files keep the descriptor settings and refuse multi-channel mod
   CHECK_THROWS_AS(pipeline::load_online_model(path), file_error);
 }
 
+TEST_CASE("model files keep the tracking section, and a model without one reads as none", "[pipeline]") {
+  pipeline::online_model m = tiny_model();
+  const auto path = std::filesystem::temp_directory_path() / "kintraj_online_model_tracking_test.yml";
+  pipeline::save_online_model(path, m);
+  CHECK_FALSE(pipeline::load_online_model(path).tracking);
+  pipeline::video_tracking_params t;
+  t.flow_preset = flow::preset::realtime;
+  t.sampling.stride_px = 7;
+  t.pruning.length = 11;
+  t.pruning.min_spread_m = 0.015;
+  t.noise_aware.reset();
+  t.static_camera = flow::motion_region_params{};
+  m.tracking = t;
+  pipeline::save_online_model(path, m);
+  const auto back = pipeline::load_online_model(path).tracking;
+  REQUIRE(back);
+  CHECK(back->key() == t.key());
+  CHECK(back->key() != pipeline::video_tracking_params{}.key());
+  std::filesystem::remove(path);
+}
+
 TEST_CASE("model files keep the dense features and depth smoothing, and refuse body-frame features", "[pipeline]") {
   pipeline::online_model m = tiny_model();
   m.descriptors.features = "kin,tshape";

@@ -187,3 +187,20 @@ TEST_CASE("the gesture pipeline's tracking of a sequence folder, from the header
   for (const auto& t : provided) travel += (t.points.back() - t.points.front()).norm();
   CHECK(travel / static_cast<double>(provided.size()) > 0.01);
 }
+
+TEST_CASE("video_tracking_params::describe names every setting the programs expose", "[pipeline]") {
+  kintraj::pipeline::video_tracking_params p;
+  CHECK(p.describe() ==
+        "flow preset fast, track stride 5 px, track length 15 frames, static test noise (Kinect v1 noise model, calibrated on "
+        "frames 0 and 1), static camera off");
+  p.flow_preset = kintraj::flow::preset::realtime;
+  p.sampling.stride_px = 4;
+  p.pruning.length = 10;
+  p.pruning.min_spread_m = 0.02;
+  p.noise_aware.reset();
+  p.static_camera = kintraj::flow::motion_region_params{};
+  CHECK(p.describe() ==
+        "flow preset realtime, track stride 4 px, track length 10 frames, static test spread (min spread 0.02 m), static camera on");
+  p.static_camera->noise = kintraj::sensor_noise{};
+  CHECK(p.describe().find("static camera on (region noise on)") != std::string::npos);
+}

@@ -36,6 +36,7 @@
 #include "kintraj/learn/bow_classifier.hpp"
 #include "kintraj/pipeline/feature_spec.hpp"
 #include "kintraj/pipeline/track_video.hpp"
+#include "kintraj/pipeline/tracking_section.hpp"
 #include "kintraj/pipeline/video_tracker.hpp"
 
 namespace kintraj::pipeline {
@@ -119,18 +120,29 @@ struct descriptor_settings {
 struct online_model {
   learn::bow_classifier classifier;
   descriptor_settings descriptors;
+  /// The `tracking` section (tracking_section.hpp): the tracker settings the training videos
+  /// were tracked with, for a recogniser to track as they were (`online_params::tracking`);
+  /// nullopt when the file has none.
+  std::optional<video_tracking_params> tracking;
 };
 
 /// Saves `m` (atomically) in the model-file format of `bow_classifier::save` plus the
-/// `descriptor` section.
+/// `descriptor` section and, when `m.tracking` is set, the `tracking` section.
 inline void save_online_model(const std::filesystem::path& path, const online_model& m) {
-  m.classifier.save(path, [&](cv::FileStorage& fs) { m.descriptors.write(fs); });
+  m.classifier.save(path, [&](cv::FileStorage& fs) {
+    m.descriptors.write(fs);
+    if (m.tracking) write_tracking_section(fs, *m.tracking);
+  });
 }
 
-/// Loads a model file written by `save_online_model` or `kintraj_gesture train`.
+/// Loads a model file written by `save_online_model` or `kintraj_gesture train` (with its
+/// `tracking` section when it has one).
 inline online_model load_online_model(const std::filesystem::path& path) {
   online_model m;
-  m.classifier = learn::bow_classifier::load(path, [&](const cv::FileStorage& fs) { m.descriptors = descriptor_settings::read(fs, path); });
+  m.classifier = learn::bow_classifier::load(path, [&](const cv::FileStorage& fs) {
+    m.descriptors = descriptor_settings::read(fs, path);
+    m.tracking = read_tracking_section(fs, path);
+  });
   if (m.classifier.channel_count() != 1 || m.descriptors.channels != "all")
     throw file_error(path, "online recognition needs a one-channel model (--channels all): dense tracks have no joint ids");
   return m;

@@ -75,6 +75,21 @@ struct video_tracking_params {
     if (static_camera && static_camera->noise) static_camera->noise->validate();
   }
 
+  /// One line of the settings the programs expose (their tracker options, README "Options"),
+  /// for a setup line: "flow preset fast, track stride 5 px, track length 15 frames, static
+  /// test noise (Kinect v1 noise model), static camera off".  The spread test names its
+  /// threshold (`min spread 0.03 m`); the static camera its region-noise setting.
+  std::string describe() const {
+    char b[320];
+    char test[80];
+    if (noise_aware) std::snprintf(test, sizeof test, "noise (Kinect v1 noise model%s)", calibrate_noise ? ", calibrated on frames 0 and 1" : "");
+    else std::snprintf(test, sizeof test, "spread (min spread %.6g m)", pruning.min_spread_m);
+    std::snprintf(b, sizeof b, "flow preset %s, track stride %d px, track length %d frames, static test %s, static camera %s",
+                  flow::to_string(flow_preset), sampling.stride_px, pruning.length, test,
+                  !static_camera ? "off" : static_camera->noise ? "on (region noise on)" : "on");
+    return b;
+  }
+
   /// A compact, stable text of the parameters (part of cache keys).  The preset enters with
   /// its solver schedule and SIFT weight and scale, so a cache made under an earlier
   /// definition of a preset's name is not reused.
