@@ -72,7 +72,16 @@ int run(const options& o) {
   std::printf("capturing from %s: fx %.1f fy %.1f cx %.1f cy %.1f%s\n", o.oni.empty() ? "the first OpenNI2 device" : o.oni.c_str(),
               camera.fx, camera.fy, camera.cx, camera.cy, source->has_colour() ? "" : " (no colour stream)");
   std::optional<pipeline::online_recognizer<>> recogniser;
-  if (!o.model.empty()) recogniser.emplace(pipeline::load_online_model(o.model), o.online);
+  if (!o.model.empty()) {
+    // Tracked as the model's training videos were (its tracking section, as kintraj_online),
+    // else with the library default.
+    pipeline::online_model model = pipeline::load_online_model(o.model);
+    pipeline::online_params p = o.online;
+    if (model.tracking) p.tracking = *model.tracking;
+    const std::string from = model.tracking ? "from model " + o.model : "the library default (" + o.model + " has no tracking section)";
+    std::fprintf(stderr, "kintraj_capture: tracking: %s: %s\n", from.c_str(), p.tracking.describe().c_str());
+    recogniser.emplace(std::move(model), p);
+  }
   bool show = o.show;
   if (show && !have_display()) {
     std::fprintf(stderr, "kintraj_capture: --show: no display (DISPLAY is not set); continuing without a window\n");

@@ -3,8 +3,10 @@
 //                  [--window-s S] [--min-parts N] [--min-score X] [--min-part-spread METRES]
 //                  [--track-stride PX] [--smooth R] [--flow-preset fast|realtime|balanced|accurate]
 //                  [--track-length L] [--min-spread M] [--static-test noise|spread] [--static-camera on|off]
-// The tracker is the library's (pipeline/video_tracker.hpp) with its one default, as in
-// kintraj_track and kintraj_gesture; the model must have been trained with the same settings.
+// The tracker is the one the model's videos were tracked with (its `tracking` section, written
+// by kintraj_gesture train); a tracker option given on the command line overrides it, and the
+// line "tracking: from model M; --opt given: V" says so.  A model without that section tracks
+// with the library's one default (pipeline/video_tracker.hpp), as kintraj_track does.
 // (--help lists every option with its default.)
 // Plays the sequence frame by frame through the online recogniser (the same code as
 // kintraj_capture --model) and prints one line per decision, then the labelled segments
@@ -36,11 +38,11 @@ struct options {
   kintraj::cli::sequence_texts seq;  ///< --camera, --sensor, --fps
 };
 
-int run(const options& o) {
+/// `tracking` says where o.online.tracking came from (one line, printed before the setup).
+int run(const options& o, const pipeline::online_model& model, const std::string& tracking) {
   if (!o.out.empty()) io::check_output_path(o.out, io::standard_output::allowed);
   // With "--out -" standard output carries the CSV: the decision lines go to stderr.
   std::FILE* human = io::is_standard_output(o.out) ? stderr : stdout;
-  const pipeline::online_model model = pipeline::load_online_model(o.model);
   pipeline::online_recognizer<> r(model, o.online);
   io::rgbd_sequence seq(o.sequence, o.seq.options());
   seq.require_frames(2, "online recognition");
@@ -51,7 +53,9 @@ int run(const options& o) {
     inputs.push_back(seq.files(i).depth);
   }
   io::refuse_output_equal_to_inputs({o.out}, inputs);
-  std::fprintf(stderr, "kintraj_online: %s: %s\n", o.sequence.c_str(), seq.setup().c_str());
+  std::fprintf(stderr, "kintraj_online: tracking: %s\n", tracking.c_str());
+  std::fprintf(stderr, "kintraj_online: %s: %s; tracking: %s\n", o.sequence.c_str(), seq.setup().c_str(),
+               r.params().tracking.describe().c_str());
   const auto& names = r.class_names();
   std::vector<pipeline::online_decision> decisions;
   std::vector<double> ms;
@@ -95,7 +99,9 @@ int run(const options& o) {
 int main(int argc, char** argv) {
   namespace cli = kintraj::cli;
   kintraj::io::remove_temporaries_on_signals();
-  CLI::App app{"Online gesture recognition on a recorded RGB-D sequence (the recogniser of kintraj_capture --model).",
+  CLI::App app{"Online gesture recognition on a recorded RGB-D sequence (the recogniser of kintraj_capture --model).\n"
+               "The tracker options (--flow-preset ... --region-noise) default to the model's tracking section; the\n"
+               "defaults shown serve a model without one.",
                "kintraj_online"};
   cli::setup(app, "kintraj_online --model model.yml --sequence recording/ --out decisions.csv --every 10 --window-s 2");
   options o;
@@ -119,12 +125,21 @@ int main(int argc, char** argv) {
                   {{"--preset", "--flow-preset"}, {"--stride", "--track-stride"}, {"--spread", "--min-part-spread"},
                    {"--window", "--window-s"}},
                   [&] {
-                    cli::apply_tracking_options(o.tracking, o.online.tracking);
+                    // The tracker of the model's `tracking` section (how its training videos
+                    // were tracked), the tracker options given here overriding it; a model
+                    // without one: the library default with the options given.
+                    const pipeline::online_model model = pipeline::load_online_model(o.model);
+                    std::vector<std::string> given;
+                    o.online.tracking = cli::tracking_over(app, o.tracking, o.online.tracking,
+                                                           model.tracking.value_or(pipeline::online_params{}.tracking), given);
+                    std::string tracking = model.tracking ? "from model " + o.model
+                                                          : "the library default (" + o.model + " has no tracking section)";
+                    for (const auto& g : given) tracking += "; " + g;
                     try {
                       o.online.validate();
                     } catch (const invalid_argument& e) {
                       throw cli::usage_error(e.what());
                     }
-                    return run(o);
+                    return run(o, model, tracking);
                   });
 }

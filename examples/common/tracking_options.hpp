@@ -7,8 +7,10 @@
 /// `pipeline::video_tracking_params` (pipeline/video_tracker.hpp), in one place: the same
 /// names, meanings and defaults everywhere (README.md, "Options").
 
+#include <cstdio>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -65,6 +67,62 @@ inline void apply_tracking_options(const tracking_texts& t, pipeline::video_trac
   } catch (const invalid_argument& e) {
     throw usage_error(e.what());
   }
+}
+
+/// Tracker settings taken from somewhere else (a model's `tracking` section) with the options
+/// of `add_tracking_options` that the command line of `app` gave explicitly: those, and only
+/// those, override `base`.  `t` and `p` are the parsed texts and values (before
+/// `apply_tracking_options`).  `given` receives "--opt given: value" for each override, in the
+/// order of the help.  --static-camera on keeps the base's region-noise setting when the
+/// base has a static camera; --region-noise on with no static camera in the result, or
+/// settings the tracker refuses, are a `usage_error`.
+inline pipeline::video_tracking_params tracking_over(const CLI::App& app, const tracking_texts& t,
+                                                     const pipeline::video_tracking_params& p, pipeline::video_tracking_params base,
+                                                     std::vector<std::string>& given) {
+  const auto count = [&](const std::string& name) { return app.count(name) > 0; };
+  const auto note = [&](const std::string& name, const std::string& value) { given.push_back(name + " given: " + value); };
+  char b[64];
+  if (count("--flow-preset")) {
+    base.flow_preset = flow::preset_from_string(t.flow_preset);
+    note("--flow-preset", t.flow_preset);
+  }
+  if (count("--track-stride")) {
+    base.sampling.stride_px = p.sampling.stride_px;
+    note("--track-stride", std::to_string(p.sampling.stride_px));
+  }
+  if (count("--track-length")) {
+    base.pruning.length = p.pruning.length;
+    note("--track-length", std::to_string(p.pruning.length));
+  }
+  if (count("--min-spread")) {
+    base.pruning.min_spread_m = p.pruning.min_spread_m;
+    std::snprintf(b, sizeof b, "%.6g", p.pruning.min_spread_m);
+    note("--min-spread", b);
+  }
+  if (count("--static-test")) {
+    base.noise_aware = t.static_test == "noise" ? std::optional<track::noise_static_test>(track::noise_static_test{}) : std::nullopt;
+    note("--static-test", t.static_test);
+  }
+  if (count("--static-camera")) {
+    if (t.static_camera == "off") base.static_camera.reset();
+    else if (!base.static_camera) base.static_camera = flow::motion_region_params{};
+    note("--static-camera", t.static_camera);
+  }
+  if (count("--region-noise")) {
+    if (t.region_noise == "on") {
+      if (!base.static_camera) throw usage_error("--region-noise on needs --static-camera on (the tracking in use has no static camera)");
+      base.static_camera->noise = sensor_noise{};
+    } else if (base.static_camera) {
+      base.static_camera->noise.reset();
+    }
+    note("--region-noise", t.region_noise);
+  }
+  try {
+    base.validate();
+  } catch (const invalid_argument& e) {
+    throw usage_error(e.what());
+  }
+  return base;
 }
 
 }  // namespace kintraj::cli

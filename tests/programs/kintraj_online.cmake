@@ -9,6 +9,15 @@ add_test(NAME programs.kintraj_online.end_to_end
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/kintraj_online_test -DEVERY=10
           -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_online_run.cmake")
 set_tests_properties(programs.kintraj_online.end_to_end PROPERTIES TIMEOUT 400 LABELS "programs;slow")
+# The model's tracking section: a model trained by kintraj_gesture with non-default tracker
+# settings is tracked with them; an option given overrides them.
+if(TARGET kintraj_gesture AND TARGET kintraj_synth)
+  add_test(NAME programs.kintraj_online.model_tracking
+    COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_online> -DPROG_GESTURE=$<TARGET_FILE:kintraj_gesture>
+            -DSYNTH=$<TARGET_FILE:kintraj_synth> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/kintraj_online_model_tracking
+            -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_online_model_tracking_run.cmake")
+  set_tests_properties(programs.kintraj_online.model_tracking PROPERTIES TIMEOUT 600 LABELS programs)
+endif()
 set(_ko_missing_model --model "${CMAKE_CURRENT_BINARY_DIR}/no_model.yml" --sequence "${CMAKE_CURRENT_BINARY_DIR}")
 set(_ko_missing_sequence --model "${CMAKE_CURRENT_LIST_DIR}/data/tiny_rgb.png")
 set(_ko_bad_every --model m.yml --sequence s --every 0)

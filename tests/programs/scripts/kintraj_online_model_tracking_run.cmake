@@ -1,0 +1,53 @@
+# Script for programs.kintraj_online.model_tracking (run with cmake -P): kintraj_online tracks
+# with the settings in the model's tracking section (how kintraj_gesture train tracked its
+# videos), says so in one line and prints them in the setup line; a tracker option given on
+# the command line overrides the model's and is named (issue 18).
+file(REMOVE_RECURSE "${WORK}")
+include("${CMAKE_CURRENT_LIST_DIR}/run_checked.cmake")
+run("${SYNTH}" --out "${WORK}/data" --subjects 2 --reps 1 --gestures ring,push --size 160x120 --fps 10 --seed 5)
+file(READ "${WORK}/data/manifest.csv" manifest)
+string(REGEX MATCH "\n([^,\n]+),[^,\n]+,ring" _ "${manifest}")
+set(video "${WORK}/data/${CMAKE_MATCH_1}")
+# Non-default tracking: a 4-pixel grid and the absolute static test at 2 cm.
+run("${PROG_GESTURE}" train --dataset "${WORK}/data/manifest.csv" --fps 10 --codebook 8
+    --track-stride 4 --static-test spread --min-spread 0.02 --model "${WORK}/model.yml")
+
+function(online var csv)
+  execute_process(COMMAND "${PROG}" --model "${WORK}/model.yml" --sequence "${video}" --every 5 --min-parts 1 --out "${csv}" ${ARGN}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 240)
+  message(STATUS "kintraj_online ${ARGN}: exit ${rc}\n${err}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "kintraj_online ${ARGN} failed (${rc}):\n${out}\n${err}")
+  endif()
+  set(${var} "${err}" PARENT_SCOPE)
+endfunction()
+
+# The model's settings, and no override named.
+online(err "${WORK}/model.csv")
+if(NOT err MATCHES "kintraj_online: tracking: from model [^\n]*model\\.yml\n")
+  message(FATAL_ERROR "no 'tracking: from model' line (or overrides named without options):\n${err}")
+endif()
+if(NOT err MATCHES "fps \\([^\n]*; tracking: flow preset fast, track stride 4 px, track length 15 frames, static test spread \\(min spread 0\\.02 m\\), static camera off\n")
+  message(FATAL_ERROR "the setup line does not show the model's tracking:\n${err}")
+endif()
+
+# Explicit options override the model's, one by one, and are named; the rest stay the model's.
+online(err "${WORK}/override.csv" --flow-preset realtime --track-stride 6)
+if(NOT err MATCHES "tracking: from model [^\n]*model\\.yml; --flow-preset given: realtime; --track-stride given: 6\n")
+  message(FATAL_ERROR "the overrides are not named:\n${err}")
+endif()
+if(NOT err MATCHES "; tracking: flow preset realtime, track stride 6 px, track length 15 frames, static test spread \\(min spread 0\\.02 m\\)")
+  message(FATAL_ERROR "the setup line does not show the overridden tracking:\n${err}")
+endif()
+
+# The model's tracking is really used: the library defaults given explicitly track differently
+# (other parts counts in the decisions).
+online(err "${WORK}/defaults.csv" --track-stride 5 --static-test noise)
+if(NOT err MATCHES "; tracking: flow preset fast, track stride 5 px, track length 15 frames, static test noise")
+  message(FATAL_ERROR "the setup line does not show the defaults given:\n${err}")
+endif()
+file(READ "${WORK}/model.csv" a)
+file(READ "${WORK}/defaults.csv" b)
+if(a STREQUAL b)
+  message(FATAL_ERROR "the model's tracking and the library default gave the same decisions:\n${a}")
+endif()
