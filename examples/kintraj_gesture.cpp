@@ -53,6 +53,7 @@
 #include <kintraj/pipeline/video_descriptors.hpp>
 
 #include "cli.hpp"
+#include "sequence_options.hpp"
 #include "tracking_options.hpp"
 
 namespace fs = std::filesystem;
@@ -87,6 +88,7 @@ struct options {
   /// RGB-D sequences (sequence manifests, predict --sequence): scene flow + dense tracker,
   /// with the library's one tracker default (pipeline/video_tracker.hpp).
   pipeline::video_tracking_params tracking{};
+  cli::sequence_texts seq;  ///< --camera, --sensor: the camera of sequence folders without camera.yaml
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -171,8 +173,19 @@ struct dataset {
 /// How the videos of `m` become trajectories: its tracks files, or scene flow + the tracker
 /// with `o.tracking` over its sequence folders (refusing another frame rate than `o.kin.fps`).
 pipeline::trajectory_provider manifest_provider(const options& o, const io::manifest& m) {
-  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps);
+  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, o.seq.options(), o.kin.fps);
   return pipeline::provider_for(m, &sequences);
+}
+
+/// Sequence manifests: one line per distinct camera setup of `entries` (io/sequence_setup.hpp),
+/// before any work; a folder whose camera is unknown (no camera.yaml, no --camera/--sensor)
+/// is an error naming it.
+void print_sequence_setups(const options& o, const io::manifest& m, const std::vector<io::manifest_entry>& entries) {
+  if (m.kind != io::manifest_kind::sequences) return;
+  std::vector<fs::path> folders;
+  for (const auto& e : entries) folders.push_back(m.resolve(e));
+  for (const auto& s : io::survey_sequences(folders, o.seq.options()).setups)
+    std::fprintf(stderr, "kintraj_gesture: %s\n", s.describe().c_str());
 }
 
 /// The settings an extraction folder is made with (its settings.txt): pipeline::extraction_settings.
@@ -238,6 +251,7 @@ dataset load(const options& o) {
       throw file_error(manifest_path, e.what());
     }
   }
+  if (!extracted) print_sequence_setups(o, m, entries);
   // Per entry: its descriptors, or why it failed.
   std::vector<std::optional<learn::video_features>> got(entries.size());
   std::vector<std::string> why(entries.size());
@@ -321,6 +335,7 @@ int extract(const options& o) {
   const auto m = io::read_manifest(o.dataset);
   const auto provider = manifest_provider(o, m);
   if (fs::exists(o.out) && !fs::is_directory(o.out)) throw file_error(o.out, "extraction folder: exists and is not a folder");
+  print_sequence_setups(o, m, m.entries);
   pipeline::extraction_folder out(o.out, extraction_settings(o, provider));
   const std::string shard = std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count);
   auto bar = kintraj::detail::progress_bar::on_stderr(std::nullopt, "videos", "extract " + shard);
@@ -516,7 +531,9 @@ int predict(options o) {
                  x.videos.empty() ? 0.0 : 100.0 * static_cast<double>(right) / static_cast<double>(x.videos.size()));
     return 0;
   }
-  const auto tracks = o.tracks.empty() ? pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps).tracks(o.sequence) : io::read_trajectories(o.tracks);
+  if (!o.sequence.empty())
+    std::fprintf(stderr, "kintraj_gesture: %s: %s\n", o.sequence.c_str(), io::rgbd_sequence(o.sequence, o.seq.options()).setup().c_str());
+  const auto tracks = o.tracks.empty() ? pipeline::rgbd_sequence_provider(o.tracking, o.seq.options(), o.kin.fps).tracks(o.sequence) : io::read_trajectories(o.tracks);
   const auto p = m.predict(describe(tracks, o));
   std::printf("%s\n", m.class_names()[static_cast<std::size_t>(p.label)].c_str());
   for (std::size_t c = 0; c < m.class_names().size(); ++c)
@@ -739,6 +756,7 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_cl
                "skeleton: 30-frame windows, joint groups, body frame")
       ->check(cli::one_of({"dense", "paper", "skeleton"}));
   cli::add_tracking_options(c, o.tracking, t.tracking);
+  cli::add_sequence_options(c, o.seq, /*with_camera=*/true, /*with_fps=*/false);  // --fps: the descriptors'
   c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(on_off_values);
   c.add_option("--channels", o.channels, "all, or track-id groups 0-3/4-7/...")
                        ->check(cli::parsed_by(

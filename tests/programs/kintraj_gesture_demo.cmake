@@ -17,3 +17,13 @@ if(TARGET kintraj_synth)
             -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_gesture_sequences_run.cmake")
   set_tests_properties(programs.kintraj_gesture.sequence_manifest PROPERTIES TIMEOUT 600 LABELS programs)
 endif()
+
+# Sequence folders without camera.yaml: --sensor, one setup line per camera setup, and an early
+# error naming a folder whose camera is unknown.
+if(TARGET kintraj_synth)
+  add_test(NAME programs.kintraj_gesture.sensor
+    COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_gesture> -DSYNTH=$<TARGET_FILE:kintraj_synth>
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/kintraj_gesture_sensor
+            -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_gesture_sensor_run.cmake")
+  set_tests_properties(programs.kintraj_gesture.sensor PROPERTIES TIMEOUT 600 LABELS programs)
+endif()
