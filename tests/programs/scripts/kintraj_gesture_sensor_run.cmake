@@ -28,18 +28,19 @@ function(run_err var)
   message(STATUS "${ARGN}:\n${err}")
   set(${var} "${err}" PARENT_SCOPE)
 endfunction()
-# setup_lines(<var> <stderr>): the setup lines of a run ("N sequence(s) of WxH; camera ...").
+# setup_lines(<var> <stderr>): how many setup lines a run printed ("N sequence(s) of WxH; ...";
+# only their heads are matched, since the lines hold ';', CMake's list separator).
 function(setup_lines var text)
-  string(REGEX MATCHALL "kintraj_gesture: [0-9]+ sequences? of [^\n]*" lines "${text}")
-  set(${var} "${lines}" PARENT_SCOPE)
+  string(REGEX MATCHALL "kintraj_gesture: [0-9]+ sequences? of [0-9]+x[0-9]+" heads "${text}")
+  list(LENGTH heads n)
+  set(${var} ${n} PARENT_SCOPE)
 endfunction()
 
 # One camera.yaml for the whole dataset: one line for the 4 videos, naming the file.  (extract
 # of shard 0/4 tracks one video; the setup covers the manifest.)
 run_err(err "${PROG}" extract --dataset "${manifest}" --out "${WORK}/x1" --shard 0/4)
-setup_lines(lines "${err}")
-list(LENGTH lines nl)
-if(NOT nl EQUAL 1 OR NOT lines MATCHES "4 sequences of 160x120; camera fx [0-9.]+ fy [0-9.]+ cx [0-9.]+ cy [0-9.]+, depth [0-9.]+ units/m \\(camera\\.yaml [^)]*data/camera\\.yaml\\); 30 fps \\(camera\\.yaml\\)")
+setup_lines(nl "${err}")
+if(NOT nl EQUAL 1 OR NOT err MATCHES "4 sequences of 160x120; camera fx [0-9.]+ fy [0-9.]+ cx [0-9.]+ cy [0-9.]+, depth [0-9.]+ units/m \\(camera\\.yaml [^)]*data/camera\\.yaml\\); 30 fps \\(camera\\.yaml\\)")
   message(FATAL_ERROR "expected one setup line naming data/camera.yaml, got ${nl}:\n${err}")
 endif()
 
@@ -64,9 +65,8 @@ endif()
 
 # --sensor names the camera: one line, the Kinect v1 intrinsics scaled to 160x120 (f = 525 / 4).
 run_err(err "${PROG}" extract --dataset "${manifest}" --out "${WORK}/x2" --shard 0/4 --sensor kinect-v1)
-setup_lines(lines "${err}")
-list(LENGTH lines nl)
-if(NOT nl EQUAL 1 OR NOT lines MATCHES "4 sequences of 160x120; camera fx 131\\.25 fy 131\\.25 cx 79\\.[0-9]+ cy 59\\.[0-9]+, depth 1000 units/m \\(sensor kinect-v1\\); 30 fps \\(sensor kinect-v1\\)")
+setup_lines(nl "${err}")
+if(NOT nl EQUAL 1 OR NOT err MATCHES "4 sequences of 160x120; camera fx 131\\.25 fy 131\\.25 cx 79\\.[0-9]+ cy 59\\.[0-9]+, depth 1000 units/m \\(sensor kinect-v1\\); 30 fps \\(sensor kinect-v1\\)")
   message(FATAL_ERROR "expected one setup line of the Kinect v1 sensor, got ${nl}:\n${err}")
 endif()
 
@@ -74,8 +74,7 @@ endif()
 list(GET folders 2 third)
 file(RENAME "${WORK}/camera.yaml.away" "${WORK}/data/${third}/camera.yaml")
 run_err(err "${PROG}" extract --dataset "${manifest}" --out "${WORK}/x3" --shard 0/4 --sensor kinect-v1)
-setup_lines(lines "${err}")
-list(LENGTH lines nl)
+setup_lines(nl "${err}")
 if(NOT nl EQUAL 2 OR NOT err MATCHES "3 sequences of 160x120;[^\n]*\\(sensor kinect-v1\\)" OR NOT err MATCHES "1 sequence of 160x120;[^\n]*\\(camera\\.yaml [^\n]*${third}/camera\\.yaml\\)")
   message(FATAL_ERROR "expected two setup lines (3 of the sensor, 1 of ${third}/camera.yaml), got ${nl}:\n${err}")
 endif()
