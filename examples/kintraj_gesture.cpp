@@ -474,6 +474,7 @@ int train(const options& o) {
   io::check_output_path(o.model);
   if (!o.dataset.empty()) io::refuse_output_equal_to_inputs({o.model}, {o.dataset});
   const auto d = load(o);
+  check_descriptors(d.videos, d.names, false);  // named, as in eval (train has no --strict)
   std::vector<const learn::video_features*> v;
   for (const auto& x : d.videos) v.push_back(&x);
   learn::bow_classifier m(classifier(o));
@@ -490,10 +491,13 @@ int train(const options& o) {
   return 0;
 }
 
-int predict(options o) {
+/// `cmd` and `tracking` are the subcommand and its tracker option texts: an option given there
+/// overrides the model's tracking section (as in kintraj_online).
+int predict(options o, const CLI::App& cmd, const cli::tracking_texts& tracking) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
   const int inputs = !o.tracks.empty() + !o.sequence.empty() + !o.extracted.empty();
   if (inputs != 1) throw invalid_argument("predict needs exactly one of --tracks tracks.csv, --sequence DIR and --extracted DIR");
+  std::optional<pipeline::video_tracking_params> section;
   const auto m = learn::bow_classifier::load(o.model, [&](const cv::FileStorage& fs) {
     const auto n = fs["descriptor"];
     if (n.empty()) throw file_error(o.model, "no 'descriptor' section");
@@ -512,8 +516,10 @@ int predict(options o) {
     o.depth_sigma = n["depth_sigma_frames"].empty() ? 0.0 : static_cast<double>(n["depth_sigma_frames"]);  // older models: off
     if (n["features"].empty()) o.features = "kin";
     // The tracker the model was trained with (older models: the absolute static test).
-    if (auto t = pipeline::read_tracking_section(fs, o.model)) o.tracking = *t;
+    section = pipeline::read_tracking_section(fs, o.model);
   });
+  std::vector<std::string> given;
+  if (section) o.tracking = cli::tracking_over(cmd, tracking, o.tracking, *section, given);
   if (!o.extracted.empty()) {
     // Every video of an extraction folder made with the model's descriptor settings: one
     // line per video (video, truth, prediction), then the accuracy; no frames read.
@@ -531,8 +537,13 @@ int predict(options o) {
                  x.videos.empty() ? 0.0 : 100.0 * static_cast<double>(right) / static_cast<double>(x.videos.size()));
     return 0;
   }
-  if (!o.sequence.empty())
-    std::fprintf(stderr, "kintraj_gesture: %s: %s\n", o.sequence.c_str(), io::rgbd_sequence(o.sequence, o.seq.options()).setup().c_str());
+  if (!o.sequence.empty()) {
+    std::string from = section ? "from model " + o.model : "the options (" + o.model + " has no tracking section)";
+    for (const auto& g : given) from += "; " + g;
+    std::fprintf(stderr, "kintraj_gesture: tracking: %s\n", from.c_str());
+    std::fprintf(stderr, "kintraj_gesture: %s: %s; tracking: %s\n", o.sequence.c_str(),
+                 io::rgbd_sequence(o.sequence, o.seq.options()).setup().c_str(), o.tracking.describe().c_str());
+  }
   const auto tracks = o.tracks.empty() ? pipeline::rgbd_sequence_provider(o.tracking, o.seq.options(), o.kin.fps).tracks(o.sequence) : io::read_trajectories(o.tracks);
   const auto p = m.predict(describe(tracks, o));
   std::printf("%s\n", m.class_names()[static_cast<std::size_t>(p.label)].c_str());
@@ -1008,6 +1019,6 @@ int main(int argc, char** argv) {
     o.command = "predict";
     if (!o.tracks.empty() + !o.sequence.empty() + !o.extracted.empty() != 1)
       throw cli::usage_error("predict needs exactly one of --tracks tracks.csv, --sequence DIR and --extracted DIR");
-    return predict(o);
+    return predict(o, *predict_cmd, t.tracking);
   });
 }

@@ -86,3 +86,11 @@ run_err(err "${PROG}" predict --model "${WORK}/model.yml" --sequence "${WORK}/da
 if(NOT err MATCHES "${second}: [0-9]+ frames of 160x120; camera fx 131\\.25 [^\n]*\\(sensor kinect-v1\\)")
   message(FATAL_ERROR "predict --sequence --sensor printed no sensor setup line:\n${err}")
 endif()
+if(NOT err MATCHES "kintraj_gesture: tracking: from model [^\n]*model\\.yml\n" OR NOT err MATCHES "; tracking: flow preset fast, track stride 5 px")
+  message(FATAL_ERROR "predict --sequence does not say it tracks with the model's settings:\n${err}")
+endif()
+# A tracker option given to predict overrides the model's tracking section, and is named.
+run_err(err "${PROG}" predict --model "${WORK}/model.yml" --sequence "${WORK}/data/${second}" --sensor kinect-v1 --track-stride 6)
+if(NOT err MATCHES "tracking: from model [^\n]*model\\.yml; --track-stride given: 6\n" OR NOT err MATCHES "; tracking: flow preset fast, track stride 6 px")
+  message(FATAL_ERROR "predict --sequence --track-stride 6 does not override the model's tracking:\n${err}")
+endif()
