@@ -40,6 +40,7 @@ TEST_CASE("survey_sequences groups folders by camera setup and names a shared ca
   write_setup_test_sequence(tmp / "a", 16, 12, 30);
   write_setup_test_sequence(tmp / "b", 16, 12, 30);  // its own camera.yaml, the same contents
   write_setup_test_sequence(tmp / "c", 16, 12, 10);  // another frame rate
+  fs::create_directories(tmp / "shared");
   io::write_camera(tmp / "shared" / "camera.yaml", kintraj::kinect_v1_camera<double>().scaled(0.05), 30.0);
   write_setup_test_sequence(tmp / "shared" / "x", 32, 24, 30, false);
   write_setup_test_sequence(tmp / "shared" / "y", 32, 24, 30, false);
