@@ -144,7 +144,7 @@ def test_a_sequence_without_camera_yaml_needs_a_camera_or_a_sensor(tmp_path, ted
         with pytest.raises(kintraj.FileError, match="no camera.yaml"):
             kintraj.read_sequence(seq_dir)
     # Teddy is 450x375, not a scaled 640x480 image: the Kinect defaults do not fit it.
-    with pytest.raises(ValueError, match="450x375"):
+    with pytest.raises(kintraj.FileError, match="450x375"):
         kintraj.read_sequence(seq_dir, sensor="kinect-v1")
     # One camera.yaml with the frame rate at the dataset's root serves the folders below it.
     cam = kintraj.read_camera(teddy_dir / "camera.yaml")

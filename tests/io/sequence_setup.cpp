@@ -110,5 +110,5 @@ TEST_CASE("survey_sequences refuses a folder whose camera is unknown, naming it,
   if (!io::find_camera_file(tmp / "square"))
     CHECK_THROWS_AS(io::survey_sequences({tmp / "good", tmp / "square"}, {.sensor = "kinect-v1"}), io::camera_setup_error);
   CHECK_THROWS_WITH(io::survey_sequences({tmp / "square"}, {.sensor = "kinect-v1"}), Contains("square") && Contains("not a scaled"));
-  CHECK_THROWS_AS(io::survey_sequences({tmp / "good"}, {.sensor = "kinect"}), kintraj::invalid_argument);
+  CHECK_THROWS_WITH(io::survey_sequences({tmp / "good"}, {.sensor = "kinect"}), Contains("good") && Contains("unknown sensor 'kinect'"));
 }

@@ -62,8 +62,8 @@ struct sequence_survey {
 /// frame size, intrinsics, depth scale and frame rate with the same kind of source are one
 /// setup (folders with their own camera.yaml of the same contents included).  Throws the
 /// `camera_setup_error` of the first folder whose camera cannot be set up (it names the
-/// folder); other `file_error`s are collected in `unopened`.  `invalid_argument` on bad
-/// options (an unknown sensor, a non-positive fps).
+/// folder; a sensor of another aspect ratio than its frames, and bad options such as an
+/// unknown sensor, are one too); other `file_error`s are collected in `unopened`.
 inline sequence_survey survey_sequences(const std::vector<std::filesystem::path>& folders, const sequence_options& options = {}) {
   sequence_survey out;
   // Per setup: the camera files its folders use (one shared file is named, several counted).
@@ -74,6 +74,9 @@ inline sequence_survey survey_sequences(const std::vector<std::filesystem::path>
       seq.emplace(folder, options);
     } catch (const camera_setup_error&) {
       throw;
+    } catch (const invalid_argument& e) {
+      // Bad options (an unknown sensor, a non-positive fps): a setting, named with the folder.
+      throw camera_setup_error(folder, e.what());
     } catch (const file_error& e) {
       out.unopened.emplace_back(folder, e.what());
       continue;
