@@ -75,6 +75,7 @@
 #include "kintraj/pipeline/descriptor_cache.hpp"
 #include "kintraj/pipeline/extraction.hpp"
 #include "kintraj/pipeline/feature_spec.hpp"
+#include "kintraj/pipeline/model_file.hpp"
 #include "kintraj/pipeline/online_recognizer.hpp"
 #include "kintraj/pipeline/rgbd_provider.hpp"
 #include "kintraj/pipeline/track_video.hpp"

@@ -35,6 +35,7 @@
 #include "kintraj/kinematics/path.hpp"
 #include "kintraj/learn/bow_classifier.hpp"
 #include "kintraj/pipeline/feature_spec.hpp"
+#include "kintraj/pipeline/model_file.hpp"
 #include "kintraj/pipeline/track_video.hpp"
 #include "kintraj/pipeline/video_tracker.hpp"
 
@@ -66,51 +67,34 @@ struct descriptor_settings {
     return s;
   }
 
-  /// Writes the `descriptor` map at top level of `fs`.
-  void write(cv::FileStorage& fs) const {
-    fs << "descriptor" << "{" << "fps" << kin.fps << "sigma_frames" << kin.smoothing_sigma_frames << "step_m" << kin.step_m
-       << "min_speed_mps" << kin.min_speed_mps << "min_height_m" << kin.min_height_m << "compress_tails"
-       << int(kin.compress_tails) << "window" << window << "stride" << stride << "channels" << channels << "features"
-       << features << "depth_sigma_frames" << depth_sigma_frames << "}";
-  }
-  /// Reads the `descriptor` map of `fs`; `file` names the model in errors.
+  /// Writes `model_format` and the `descriptor` map at top level of `fs` (model_file.hpp).
+  void write(cv::FileStorage& fs) const { write_descriptor_section(fs, spec()); }
+  /// Reads the `descriptor` map of `fs` (`read_descriptor_section`, any model format) and
+  /// refuses what online recognition cannot reproduce; `file` names the model in errors.
   static descriptor_settings read(const cv::FileStorage& fs, const std::filesystem::path& file) {
-    const cv::FileNode n = fs["descriptor"];
-    if (n.empty()) throw file_error(file, "no 'descriptor' section (train the model with kintraj_gesture or save_online_model)");
-    descriptor_settings d;
-    d.kin.fps = static_cast<double>(n["fps"]);
-    d.kin.smoothing_sigma_frames = static_cast<double>(n["sigma_frames"]);
-    d.kin.step_m = static_cast<double>(n["step_m"]);
-    d.kin.min_speed_mps = static_cast<double>(n["min_speed_mps"]);
-    d.kin.min_height_m = static_cast<double>(n["min_height_m"]);
-    d.kin.compress_tails = static_cast<int>(n["compress_tails"]) != 0;
-    d.window = static_cast<int>(n["window"]);
-    d.stride = static_cast<int>(n["stride"]);
-    d.channels = n["channels"].empty() ? std::string("all") : static_cast<std::string>(n["channels"]);
-    if (!n["features"].empty()) d.features = static_cast<std::string>(n["features"]);  // older models: kin
-    if (!n["depth_sigma_frames"].empty()) d.depth_sigma_frames = static_cast<double>(n["depth_sigma_frames"]);
-    std::vector<track_feature> parsed;
-    try {
-      parsed = parse_features(d.features);
-    } catch (const invalid_argument& e) {
-      throw file_error(file, "features '" + d.features + "': " + e.what() +
-                                 "; online recognition describes dense tracks with kin and tshape only");
-    }
-    for (const track_feature f : parsed)
+    return from_spec(read_descriptor_section(fs, file), file);
+  }
+  /// The settings of `s`, refusing (a `file_error` naming `file`) the body-frame features, a
+  /// temporal pyramid and motion normalisation: the descriptors would silently differ from
+  /// the training ones.
+  static descriptor_settings from_spec(const feature_spec& s, const std::filesystem::path& file) {
+    for (const track_feature f : s.parsed_features())
       if (in_body_frame(f))
-        throw file_error(file, "features '" + d.features + "': '" + to_string(f) +
+        throw file_error(file, "features '" + s.features + "': '" + to_string(f) +
                                    "' needs skeleton joints; online recognition describes dense tracks with kin and tshape only");
-    // Settings of `kintraj_gesture train` that online recognition cannot reproduce: refused,
-    // not ignored (the descriptors would silently differ from the training ones).
-    if (!n["normalise"].empty() && static_cast<int>(n["normalise"]) != 0)
+    if (s.normalise)
       throw file_error(file, "trained with --normalise on: online recognition has no whole video to take the scale and "
                              "tempo from; train the model with --normalise off");
-    if (!n["pyramid"].empty() && static_cast<int>(n["pyramid"]) != 1)
-      throw file_error(file, "trained with --pyramid " + std::to_string(static_cast<int>(n["pyramid"])) +
+    if (s.pyramid != 1)
+      throw file_error(file, "trained with --pyramid " + std::to_string(s.pyramid) +
                                  ": online recognition describes a sliding window without a temporal pyramid; train with --pyramid 1");
-    if (!(d.depth_sigma_frames >= 0)) throw file_error(file, "bad 'descriptor' section (depth_sigma_frames must be >= 0)");
-    if (!(d.kin.fps > 0) || !(d.kin.step_m > 0) || d.window < 0 || d.stride < 1)
-      throw file_error(file, "bad 'descriptor' section (fps and step_m must be > 0, window >= 0, stride >= 1)");
+    descriptor_settings d;
+    d.kin = s.kin;
+    d.window = s.window;
+    d.stride = s.stride;
+    d.channels = s.channels;
+    d.features = s.features;
+    d.depth_sigma_frames = s.depth_sigma_frames;
     return d;
   }
 };
@@ -121,10 +105,10 @@ struct online_model {
   descriptor_settings descriptors;
 };
 
-/// Saves `m` (atomically) in the model-file format of `bow_classifier::save` plus the
-/// `descriptor` section.
+/// Saves `m` (atomically) as a gesture model file (model_file.hpp) without a `tracking`
+/// section.
 inline void save_online_model(const std::filesystem::path& path, const online_model& m) {
-  m.classifier.save(path, [&](cv::FileStorage& fs) { m.descriptors.write(fs); });
+  save_gesture_model(path, m.classifier, m.descriptors.spec());
 }
 
 /// Loads a model file written by `save_online_model` or `kintraj_gesture train`.
