@@ -26,20 +26,13 @@
 //   --step METRES  --sigma FRAMES  --fps F  --seed N  --C c1,c2,...
 // `kintraj_gesture <command> --help` lists every option with its default (README.md, "Options").
 // docs/learning.md describes the pipeline, the cache and the report.
-#include <unistd.h>
-
 #include <algorithm>
-#include <climits>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <map>
 #include <mutex>
 #include <optional>
-#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -47,9 +40,11 @@
 
 #include <kintraj/detail/progress.hpp>
 #include <kintraj/kintraj.hpp>
+#include <kintraj/pipeline/dataset.hpp>
+#include <kintraj/pipeline/evaluation.hpp>
 #include <kintraj/pipeline/extraction.hpp>
 #include <kintraj/pipeline/feature_spec.hpp>
-#include <kintraj/pipeline/tracking_section.hpp>
+#include <kintraj/pipeline/model_file.hpp>
 #include <kintraj/pipeline/video_descriptors.hpp>
 
 #include "cli.hpp"
@@ -67,23 +62,12 @@ struct options {
   std::string out;        ///< extract: the extraction folder
   pipeline::shard_spec shard{};
   int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));  ///< videos at a time
-  std::string gestures, channels = "all", kernel = "chi2", encoding = "hard", c_grid;
-  /// Per-window features, comma-separated: kin (the paper's 8 scalars, metres), tshape (the
-  /// trajectory shape of Wang et al., displacement_shape<5>, in camera coordinates), and in the
-  /// body frame (kinematics/body_frame.hpp): bkin (the 8 scalars), pos, disp, shape.
-  /// Defaults: the `dense` feature preset (docs/results.md, "Robust recognition").
-  std::string features = "kin,tshape";
-  /// Depth smoothing along each track before all features, frames (kinematics::smooth_depth;
-  /// 0: off).  `dense`: 3, twice the kinematics' smoothing of all axes (the depth camera's
-  /// axial noise is about ten times its lateral noise); `paper`, `skeleton`: 0.
-  double depth_sigma = 3;
-  int codebook = 250, window = 0, stride = 5, pyramid = 1;
+  std::string gestures, kernel = "chi2", encoding = "hard", c_grid;
+  int codebook = 250;
   unsigned seed = 1;
   bool strict = false;  ///< eval: videos without descriptors are an error, not a warning
-  /// `kin` features: rescale each video's tracks to a nominal size and tempo first
-  /// (kinematics/motion_normalisation.hpp).
-  bool normalise = false;
-  kinematics::kinematic_params kin{};
+  /// How tracks become descriptors (the `dense` feature preset by default; docs/learning.md).
+  pipeline::video_descriptor_params desc{};
   /// RGB-D sequences (sequence manifests, predict --sequence): scene flow + dense tracker,
   /// with the library's one tracker default (pipeline/video_tracker.hpp).
   pipeline::video_tracking_params tracking{};
@@ -115,42 +99,10 @@ long long integer(const std::string& flag, const std::string& v, long long lo, l
   return static_cast<long long>(x);
 }
 
-/// The descriptor settings of `o` (the library's struct; the program keeps its own fields).
-pipeline::video_descriptor_params descriptor_params(const options& o) {
-  pipeline::video_descriptor_params p;
-  p.kin = o.kin;
-  p.window = o.window;
-  p.stride = o.stride;
-  p.pyramid = o.pyramid;
-  p.channels = o.channels;
-  p.features = o.features;
-  p.depth_sigma_frames = o.depth_sigma;
-  p.normalise = o.normalise;
-  return p;
-}
-
-/// Everything that determines a video's descriptors (the cache key besides the input).
-std::string descriptor_key(const options& o) { return descriptor_params(o).key(); }
-
-/// Channels: per joint group (`--channels`), per temporal-pyramid cell (`--pyramid`)
-/// (pipeline::describe_video, shared with the Python module's extract_video).
-learn::video_features describe(const std::vector<trajectory>& input, const options& o) {
-  return pipeline::describe_video(input, descriptor_params(o));
-}
-
-/// True when a video gave no descriptor in any channel.
-bool no_descriptors(const learn::video_features& v) {
-  for (const auto& c : v.channels)
-    if (c.rows() > 0) return false;
-  return true;
-}
-
-/// Warns on stderr, naming them, about the videos that gave no descriptors (a class whose
-/// videos all give none would be "recognised" by that absence); with `strict` it is an error.
+/// Warns on stderr, naming them, about the videos that gave no descriptors
+/// (pipeline::without_descriptors); with `strict` it is an error.
 void check_descriptors(const std::vector<learn::video_features>& videos, const std::vector<std::string>& names, bool strict) {
-  std::vector<std::string> empty;
-  for (std::size_t i = 0; i < videos.size(); ++i)
-    if (no_descriptors(videos[i])) empty.push_back(names[i]);
+  const auto empty = pipeline::without_descriptors(videos, names);
   if (empty.empty()) return;
   std::string list;
   for (std::size_t i = 0; i < empty.size(); ++i) list += (i ? ", " : "") + empty[i];
@@ -160,27 +112,21 @@ void check_descriptors(const std::vector<learn::video_features>& videos, const s
   std::fprintf(stderr, "kintraj_gesture: warning: %s\n", msg.c_str());
 }
 
-struct dataset {
-  std::vector<learn::video_features> videos;
-  std::vector<int> labels;
-  std::vector<std::string> subjects, classes;
-  std::vector<std::string> names;  ///< the video paths, for messages
-  std::vector<std::pair<std::string, std::string>> failed;  ///< videos left out: (path, error)
-};
-
 /// How the videos of `m` become trajectories: its tracks files, or scene flow + the tracker
-/// with `o.tracking` over its sequence folders (refusing another frame rate than `o.kin.fps`).
+/// with `o.tracking` over its sequence folders (refusing another frame rate than the data's).
 pipeline::trajectory_provider manifest_provider(const options& o, const io::manifest& m) {
-  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps);
+  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, {}, o.desc.kin.fps);
   return pipeline::provider_for(m, &sequences);
 }
 
-/// The settings an extraction folder is made with (its settings.txt): pipeline::extraction_settings.
+/// The settings an extraction folder is made with (its settings.txt).
 std::string extraction_settings(const options& o, const pipeline::trajectory_provider& p) {
-  return pipeline::extraction_settings(descriptor_params(o), p, o.tracking);
+  return pipeline::extraction_settings(o.desc, p, o.tracking);
 }
 
-dataset load(const options& o) {
+/// The labelled descriptors of --dataset (computed, through --cache when given) or of
+/// --extracted (read), printing the warnings (pipeline/dataset.hpp).
+pipeline::labelled_videos load(const options& o) {
   const bool extracted = !o.extracted.empty();
   if (!extracted && o.dataset.empty()) throw invalid_argument("--dataset manifest.csv is required");
   // An extraction folder carries a copy of its manifest: the same checks, no frames read.
@@ -189,130 +135,31 @@ dataset load(const options& o) {
     throw file_error(o.extracted, "not an extraction folder (no manifest.csv; made by kintraj_gesture extract)");
   const auto m = io::read_manifest(manifest_path, !extracted);
   const auto provider = manifest_provider(o, m);
-  std::set<std::string> wanted;
-  for (const auto& g : split(o.gestures, ',')) wanted.insert(g);
-  const auto all = m.gestures();
-  for (const auto& g : wanted)
-    if (std::find(all.begin(), all.end(), g) == all.end()) throw file_error(manifest_path, "--gestures: gesture '" + g + "' is not in the manifest");
-  std::vector<io::manifest_entry> entries;
-  for (const auto& e : m.entries)
-    if (wanted.empty() || wanted.count(e.gesture)) entries.push_back(e);
-  dataset d;
-  for (const auto& e : entries) d.classes.push_back(e.gesture);
-  std::sort(d.classes.begin(), d.classes.end());
-  d.classes.erase(std::unique(d.classes.begin(), d.classes.end()), d.classes.end());
-  if (d.classes.size() < 2) throw file_error(manifest_path, "needs at least two gestures, found " + std::to_string(d.classes.size()));
-  std::map<std::string, int> per_class;
-  for (const auto& e : entries) ++per_class[e.gesture];
-  // Classes unevenly spread over the subjects bias per-subject folds: say which.
-  std::map<std::string, std::map<std::string, int>> by_subject;  // subject -> gesture -> videos
-  for (const auto& e : entries) ++by_subject[e.subject][e.gesture];
-  int uneven = 0;
-  for (const auto& g : d.classes) {
-    int lo = INT_MAX, hi = 0;
-    std::string fewest;
-    for (const auto& [subject, counts] : by_subject) {
-      const auto it = counts.find(g);
-      const int n = it == counts.end() ? 0 : it->second;
-      if (n < lo) lo = n, fewest = subject;
-      hi = std::max(hi, n);
-    }
-    if (lo != hi && by_subject.size() > 1 && ++uneven <= 5)
-      std::fprintf(stderr, "kintraj_gesture: warning: %s: gesture '%s' has %d to %d videos per subject (%s: %d); the classes are unbalanced across subjects\n",
-                   manifest_path.c_str(), g.c_str(), lo, hi, fewest.c_str(), lo);
+  const auto s = pipeline::select_gestures(m, split(o.gestures, ','), manifest_path);
+  for (std::size_t i = 0; i < std::min<std::size_t>(s.imbalanced.size(), 5); ++i) {
+    const auto& c = s.imbalanced[i];
+    std::fprintf(stderr, "kintraj_gesture: warning: %s: gesture '%s' has %d to %d videos per subject (%s: %d); the classes are unbalanced across subjects\n",
+                 manifest_path.c_str(), c.gesture.c_str(), c.fewest_videos, c.most_videos, c.fewest.c_str(), c.fewest_videos);
   }
-  if (o.command == "eval") {
-    for (const auto& [g, n] : per_class)
-      if (n < 2) throw file_error(manifest_path, "gesture '" + g + "' has only one video: it cannot be both trained and tested");
-    // The folds from the manifest alone, before any descriptor: a protocol the data cannot
-    // serve (subjects:a+b naming an absent subject, train:K with too few subjects) fails at once.
-    std::vector<int> labels;
-    std::vector<std::string> subjects;
-    for (const auto& e : entries) {
-      labels.push_back(static_cast<int>(std::lower_bound(d.classes.begin(), d.classes.end(), e.gesture) - d.classes.begin()));
-      subjects.push_back(e.subject);
-    }
-    try {
-      (void)learn::make_folds(learn::protocol::parse(o.protocol), subjects, labels, o.seed);
-    } catch (const invalid_argument& e) {
-      throw file_error(manifest_path, e.what());
-    }
-  }
-  // Per entry: its descriptors, or why it failed.
-  std::vector<std::optional<learn::video_features>> got(entries.size());
-  std::vector<std::string> why(entries.size());
-  std::vector<std::string> names(entries.size());
+  if (o.command == "eval") pipeline::check_evaluable(s, o.protocol, o.seed, manifest_path);
+  std::vector<pipeline::video_outcome> got;
   if (extracted) {
     auto x = pipeline::read_extracted(o.extracted, extraction_settings(o, provider));
-    std::map<std::string, std::size_t> ok, bad;
-    for (std::size_t i = 0; i < x.sources.size(); ++i) ok[x.sources[i]] = i;
-    for (std::size_t i = 0; i < x.failed.size(); ++i) bad[x.failed[i].video] = i;
-    for (std::size_t i = 0; i < entries.size(); ++i) {
-      const std::string src = entries[i].source.string();
-      names[i] = src;
-      if (const auto it = ok.find(src); it != ok.end()) got[i] = std::move(x.videos[it->second]);
-      else if (const auto jt = bad.find(src); jt != bad.end()) why[i] = "extraction failed: " + x.failed[jt->second].error;
-      else why[i] = "not in the extraction's index";
-    }
+    got = pipeline::match_extracted(x, s.entries);
   } else {
     std::optional<pipeline::descriptor_cache> cache;
     if (!o.cache.empty()) cache.emplace(o.cache);
-    const std::string params = descriptor_key(o);
-    auto bar = kintraj::detail::progress_bar::on_stderr(entries.size(), "videos", "descriptors");
-    std::mutex mu;
-    std::size_t hits = 0, done = 0;
-    // Videos in parallel (--jobs), each on one thread: the same numbers for any --jobs.
-    pipeline::for_each_video(entries.size(), o.jobs, [&](std::size_t i) {
-      const auto path = m.resolve(entries[i]);
-      names[i] = path.string();
-      std::optional<learn::video_features> v;
-      bool hit = false;
-      try {
-        std::string key;
-        if (cache) {
-          key = provider.content_key(path) + "|" + params;
-          v = cache->load(key);
-          hit = v.has_value();
-        }
-        if (!v) {
-          v = describe(provider.tracks(path), o);
-          if (cache) cache->store(key, *v);
-        }
-        got[i] = std::move(v);
-      } catch (const kintraj::error& e) {
-        // One bad video (unreadable frames, a wrong frame rate, ...) is reported, not the end
-        // of the run: it is left out of the folds and listed in the report.
-        why[i] = e.what();
-      }
-      std::lock_guard lock(mu);
-      hits += hit;
-      bar.update(++done);
-    });
+    auto bar = kintraj::detail::progress_bar::on_stderr(s.entries.size(), "videos", "descriptors");
+    got = pipeline::describe_entries(m, s.entries, provider, o.desc, cache ? &*cache : nullptr, o.jobs,
+                                     [&](std::size_t done, std::size_t) { bar.update(done); });
     bar.finish();
-    if (cache) std::fprintf(stderr, "cache: %zu of %zu videos reused\n", hits, entries.size());
+    const auto hits = std::count_if(got.begin(), got.end(), [](const auto& v) { return v.cache_hit; });
+    if (cache) std::fprintf(stderr, "cache: %zu of %zu videos reused\n", static_cast<std::size_t>(hits), s.entries.size());
   }
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    if (!got[i]) {
-      std::replace(why[i].begin(), why[i].end(), '\n', ' ');
-      // Under --strict on a failed video is an error (the run still ends with its report).
-      std::fprintf(stderr, "kintraj_gesture: %s%s: left out: %s\n", o.strict ? "" : "warning: ", names[i].c_str(), why[i].c_str());
-      d.failed.emplace_back(names[i], why[i]);
-      continue;
-    }
-    d.videos.push_back(std::move(*got[i]));
-    d.labels.push_back(static_cast<int>(std::lower_bound(d.classes.begin(), d.classes.end(), entries[i].gesture) - d.classes.begin()));
-    d.subjects.push_back(entries[i].subject);
-    d.names.push_back(names[i]);
-  }
-  if (!d.failed.empty()) {
-    std::vector<int> left(d.classes.size(), 0);
-    for (const int l : d.labels) ++left[static_cast<std::size_t>(l)];
-    for (std::size_t c = 0; c < d.classes.size(); ++c)
-      if (left[c] < (o.command == "eval" ? 2 : 1))
-        throw file_error(manifest_path, std::to_string(d.failed.size()) + " videos failed; gesture '" + d.classes[c] + "' has " +
-                                            std::to_string(left[c]) + " left, too few to " + (o.command == "eval" ? "train and test" : "train"));
-  }
-  return d;
+  // Under --strict on a failed video is an error (the run still ends with its report).
+  return pipeline::collect(s, std::move(got), o.command == "eval" ? 2 : 1, manifest_path, [&](const std::string& name, const std::string& why) {
+    std::fprintf(stderr, "kintraj_gesture: %s%s: left out: %s\n", o.strict ? "" : "warning: ", name.c_str(), why.c_str());
+  });
 }
 
 /// extract: every video's descriptors into an extraction folder (pipeline/extraction.hpp),
@@ -324,7 +171,7 @@ int extract(const options& o) {
   pipeline::extraction_folder out(o.out, extraction_settings(o, provider));
   const std::string shard = std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count);
   auto bar = kintraj::detail::progress_bar::on_stderr(std::nullopt, "videos", "extract " + shard);
-  const auto s = pipeline::extract(m, provider, [&](const std::vector<trajectory>& t) { return describe(t, o); }, out, o.shard,
+  const auto s = pipeline::extract(m, provider, [&](const std::vector<trajectory>& t) { return pipeline::describe_video(t, o.desc); }, out, o.shard,
                                    o.jobs, [&](std::size_t done, std::size_t) { bar.update(done); });
   bar.finish();
   for (const auto& [video, error] : s.failures)
@@ -349,80 +196,29 @@ learn::classifier_params classifier(const options& o) {
   return p;
 }
 
-std::vector<std::pair<std::string, std::string>> params_json(const options& o) {
-  auto q = [](const std::string& s) { return "\"" + s + "\""; };
-  return {{"preset", q(o.preset)},          {"codebook", std::to_string(o.codebook)}, {"kernel", q(o.kernel)},
-          {"encoding", q(o.encoding)},      {"window", std::to_string(o.window)},     {"stride", std::to_string(o.stride)},
-          {"channels", q(o.channels)},      {"features", q(o.features)}, {"depth_sigma_frames", std::to_string(o.depth_sigma)}, {"pyramid", std::to_string(o.pyramid)}, {"step_m", std::to_string(o.kin.step_m)}, {"sigma_frames", std::to_string(o.kin.smoothing_sigma_frames)},
-          {"fps", std::to_string(o.kin.fps)}, {"seed", std::to_string(o.seed)}};
-}
-
-/// True when the folds are reported one by one: train:K, or any protocol whose folds
-/// test a video more than once.
-bool by_fold(const learn::protocol& p, const std::vector<learn::fold>& folds) {
-  return p.type == learn::protocol::kind::train || learn::tests_overlap(folds);
-}
-
-/// The report of a cross-validation: per video when each is tested once, else over
-/// every (fold, test video) pair.
-learn::classification_report fold_report(const learn::cv_outcome& r, const std::vector<learn::fold>& folds, bool per_fold,
-                                         const std::vector<int>& labels, const std::vector<std::string>& subjects,
-                                         const std::vector<std::string>& classes, const std::string& spec,
-                                         std::vector<std::pair<std::string, std::string>> params) {
-  if (!per_fold) return learn::make_report(labels, r.predicted, subjects, classes, spec, std::move(params));
-  const auto pooled = learn::pool(r, folds, labels, subjects);
-  return learn::make_report(pooled.truth, pooled.predicted, pooled.subjects, classes, spec, std::move(params));
-}
-
-/// Mean, min and max of the folds' accuracies.
-struct fold_summary {
-  double mean = 0, min = 1, max = 0;
-};
-
-fold_summary summarise(const learn::cv_outcome& r) {
-  fold_summary s;
-  for (const auto& f : r.per_fold) {
-    s.mean += f.accuracy / static_cast<double>(r.per_fold.size());
-    s.min = std::min(s.min, f.accuracy);
-    s.max = std::max(s.max, f.accuracy);
-  }
-  return s;
-}
-
-/// The subjects a fold tests on, "s04+s05".
-std::string tested_subjects(const learn::fold& f, const std::vector<std::string>& subjects) {
-  std::set<std::string> t;
-  for (std::size_t i : f.test) t.insert(subjects[i]);
-  std::string out;
-  for (const auto& x : t) out += (out.empty() ? "" : "+") + x;
-  return out;
-}
-
-/// Prints the per-fold table and, with a report folder, writes per_fold.csv
-/// (fold,tested_on,videos,correct,accuracy).
-void report_folds(const learn::cv_outcome& r, const std::vector<learn::fold>& folds, const std::vector<std::string>& subjects,
-                  std::size_t n_videos, const std::string& report_dir) {
+/// Prints the per-fold table (pipeline::fold_table) and, with a report folder, writes
+/// per_fold.csv.
+void report_folds(const pipeline::evaluation& e, const std::vector<std::string>& subjects, std::size_t n_videos,
+                  const std::string& report_dir) {
   std::size_t pairs = 0;
-  for (const auto& f : folds) pairs += f.test.size();
+  for (const auto& f : e.folds) pairs += f.test.size();
   std::printf("\nper fold: trained on -> accuracy on the held-out videos (the report above counts all %zu (fold, video) pairs of %zu videos)\n",
               pairs, n_videos);
   std::printf("%-28s %-20s %7s %8s\n", "trained on", "tested on", "videos", "accuracy");
-  std::ostringstream csv;
-  csv << "fold,tested_on,videos,correct,accuracy\n";
-  for (std::size_t f = 0; f < folds.size(); ++f) {
-    const auto& o = r.per_fold[f];
-    const std::string t = tested_subjects(folds[f], subjects);
-    std::printf("%-28s %-20s %7zu %7.1f%%\n", o.name.c_str(), t.c_str(), folds[f].test.size(), 100 * o.accuracy);
-    char acc[32];
-    std::snprintf(acc, sizeof acc, "%.6g", o.accuracy);
-    csv << o.name << ',' << t << ',' << folds[f].test.size() << ',' << o.correct << ',' << acc << '\n';
-  }
-  const auto s = summarise(r);
+  const auto rows = pipeline::fold_table(e.outcome, e.folds, subjects);
+  for (const auto& r : rows)
+    std::printf("%-28s %-20s %7zu %7.1f%%\n", r.trained_on.c_str(), r.tested_on.c_str(), r.videos, 100 * r.accuracy);
+  const auto s = pipeline::summarise(e.outcome);
   std::printf("%-28s %-20s %7s %7.1f%%  (min %.1f%%, max %.1f%%)\n", "mean of folds", "", "", 100 * s.mean, 100 * s.min, 100 * s.max);
-  if (report_dir.empty()) return;
-  const fs::path p = fs::path(report_dir) / "per_fold.csv";
-  const std::string text = csv.str();
-  io::write_file(p, text);
+  if (!report_dir.empty()) io::write_file(fs::path(report_dir) / "per_fold.csv", pipeline::fold_table_csv(rows));
+}
+
+/// The first of the models' notes (e.g. a codebook clamped to the descriptors there were),
+/// and how many more there are: usually one per fold and channel, all alike.
+void print_notes(const std::vector<std::string>& notes) {
+  if (!notes.empty())
+    std::fprintf(stderr, "kintraj_gesture: warning: %s%s\n", notes.front().c_str(),
+                 notes.size() > 1 ? (" (and " + std::to_string(notes.size() - 1) + " more such notes)").c_str() : "");
 }
 
 int eval(const options& o) {
@@ -431,21 +227,17 @@ int eval(const options& o) {
   const auto d = load(o);
   check_descriptors(d.videos, d.names, o.strict);
   const auto proto = learn::protocol::parse(o.protocol);
-  const auto folds = learn::make_folds(proto, d.subjects, d.labels, o.seed);
+  auto folds = learn::make_folds(proto, d.subjects, d.labels, o.seed);
   auto bar = kintraj::detail::progress_bar::on_stderr(folds.size(), "folds", "cross-validation");
-  const auto r = learn::cross_validate(d.videos, d.labels, d.classes, folds, classifier(o), [&](std::size_t a, std::size_t) { bar.update(a); });
+  const auto c = classifier(o);
+  auto e = pipeline::evaluate(d.videos, d.labels, d.subjects, d.classes, proto, std::move(folds), c,
+                              pipeline::report_params(o.preset, c, o.desc), [&](std::size_t a, std::size_t) { bar.update(a); });
   bar.finish();
-  // The first of the models' notes (e.g. a codebook clamped to the descriptors there were),
-  // and how many more there are: usually one per fold and channel, all alike.
-  if (!r.notes.empty())
-    std::fprintf(stderr, "kintraj_gesture: warning: %s%s\n", r.notes.front().c_str(),
-                 r.notes.size() > 1 ? (" (and " + std::to_string(r.notes.size() - 1) + " more such notes)").c_str() : "");
-  const bool per_fold = by_fold(proto, folds);
-  auto rep = fold_report(r, folds, per_fold, d.labels, d.subjects, d.classes, o.protocol, params_json(o));
-  rep.failed = d.failed;
-  learn::print_report(stdout, rep);
-  if (!o.report.empty()) learn::write_report(o.report, rep);
-  if (per_fold) report_folds(r, folds, d.subjects, d.videos.size(), o.report);
+  print_notes(e.outcome.notes);
+  e.report.failed = d.failed;
+  learn::print_report(stdout, e.report);
+  if (!o.report.empty()) learn::write_report(o.report, e.report);
+  if (e.by_fold) report_folds(e, d.subjects, d.videos.size(), o.report);
   if (!o.report.empty()) std::printf("\nreport written to %s\n", o.report.c_str());
   if (o.strict && !d.failed.empty()) {
     std::fprintf(stderr, "kintraj_gesture: %zu video%s failed (--strict on)\n", d.failed.size(), d.failed.size() == 1 ? "" : "s");
@@ -464,13 +256,7 @@ int train(const options& o) {
   learn::bow_classifier m(classifier(o));
   m.fit(v, d.labels, d.classes);
   for (const auto& n : m.notes()) std::fprintf(stderr, "kintraj_gesture: warning: %s\n", n.c_str());
-  m.save(o.model, [&](cv::FileStorage& fs) {
-    fs << "descriptor" << "{" << "fps" << o.kin.fps << "sigma_frames" << o.kin.smoothing_sigma_frames << "step_m" << o.kin.step_m
-       << "min_speed_mps" << o.kin.min_speed_mps << "min_height_m" << o.kin.min_height_m << "compress_tails" << int(o.kin.compress_tails)
-       << "window" << o.window << "stride" << o.stride << "channels" << o.channels << "features" << o.features
-       << "pyramid" << o.pyramid << "normalise" << int(o.normalise) << "depth_sigma_frames" << o.depth_sigma << "}";
-    pipeline::write_tracking_section(fs, o.tracking);
-  });
+  pipeline::save_gesture_model(o.model, m, o.desc, o.tracking);  // pipeline/model_file.hpp
   std::printf("trained on %zu videos, %zu classes (C = %g); model written to %s\n", d.videos.size(), d.classes.size(), m.chosen_c(), o.model.c_str());
   return 0;
 }
@@ -479,26 +265,12 @@ int predict(options o) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
   const int inputs = !o.tracks.empty() + !o.sequence.empty() + !o.extracted.empty();
   if (inputs != 1) throw invalid_argument("predict needs exactly one of --tracks tracks.csv, --sequence DIR and --extracted DIR");
-  const auto m = learn::bow_classifier::load(o.model, [&](const cv::FileStorage& fs) {
-    const auto n = fs["descriptor"];
-    if (n.empty()) throw file_error(o.model, "no 'descriptor' section");
-    o.kin.fps = static_cast<double>(n["fps"]);
-    o.kin.smoothing_sigma_frames = static_cast<double>(n["sigma_frames"]);
-    o.kin.step_m = static_cast<double>(n["step_m"]);
-    o.kin.min_speed_mps = static_cast<double>(n["min_speed_mps"]);
-    o.kin.min_height_m = static_cast<double>(n["min_height_m"]);
-    o.kin.compress_tails = static_cast<int>(n["compress_tails"]) != 0;
-    o.window = static_cast<int>(n["window"]);
-    o.stride = static_cast<int>(n["stride"]);
-    o.channels = static_cast<std::string>(n["channels"]);
-    if (!n["features"].empty()) o.features = static_cast<std::string>(n["features"]);  // older models: the paper's scalars
-    if (!n["pyramid"].empty()) o.pyramid = static_cast<int>(n["pyramid"]);
-    o.normalise = !n["normalise"].empty() && static_cast<int>(n["normalise"]) != 0;  // older models: off
-    o.depth_sigma = n["depth_sigma_frames"].empty() ? 0.0 : static_cast<double>(n["depth_sigma_frames"]);  // older models: off
-    if (n["features"].empty()) o.features = "kin";
-    // The tracker the model was trained with (older models: the absolute static test).
-    if (auto t = pipeline::read_tracking_section(fs, o.model)) o.tracking = *t;
-  });
+  // The descriptors and the tracker the model was trained with (pipeline/model_file.hpp;
+  // models without a tracking section: the options').
+  auto model = pipeline::load_gesture_model(o.model);
+  static_cast<pipeline::feature_spec&>(o.desc) = model.descriptors;
+  if (model.tracking) o.tracking = *model.tracking;
+  const auto& m = model.classifier;
   if (!o.extracted.empty()) {
     // Every video of an extraction folder made with the model's descriptor settings: one
     // line per video (video, truth, prediction), then the accuracy; no frames read.
@@ -516,14 +288,13 @@ int predict(options o) {
                  x.videos.empty() ? 0.0 : 100.0 * static_cast<double>(right) / static_cast<double>(x.videos.size()));
     return 0;
   }
-  const auto tracks = o.tracks.empty() ? pipeline::rgbd_sequence_provider(o.tracking, {}, o.kin.fps).tracks(o.sequence) : io::read_trajectories(o.tracks);
-  const auto p = m.predict(describe(tracks, o));
+  const auto tracks = o.tracks.empty() ? pipeline::rgbd_sequence_provider(o.tracking, {}, o.desc.kin.fps).tracks(o.sequence) : io::read_trajectories(o.tracks);
+  const auto p = m.predict(pipeline::describe_video(tracks, o.desc));
   std::printf("%s\n", m.class_names()[static_cast<std::size_t>(p.label)].c_str());
   for (std::size_t c = 0; c < m.class_names().size(); ++c)
     std::printf("  %-20s %9.4f\n", m.class_names()[c].c_str(), p.scores(static_cast<Eigen::Index>(c)));
   return 0;
 }
-
 
 // ---------------------------------------------------------------------------------------------
 // demo: render the built-in synthetic RGB-D gesture dataset (kintraj/synth), run the whole
@@ -550,35 +321,24 @@ struct demo_options {
   options learning{};
 };
 
-/// A synthetic video as a frame source (frames rendered on demand).
-struct rendered_source {
-  const synth::video* video;
-  int next_index = 0;
-  std::optional<rgbd_frame> next() {
-    if (next_index >= video->size()) return std::nullopt;
-    return video->frame(next_index++);
-  }
-};
-
 int demo(const demo_options& d) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   const auto specs = synth::make_dataset(d.data);
   std::vector<std::string> classes;
   for (const auto g : d.data.gestures) classes.emplace_back(synth::to_string(g));
-  std::vector<std::string> sorted = classes;
-  std::sort(sorted.begin(), sorted.end());
+  std::sort(classes.begin(), classes.end());
   std::vector<int> labels;
-  std::vector<std::string> subjects;
+  std::vector<std::string> subjects, names;
   for (const auto& s : specs) {
     const std::string g(synth::to_string(s.motion.kind));
-    labels.push_back(static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), g) - sorted.begin()));
+    labels.push_back(static_cast<int>(std::lower_bound(classes.begin(), classes.end(), g) - classes.begin()));
     subjects.push_back(s.subject);
+    names.push_back(s.name);
   }
   // The folds before any rendering, so that a protocol the data cannot serve fails at once.
   const auto proto = learn::protocol::parse(d.protocol);
-  const auto folds = learn::make_folds(proto, subjects, labels, d.learning.seed);
-  const bool per_fold = by_fold(proto, folds);
+  auto folds = learn::make_folds(proto, subjects, labels, d.learning.seed);
   std::size_t total_frames = 0;
   for (const auto& s : specs) total_frames += static_cast<std::size_t>(s.frame_count());
   std::printf("kintraj demo: %zu synthetic RGB-D videos (%d subjects x %zu gestures x %d repetitions), %dx%d at %g fps, %zu frames\n",
@@ -596,41 +356,28 @@ int demo(const demo_options& d) {
   std::vector<trajectory> figure_tracks;
   std::size_t done_frames = 0;
   auto bar = kintraj::detail::progress_bar::on_stderr(total_frames, "frames", "scene flow and tracks");
-  std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t i = 0; i < specs.size(); ++i) {
-    try {
-      const synth::video v(specs[i]);
-      rendered_source src{&v};
-      auto tracks = pipeline::track_video(src, tp);
-      track_counts[i] = tracks.size();
-      videos[i] = describe(tracks, d.learning);
-      if (i == 0) figure_tracks = std::move(tracks);
-#pragma omp critical(kintraj_demo_progress)
-      {
-        done_frames += static_cast<std::size_t>(v.size());
-        bar.update(done_frames);
-      }
-    } catch (...) {
-#pragma omp critical(kintraj_demo_failure)
-      if (!failure) failure = std::current_exception();
-    }
-  }
-  if (failure) std::rethrow_exception(failure);
+  std::mutex mu;
+  kintraj::detail::parallel_jobs(static_cast<int>(specs.size()), true, [&](int j) {
+    const auto i = static_cast<std::size_t>(j);
+    synth::video v(specs[i]);  // a FrameSource: frames rendered on demand
+    auto tracks = pipeline::track_video(v, tp);
+    track_counts[i] = tracks.size();
+    videos[i] = pipeline::describe_video(tracks, d.learning.desc);
+    if (i == 0) figure_tracks = std::move(tracks);
+    std::lock_guard lock(mu);
+    done_frames += static_cast<std::size_t>(v.size());
+    bar.update(done_frames);
+  });
   bar.finish();
   const double t_tracks = std::chrono::duration<double>(clock::now() - t0).count();
   std::size_t all_tracks = 0;
   for (auto n : track_counts) all_tracks += n;
   std::printf("trajectories: %zu accepted (%.0f per video) in %.1f s (%.0f frames/s)\n", all_tracks,
               double(all_tracks) / double(specs.size()), t_tracks, double(total_frames) / t_tracks);
-  {
-    std::vector<std::string> names;
-    for (const auto& s : specs) names.push_back(s.name);
-    check_descriptors(videos, names, d.strict);
-  }
+  check_descriptors(videos, names, d.strict);
 
-  const auto r = learn::cross_validate(videos, labels, sorted, folds, classifier(d.learning));
-  auto params = params_json(d.learning);
+  const auto c = classifier(d.learning);
+  auto params = pipeline::report_params(d.learning.preset, c, d.learning.desc);
   params.emplace_back("flow_preset", std::string("\"") + flow::to_string(tp.flow_preset) + "\"");
   params.emplace_back("difficulty", std::to_string(d.data.difficulty));
   params.emplace_back("noise", std::to_string(d.data.noise()));
@@ -640,36 +387,34 @@ int demo(const demo_options& d) {
   params.emplace_back("tracker_length", std::to_string(tp.pruning.length));
   params.emplace_back("static_test", tp.noise_aware ? "\"noise\"" : "\"spread\"");
   params.emplace_back("region_noise", region_noise ? "true" : "false");
-  params.emplace_back("normalise", d.learning.normalise ? "true" : "false");
-  const auto rep = fold_report(r, folds, per_fold, labels, subjects, sorted, d.protocol, params);
+  params.emplace_back("normalise", d.learning.desc.normalise ? "true" : "false");
+  const auto e = pipeline::evaluate(videos, labels, subjects, classes, proto, std::move(folds), c, std::move(params));
   std::printf("\n");
-  learn::print_report(stdout, rep);
+  learn::print_report(stdout, e.report);
 
   // Figures: the scene flow of one frame pair (the paper's Fig. 1) and one video's
   // trajectories (Fig. 5), both from the first video.
   fs::create_directories(d.report);
-  learn::write_report(d.report, rep);
-  if (per_fold) report_folds(r, folds, subjects, specs.size(), d.report);
+  learn::write_report(d.report, e.report);
+  if (e.by_fold) report_folds(e, subjects, specs.size(), d.report);
   const synth::video v0(specs.front());
   const int mid = v0.size() / 2;
   const rgbd_frame fa = v0.frame(mid), fb = v0.frame(mid + 1);
   auto solver = flow::make_solver(tp.flow_preset);
   const scene_flow_field sf = solver.solve(fa, fb);
-  const cv::Mat panel = scene_flow_panel(sf, to_optical_flow(sf, fa.depth_m, fa.camera));
-  io::write_image_file(fs::path(d.report) / "scene_flow.png", panel);
-  const cv::Mat fig = opencv::track_figure(colour_to_mat_bgr(fa), figure_tracks);
-  io::write_image_file(fs::path(d.report) / "trajectories.png", fig);
+  io::write_image_file(fs::path(d.report) / "scene_flow.png", scene_flow_panel(sf, to_optical_flow(sf, fa.depth_m, fa.camera)));
+  io::write_image_file(fs::path(d.report) / "trajectories.png", opencv::track_figure(colour_to_mat_bgr(fa), figure_tracks));
   const double total = std::chrono::duration<double>(clock::now() - t0).count();
   std::printf("\nreport, confusion.png, scene_flow.png and trajectories.png written to %s\n", d.report.c_str());
-  if (per_fold) {
-    const auto s = summarise(r);
-    std::printf("mean accuracy over the %zu folds of %s %.1f%% (min %.1f%%, max %.1f%%); total %.1f s wall\n", folds.size(),
+  if (e.by_fold) {
+    const auto s = pipeline::summarise(e.outcome);
+    std::printf("mean accuracy over the %zu folds of %s %.1f%% (min %.1f%%, max %.1f%%); total %.1f s wall\n", e.folds.size(),
                 d.protocol.c_str(), 100.0 * s.mean, 100.0 * s.min, 100.0 * s.max, total);
   } else if (proto.type == learn::protocol::kind::loso) {
-    std::printf("mean leave-one-subject-out accuracy %.1f%%; total %.1f s wall\n", 100.0 * rep.mean_subject_accuracy, total);
+    std::printf("mean leave-one-subject-out accuracy %.1f%%; total %.1f s wall\n", 100.0 * e.report.mean_subject_accuracy, total);
   } else {
-    std::printf("accuracy (%s) %.1f%%, mean of subjects %.1f%%; total %.1f s wall\n", d.protocol.c_str(), 100.0 * rep.accuracy,
-                100.0 * rep.mean_subject_accuracy, total);
+    std::printf("accuracy (%s) %.1f%%, mean of subjects %.1f%%; total %.1f s wall\n", d.protocol.c_str(), 100.0 * e.report.accuracy,
+                100.0 * e.report.mean_subject_accuracy, total);
   }
   return 0;
 }
@@ -740,7 +485,7 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_cl
       ->check(cli::one_of({"dense", "paper", "skeleton"}));
   cli::add_tracking_options(c, o.tracking, t.tracking);
   c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(on_off_values);
-  c.add_option("--channels", o.channels, "all, or track-id groups 0-3/4-7/...")
+  c.add_option("--channels", o.desc.channels, "all, or track-id groups 0-3/4-7/...")
                        ->check(cli::parsed_by(
           [](const std::string& v) {
             try {
@@ -751,13 +496,13 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_cl
             }
           },
           ""));
-  c.add_option("--features", o.features, "Per-window features, comma-separated: kin, tshape, bkin, pos, disp, shape")
+  c.add_option("--features", o.desc.features, "Per-window features, comma-separated: kin, tshape, bkin, pos, disp, shape")
                        ->check(cli::parsed_by(check_features, ""));
-  c.add_option("--depth-sigma", o.depth_sigma, "Depth smoothing along the tracks before the features, frames (0: off)")
+  c.add_option("--depth-sigma", o.desc.depth_sigma_frames, "Depth smoothing along the tracks before the features, frames (0: off)")
       ->check(cli::non_negative());
   // Measured 22.3% on MSRC-12 where its own whole-sample channels alone give 88.4%: a bug
   // not found yet (docs/results.md), so the option refuses rather than give such results.
-  c.add_option("--pyramid", o.pyramid, "Temporal pyramid levels")
+  c.add_option("--pyramid", o.desc.pyramid, "Temporal pyramid levels")
       ->check(cli::integer(1, 4) & cli::parsed_by(
                                        [](const std::string& v) {
                                          if (v != "1")
@@ -765,7 +510,7 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_cl
                                                                   "(docs/results.md, MSRC-12)");
                                        },
                                        ""));
-  c.add_option("--fps", o.kin.fps, "Frame rate of the data, frames per second")->check(cli::positive());
+  c.add_option("--fps", o.desc.kin.fps, "Frame rate of the data, frames per second")->check(cli::positive());
   c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
                      ->check(window_validator());
   c.add_option("--jobs", o.jobs, "Videos processed at a time (each on one thread)")->check(cli::integer(1, 4096));
@@ -781,8 +526,8 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_cl
           "C1,C2,..."));
   c.add_option("--codebook", o.codebook, "Codebook size k (words)")->check(cli::integer(1, 1000000));
   c.add_option("--seed", o.seed, "Seed of k-means and of the folds")->check(cli::integer(0, 4294967295LL));
-  c.add_option("--step", o.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
-  c.add_option("--sigma", o.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
+  c.add_option("--step", o.desc.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
+  c.add_option("--sigma", o.desc.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
 }
 
 /// Applies the option texts of the parsed subcommand `c` in the order the pipeline needs;
@@ -796,18 +541,18 @@ void finish_learning_options(const CLI::App& c, options& o, const option_texts& 
     // The library's presets (pipeline::video_descriptor_params::preset); explicit flags win.
     const auto preset = pipeline::video_descriptor_params::preset(t.feature_preset);
     if (!given("--window-frames")) {
-      o.window = preset.window;
-      o.stride = preset.stride;
+      o.desc.window = preset.window;
+      o.desc.stride = preset.stride;
     }
-    if (!given("--channels")) o.channels = preset.channels;
+    if (!given("--channels")) o.desc.channels = preset.channels;
     if (!given("--codebook")) o.codebook = pipeline::video_descriptor_params::default_codebook(t.feature_preset);
-    if (!given("--features")) o.features = preset.features;
-    if (!given("--depth-sigma")) o.depth_sigma = preset.depth_sigma_frames;
+    if (!given("--features")) o.desc.features = preset.features;
+    if (!given("--depth-sigma")) o.desc.depth_sigma_frames = preset.depth_sigma_frames;
     o.preset = t.feature_preset;
-    if (given("--window-frames")) parse_window(t.window, o.window, o.stride);
+    if (given("--window-frames")) parse_window(t.window, o.desc.window, o.desc.stride);
     cli::apply_tracking_options(t.tracking, o.tracking);
     o.strict = t.strict == "on";
-    o.normalise = t.normalise == "on";
+    o.desc.normalise = t.normalise == "on";
   } catch (const invalid_argument& e) {
     throw cli::usage_error(e.what());
   }
@@ -855,9 +600,9 @@ void add_demo_options(CLI::App& c, demo_options& d, demo_texts& t) {
   c.add_option("--encoding", d.learning.encoding, "Word assignment")->check(cli::one_of({"hard", "soft"}));
   c.add_option("--kernel", d.learning.kernel, "SVM kernel")->check(kernel_validator());
   c.add_option("--codebook", d.learning.codebook, "Codebook size k (words)")->check(cli::integer(1, 1000000));
-  c.add_option("--step", d.learning.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
-  c.add_option("--sigma", d.learning.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
-  c.add_option("--features", d.learning.features, "Per-window features, comma-separated: kin, tshape")
+  c.add_option("--step", d.learning.desc.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
+  c.add_option("--sigma", d.learning.desc.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
+  c.add_option("--features", d.learning.desc.features, "Per-window features, comma-separated: kin, tshape")
       ->check(cli::parsed_by(
           [](const std::string& v) {
             for (const auto f : pipeline::parse_features(v))
@@ -866,7 +611,7 @@ void add_demo_options(CLI::App& c, demo_options& d, demo_texts& t) {
                                        "' needs skeleton joints (the demo's tracks: kin, tshape)");
           },
           ""));
-  c.add_option("--depth-sigma", d.learning.depth_sigma, "Depth smoothing along the tracks before the features, frames (0: off)")
+  c.add_option("--depth-sigma", d.learning.desc.depth_sigma_frames, "Depth smoothing along the tracks before the features, frames (0: off)")
       ->check(cli::non_negative());
   t.window_opt = c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
                      ->check(window_validator());
@@ -878,16 +623,16 @@ void finish_demo_options(demo_options& d, const demo_texts& t) {
     if (!t.gestures.empty()) d.data.gestures = parse_gestures(t.gestures);
     if (t.noise_opt->count() > 0) d.data.noise_scale = t.noise;
     if (t.variation_opt->count() > 0) d.data.variation_scale = t.variation;
-    if (t.window_opt->count() > 0) parse_window(t.window, d.learning.window, d.learning.stride);
+    if (t.window_opt->count() > 0) parse_window(t.window, d.learning.desc.window, d.learning.desc.stride);
     cli::apply_tracking_options(t.tracking, d.tracking);
     d.strict = t.strict == "on";
-    d.learning.normalise = t.normalise == "on";
+    d.learning.desc.normalise = t.normalise == "on";
     d.data.validate();
     learn::protocol::parse(d.protocol);
   } catch (const invalid_argument& e) {
     throw cli::usage_error(e.what());
   }
-  d.learning.kin.fps = d.data.fps;
+  d.learning.desc.kin.fps = d.data.fps;
 }
 
 }  // namespace
