@@ -189,6 +189,7 @@ learn::classifier_params classifier(const options& o) {
   p.kernel = learn::kernel_from_string(o.kernel);
   if (o.encoding != "hard" && o.encoding != "soft") throw invalid_argument("--encoding: expected hard or soft");
   p.encoding = o.encoding == "soft" ? bow::assignment::soft : bow::assignment::hard;
+  p.channel_weights = o.desc.channel_weights();  // a pyramid's cells weigh as one channel
   if (!o.c_grid.empty()) {
     p.c_grid.clear();
     for (const auto& c : split(o.c_grid, ',')) p.c_grid.push_back(number("--C", c));
@@ -500,16 +501,8 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_cl
                        ->check(cli::parsed_by(check_features, ""));
   c.add_option("--depth-sigma", o.desc.depth_sigma_frames, "Depth smoothing along the tracks before the features, frames (0: off)")
       ->check(cli::non_negative());
-  // Measured 22.3% on MSRC-12 where its own whole-sample channels alone give 88.4%: a bug
-  // not found yet (docs/results.md), so the option refuses rather than give such results.
-  c.add_option("--pyramid", o.desc.pyramid, "Temporal pyramid levels")
-      ->check(cli::integer(1, 4) & cli::parsed_by(
-                                       [](const std::string& v) {
-                                         if (v != "1")
-                                           throw invalid_argument("levels above 1 are disabled until a known bug is fixed "
-                                                                  "(docs/results.md, MSRC-12)");
-                                       },
-                                       ""));
+  c.add_option("--pyramid", o.desc.pyramid, "Temporal pyramid levels (channels per joint group: 2^LEVELS - 1)")
+      ->check(cli::integer(1, 4));
   c.add_option("--fps", o.desc.kin.fps, "Frame rate of the data, frames per second")->check(cli::positive());
   c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
                      ->check(window_validator());

@@ -1,5 +1,7 @@
 #include <kintraj/pipeline/feature_spec.hpp>
 
+#include <kintraj/learn/evaluate.hpp>
+#include <kintraj/learn/protocol.hpp>
 #include <kintraj/pipeline/online_recognizer.hpp>
 #include <kintraj/testing/synthetic_gestures.hpp>
 
@@ -296,4 +298,47 @@ TEST_CASE("a saved online model's descriptors rebuilt from the kinematics header
   pipeline::descriptor_settings bad = d;
   bad.features = "kin,shape";
   CHECK_THROWS_WITH(pipeline::describe_parts(tracks, bad), Catch::Contains("'shape' needs skeleton joints"));
+}
+
+TEST_CASE("a temporal pyramid's cells, weighted by channel_weights, classify as well as the whole tracks", "[pipeline]") {
+  // The --pyramid defect: every channel adds a unit-mean term to the chi2 kernel's sum, so
+  // 2^L - 1 unweighted cells per group made the kernel's values e^-(cells) and the SVM
+  // predict one class (MSRC-12: 22.3% against 91.3%).  channel_weights makes a group's
+  // cells weigh as one channel.
+  pipeline::feature_spec s;
+  s.window = 15;
+  s.stride = 5;
+  s.pyramid = 4;  // 15 cells
+  CHECK(s.channel_weights() == std::vector<double>(15, 1.0 / 15));
+  s.channels = "0-5/6-20";
+  CHECK(s.channel_weights().size() == 30);
+  s.channels = "all";
+  s.pyramid = 1;
+  CHECK(s.channel_weights() == std::vector<double>{1.0});
+  s.pyramid = 4;
+
+  std::vector<learn::video_features> videos;
+  std::vector<int> labels;
+  std::vector<std::string> subjects;
+  for (int r = 0; r < 4; ++r)
+    for (int g = 0; g < 4; ++g) {
+      videos.push_back(pipeline::describe_tracks(testing::synthetic_gesture_video(g, 1000u + 10u * r + g), s));
+      labels.push_back(g);
+      subjects.push_back("s" + std::to_string(r));
+    }
+  REQUIRE(videos.front().channels.size() == 15);
+  learn::classifier_params c;
+  c.codebook.k = 8;
+  c.c_grid = {10};
+  c.channel_weights = s.channel_weights();
+  const auto folds = learn::make_folds(learn::protocol::parse("loso"), subjects, labels, 1);
+  const auto r = learn::cross_validate(videos, labels, testing::synthetic_gesture_names(), folds, c);
+  std::size_t right = 0;
+  for (std::size_t i = 0; i < labels.size(); ++i) right += r.predicted[i] == labels[i];
+  CHECK(right >= 12);  // of 16; chance is 4
+  c.channel_weights.pop_back();
+  std::vector<const learn::video_features*> p;
+  for (const auto& v : videos) p.push_back(&v);
+  learn::bow_classifier wrong(c);
+  CHECK_THROWS_WITH(wrong.fit(p, labels, testing::synthetic_gesture_names()), Catch::Contains("14 channel weights for 15 channels"));
 }

@@ -44,6 +44,11 @@ struct classifier_params {
   std::vector<double> c_grid{0.1, 1, 10, 100, 1000};  ///< C candidates (one value: no search)
   int inner_folds = 3;                        ///< stratified folds of the C search
   bool balanced = true;                       ///< inverse-frequency class weights per binary SVM
+  /// chi2: channel c's term in the kernel's sum is channel_weights[c] D_c / A_c (empty: 1
+  /// each, Wang et al.'s exp(-sum_c D_c / A_c)).  Each unit-weight term has mean 1 over the
+  /// training pairs, so many channels (a temporal pyramid's cells) make the kernel's values
+  /// e^-(channels): weight a group's cells to sum to 1 (`pipeline::feature_spec::channel_weights`).
+  std::vector<double> channel_weights{};
 };
 
 /// One prediction: the label index and a score per class (SVM decision values).
@@ -67,6 +72,9 @@ class bow_classifier {
     notes_.clear();
     const std::size_t nc = videos.front()->channels.size();
     if (nc == 0) throw invalid_argument("bow_classifier::fit: videos have no channels");
+    if (!params_.channel_weights.empty() && params_.channel_weights.size() != nc)
+      throw invalid_argument("bow_classifier::fit: " + std::to_string(params_.channel_weights.size()) + " channel weights for " +
+                             std::to_string(nc) + " channels");
     channels_.assign(nc, {});
     for (std::size_t c = 0; c < nc; ++c) {
       Eigen::Index rows = 0, cols = -1;
@@ -98,7 +106,8 @@ class bow_classifier {
     for (std::size_t c = 0; c < nc; ++c) {
       raw[c].resize(static_cast<Eigen::Index>(videos.size()), channels_[c].codebook.size());
       for (std::size_t i = 0; i < videos.size(); ++i) raw[c].row(static_cast<Eigen::Index>(i)) = channel_histogram(c, *videos[i]).transpose();
-      channels_[c].weight = params_.kernel == kernel_type::chi2 ? 1.0 / chi2_normaliser(raw[c], params_.codebook.seed) : 1.0;
+      const double w = params_.channel_weights.empty() ? 1.0 : params_.channel_weights.at(c);
+      channels_[c].weight = params_.kernel == kernel_type::chi2 ? w / chi2_normaliser(raw[c], params_.codebook.seed) : 1.0;
     }
     Eigen::MatrixXd H(static_cast<Eigen::Index>(videos.size()), total_words());
     for (Eigen::Index col = 0, c = 0; c < static_cast<Eigen::Index>(nc); col += raw[static_cast<std::size_t>(c)].cols(), ++c)

@@ -179,6 +179,15 @@ struct feature_spec {
     return n;
   }
 
+  /// The chi2 kernel weight of each channel of `describe_tracks` (`learn::classifier_params::
+  /// channel_weights`): 1 / (2^pyramid - 1) for every cell, so that each joint group's cells
+  /// weigh as much as one channel; all 1 without a pyramid.  Unweighted, a 2-level pyramid's
+  /// 12 channels on MSRC-12 gave kernel values near e^-12 and chance accuracy.
+  std::vector<double> channel_weights() const {
+    const int cells = (1 << pyramid) - 1;
+    return std::vector<double>(channel_map(channels).count() * static_cast<std::size_t>(cells), 1.0 / cells);
+  }
+
   /// The descriptor cache key (besides the input's): it changes with every field above, and
   /// its text is the one `kintraj_gesture` has always written, so that existing caches and
   /// extraction folders stay valid.  The first part is cut to 255 characters as it always
