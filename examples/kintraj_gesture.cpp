@@ -202,8 +202,7 @@ learn::classifier_params classifier(const options& o) {
   p.codebook.k = o.codebook;
   p.codebook.seed = o.seed;
   p.kernel = learn::kernel_from_string(o.kernel);
-  if (o.encoding != "hard" && o.encoding != "soft") throw invalid_argument("--encoding: expected hard or soft");
-  p.encoding = o.encoding == "soft" ? bow::assignment::soft : bow::assignment::hard;
+  p.encoding = bow::assignment_from_string(o.encoding);
   p.channel_weights = o.desc.channel_weights();  // a pyramid's cells weigh as one channel
   if (!o.c_grid.empty()) {
     p.c_grid.clear();
@@ -567,7 +566,7 @@ void finish_learning_options(const CLI::App& c, options& o, const option_texts& 
     if (!given("--channels")) o.desc.channels = preset.channels;
     if (!given("--codebook")) o.codebook = pipeline::video_descriptor_params::default_codebook(t.feature_preset);
     if (!given("--encoding"))
-      o.encoding = pipeline::video_descriptor_params::default_encoding(t.feature_preset) == bow::assignment::soft ? "soft" : "hard";
+      o.encoding = bow::to_string(pipeline::video_descriptor_params::default_encoding(t.feature_preset));
     if (!given("--features")) o.desc.features = preset.features;
     if (!given("--depth-sigma")) o.desc.depth_sigma_frames = preset.depth_sigma_frames;
     o.preset = t.feature_preset;

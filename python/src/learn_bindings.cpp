@@ -303,9 +303,7 @@ void bind_learn(py::module_& m) {
              p.codebook.max_iterations = max_iterations;
              p.codebook.max_samples = max_samples;
              p.kernel = learn::kernel_from_string(kernel);
-             if (encoding != "hard" && encoding != "soft")
-               throw invalid_argument("BowClassifier: unknown encoding '" + encoding + "' (expected hard or soft)");
-             p.encoding = encoding == "hard" ? bow::assignment::hard : bow::assignment::soft;
+             p.encoding = bow::assignment_from_string(encoding);
              if (!(soft_sigma > 0)) throw invalid_argument("BowClassifier: soft_sigma must be > 0");
              p.soft_sigma = soft_sigma;
              if (c_grid.empty()) throw invalid_argument("BowClassifier: c_grid is empty");

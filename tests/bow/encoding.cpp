@@ -1,6 +1,7 @@
 #include "kintraj/bow/encoding.hpp"
 
 #include <random>
+#include <string>
 
 #include <catch2/catch.hpp>
 
@@ -72,4 +73,10 @@ TEST_CASE("few descriptors: soft histograms tell two populations apart better th
   }
   INFO("right of 1000: hard " << hard_right << ", soft " << soft_right);
   CHECK(soft_right > hard_right + 20);  // seeds 11-14: +52, +71, +45, +35
+}
+
+TEST_CASE("assignment names round-trip and an unknown name is refused naming it", "[bow]") {
+  for (const assignment a : {assignment::hard, assignment::soft}) CHECK(assignment_from_string(to_string(a)) == a);
+  CHECK(std::string(to_string(assignment::soft)) == "soft");
+  CHECK_THROWS_WITH(assignment_from_string("fuzzy"), Catch::Matchers::Contains("unknown encoding 'fuzzy'"));
 }

@@ -6,6 +6,7 @@
 /// assignment (kernel codebook, van Gemert et al. 2010), both L1-normalised.
 
 #include <cmath>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -16,6 +17,16 @@ namespace kintraj::bow {
 
 /// How descriptors vote for words.
 enum class assignment { hard, soft };
+
+/// The name of `a` ("hard", "soft"), as `--encoding`, reports and model files spell it.
+inline const char* to_string(assignment a) noexcept { return a == assignment::soft ? "soft" : "hard"; }
+
+/// The assignment named `s` ("hard", "soft"); throws `invalid_argument` on another name.
+inline assignment assignment_from_string(const std::string& s) {
+  if (s == "hard") return assignment::hard;
+  if (s == "soft") return assignment::soft;
+  throw invalid_argument("unknown encoding '" + s + "' (expected hard or soft)");
+}
 
 /// h_j = #{i : encode(x_i) = j} / n over the rows x_i of X; sums to 1.  No rows:
 /// the zero histogram (a video without usable trajectories).

@@ -171,7 +171,7 @@ class bow_classifier {
     fs << "classes" << "[";
     for (const auto& c : classes_) fs << c;
     fs << "]";
-    fs << "codebook_k" << params_.codebook.k << "encoding" << (params_.encoding == bow::assignment::hard ? "hard" : "soft")
+    fs << "codebook_k" << params_.codebook.k << "encoding" << bow::to_string(params_.encoding)
        << "soft_sigma" << params_.soft_sigma << "C" << chosen_c_ << "gamma" << gamma_;
     fs << "channels" << "[";
     for (const auto& c : channels_) {

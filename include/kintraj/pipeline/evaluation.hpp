@@ -34,7 +34,7 @@ inline std::vector<std::pair<std::string, std::string>> report_params(const std:
   return {{"preset", q(preset)},
           {"codebook", std::to_string(c.codebook.k)},
           {"kernel", q(learn::to_string(c.kernel))},
-          {"encoding", q(c.encoding == bow::assignment::soft ? "soft" : "hard")},
+          {"encoding", q(bow::to_string(c.encoding))},
           {"window", std::to_string(s.window)},
           {"stride", std::to_string(s.stride)},
           {"channels", q(s.channels)},
