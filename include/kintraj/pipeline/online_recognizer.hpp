@@ -37,7 +37,6 @@
 #include "kintraj/pipeline/feature_spec.hpp"
 #include "kintraj/pipeline/model_file.hpp"
 #include "kintraj/pipeline/track_video.hpp"
-#include "kintraj/pipeline/tracking_section.hpp"
 #include "kintraj/pipeline/video_tracker.hpp"
 
 namespace kintraj::pipeline {
@@ -68,8 +67,6 @@ struct descriptor_settings {
     return s;
   }
 
-  /// Writes `model_format` and the `descriptor` map at top level of `fs` (model_file.hpp).
-  void write(cv::FileStorage& fs) const { write_descriptor_section(fs, spec()); }
   /// Reads the `descriptor` map of `fs` (`read_descriptor_section`, any model format) and
   /// refuses what online recognition cannot reproduce; `file` names the model in errors.
   static descriptor_settings read(const cv::FileStorage& fs, const std::filesystem::path& file) {
@@ -119,11 +116,8 @@ inline void save_online_model(const std::filesystem::path& path, const online_mo
 /// Loads a model file written by `save_online_model` or `kintraj_gesture train` (with its
 /// `tracking` section when it has one).
 inline online_model load_online_model(const std::filesystem::path& path) {
-  online_model m;
-  m.classifier = learn::bow_classifier::load(path, [&](const cv::FileStorage& fs) {
-    m.descriptors = descriptor_settings::read(fs, path);
-    m.tracking = read_tracking_section(fs, path);
-  });
+  gesture_model g = load_gesture_model(path);
+  online_model m{std::move(g.classifier), descriptor_settings::from_spec(g.descriptors, path), std::move(g.tracking)};
   if (m.classifier.channel_count() != 1 || m.descriptors.channels != "all")
     throw file_error(path, "online recognition needs a one-channel model (--channels all): dense tracks have no joint ids");
   return m;
