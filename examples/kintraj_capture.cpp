@@ -19,6 +19,7 @@
 #include <kintraj/kintraj.hpp>
 
 #include "cli.hpp"
+#include "tracking_options.hpp"
 
 using namespace kintraj;
 
@@ -78,7 +79,7 @@ int run(const options& o) {
     pipeline::online_model model = pipeline::load_online_model(o.model);
     pipeline::online_params p = o.online;
     if (model.tracking) p.tracking = *model.tracking;
-    const std::string from = model.tracking ? "from model " + o.model : "the library default (" + o.model + " has no tracking section)";
+    const std::string from = cli::tracking_origin(o.model, model.tracking.has_value(), "the library default");
     std::fprintf(stderr, "kintraj_capture: tracking: %s: %s\n", from.c_str(), p.tracking.describe().c_str());
     recogniser.emplace(std::move(model), p);
   }

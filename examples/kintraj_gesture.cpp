@@ -308,8 +308,7 @@ int predict(options o, const CLI::App& cmd, const cli::tracking_texts& tracking)
     return 0;
   }
   if (!o.sequence.empty()) {
-    std::string from = model.tracking ? "from model " + o.model : "the options (" + o.model + " has no tracking section)";
-    for (const auto& g : given) from += "; " + g;
+    const std::string from = cli::tracking_origin(o.model, model.tracking.has_value(), "the options", given);
     std::fprintf(stderr, "kintraj_gesture: tracking: %s\n", from.c_str());
     std::fprintf(stderr, "kintraj_gesture: %s: %s; tracking: %s\n", o.sequence.c_str(),
                  io::rgbd_sequence(o.sequence, o.seq.options()).setup().c_str(), o.tracking.describe().c_str());

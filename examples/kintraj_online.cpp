@@ -132,9 +132,7 @@ int main(int argc, char** argv) {
                     std::vector<std::string> given;
                     o.online.tracking = cli::tracking_over(app, o.tracking, o.online.tracking,
                                                            model.tracking.value_or(pipeline::online_params{}.tracking), given);
-                    std::string tracking = model.tracking ? "from model " + o.model
-                                                          : "the library default (" + o.model + " has no tracking section)";
-                    for (const auto& g : given) tracking += "; " + g;
+                    const std::string tracking = cli::tracking_origin(o.model, model.tracking.has_value(), "the library default", given);
                     try {
                       o.online.validate();
                     } catch (const invalid_argument& e) {

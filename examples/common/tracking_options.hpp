@@ -69,6 +69,16 @@ inline void apply_tracking_options(const tracking_texts& t, pipeline::video_trac
   }
 }
 
+/// Where a program's tracker settings came from, for its "tracking: ..." line: "from model M"
+/// when the model has a tracking section, else `fallback` + " (M has no tracking section)";
+/// then "; --opt given: V" for each option of `given` (tracking_over) that overrode it.
+inline std::string tracking_origin(const std::string& model, bool has_section, const std::string& fallback,
+                                   const std::vector<std::string>& given = {}) {
+  std::string s = has_section ? "from model " + model : fallback + " (" + model + " has no tracking section)";
+  for (const auto& g : given) s += "; " + g;
+  return s;
+}
+
 /// Tracker settings taken from somewhere else (a model's `tracking` section) with the options
 /// of `add_tracking_options` that the command line of `app` gave explicitly: those, and only
 /// those, override `base`.  `t` and `p` are the parsed texts and values (before
