@@ -442,6 +442,51 @@ TEST_CASE("the frame rate comes from camera.yaml, and a caller's overrides it", 
   CHECK(old.fps_source().find("assumed") == 0);
 }
 
+TEST_CASE("a sensor fps serves sequences that state no frame rate, and their own rate wins", "[io]") {
+  temp_dir tmp;
+  const auto frames = random_frames(4, 16, 12);
+  io::write_sequence(tmp / "seq", frames, 30.0);
+  const io::sequence_options ten{.sensor = "kinect-v1", .sensor_fps = 10.0};
+  // camera.yaml's fps wins, and the source says the sensor fps was not used.
+  io::rgbd_sequence own(tmp / "seq", ten);
+  CHECK(own.fps() == 30.0);
+  CHECK(own.fps_source() == "camera.yaml, not the sensor fps given (10)");
+  CHECK(own.setup().find("30 fps (camera.yaml, not the sensor fps given (10))") != std::string::npos);
+  CHECK(io::rgbd_sequence(tmp / "seq", {.sensor_fps = 30.0}).fps_source() == "camera.yaml");  // the same rate: nothing to say
+  // A camera.yaml without fps: the sensor fps, not the assumed 30, and timestamps i / 10.
+  io::write_camera(tmp / "seq" / "camera.yaml", frames[0].camera);
+  io::rgbd_sequence old(tmp / "seq", ten);
+  CHECK(old.fps() == 10.0);
+  CHECK(old.fps_source() == "sensor fps given");
+  CHECK(old.timestamp(3) == Approx(0.3));
+  // No camera.yaml at all: the sensor's camera, the sensor fps over the sensor's nominal 30.
+  fs::remove(tmp / "seq" / "camera.yaml");
+  if (io::find_camera_file(tmp / "seq")) {
+    WARN("a camera.yaml above the temporary folder (" << io::find_camera_file(tmp / "seq")->string() << "): check skipped");
+  } else {
+    io::rgbd_sequence bare(tmp / "seq", ten);
+    CHECK(bare.camera_source() == "sensor kinect-v1");
+    CHECK(bare.fps() == 10.0);
+    CHECK(bare.fps_source() == "sensor fps given");
+    CHECK(bare.setup().find("10 fps (sensor fps given)") != std::string::npos);
+    CHECK(bare.frame(2).timestamp_s == Approx(0.2));
+    io::rgbd_sequence nominal(tmp / "seq", {.sensor = "kinect-v1"});
+    CHECK(nominal.fps() == 30.0);
+    CHECK(nominal.fps_source() == "sensor kinect-v1");
+    // A caller's override still wins over everything.
+    io::rgbd_sequence forced(tmp / "seq", {.sensor = "kinect-v1", .fps = 15.0, .sensor_fps = 10.0});
+    CHECK(forced.fps() == 15.0);
+    CHECK(forced.fps_source() == "given");
+  }
+  // The TUM lists' timestamps are the sequence's own record: they win too.
+  write_tum(tmp / "tum", random_frames(4, 12, 9, 5000), true);
+  io::rgbd_sequence tum(tmp / "tum", {.sensor_fps = 10.0});
+  CHECK(tum.fps() == Approx(30).epsilon(1e-4));
+  CHECK(tum.fps_source() == "timestamps, not the sensor fps given (10)");
+  for (const double bad : {0.0, -10.0, std::nan("")})
+    CHECK_THROWS_WITH(io::rgbd_sequence(tmp / "seq", {.sensor = "kinect-v1", .sensor_fps = bad}), Contains("sensor_fps"));
+}
+
 TEST_CASE("intrinsics for another image size are refused when the sequence is opened", "[io]") {
   temp_dir tmp;
   auto frames = random_frames(2, 32, 24);

@@ -75,6 +75,12 @@ TEST_CASE("survey_sequences groups folders by camera setup and names a shared ca
   CHECK(given.setups[0].folders.size() == 3);
   CHECK(given.setups[0].fps_source == "given");
   CHECK(given.setups[0].describe().find("25 fps (given)") != std::string::npos);
+  // A sensor fps serves only sequences that state none: these camera.yaml files do.
+  const auto fallback = io::survey_sequences({tmp / "a", tmp / "c"}, {.sensor_fps = 25.0});
+  REQUIRE(fallback.setups.size() == 2);
+  CHECK(fallback.setups[0].fps == 30);
+  CHECK(fallback.setups[1].fps == 10);
+  CHECK(fallback.setups[1].describe().find("10 fps (camera.yaml, not the sensor fps given (25))") != std::string::npos);
 }
 
 TEST_CASE("survey_sequences refuses a folder whose camera is unknown, naming it, and leaves other bad folders to the caller", "[io]") {

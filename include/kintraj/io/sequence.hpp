@@ -74,6 +74,11 @@ struct sequence_options {
   /// Overrides the frame rate (frames per second) of camera.yaml or the sensor; the
   /// folder and file-list layouts put frame i at i / fps.
   std::optional<double> fps = std::nullopt;
+  /// The frame rate (frames per second) of a sequence that states none: no `fps` in its
+  /// camera.yaml (or no camera.yaml) and no TUM timestamps.  The sequence's own record wins;
+  /// this wins over the sensor's nominal rate and the assumed 30 (a dataset of folders without
+  /// camera.yaml recorded at 10 fps).
+  std::optional<double> sensor_fps = std::nullopt;
   /// TUM association tolerance, seconds (TUM's associate.py uses 0.02).
   double max_time_difference_s = 0.02;
 };
@@ -234,7 +239,8 @@ inline std::vector<frame_files> frame_files_from_pairs(const std::vector<std::fi
 /// image size are refused).  The folder of a file list is the folder of its first colour file.
 ///
 /// Frame rate: `options.fps`, else camera.yaml's `fps`, else the TUM lists' timestamps
-/// (frames / duration), else the sensor's, else 30 (`fps_source()` then says it was assumed).
+/// (frames / duration), else `options.sensor_fps`, else the sensor's, else 30 (`fps_source()`
+/// then says it was assumed).
 /// `setup()` describes both in one line for programs to print.
 ///
 /// A camera that cannot be set up is a `camera_setup_error` (a `file_error`).  Errors are
@@ -295,8 +301,10 @@ class rgbd_sequence {
   /// Where the camera came from: "given", "camera.yaml <path>", "sensor <name>" or
   /// "TUM defaults".
   const std::string& camera_source() const noexcept { return camera_source_; }
-  /// Where the frame rate came from: "given", "camera.yaml", "timestamps", "sensor <name>"
-  /// or "assumed[: camera.yaml has no fps]" (30).
+  /// Where the frame rate came from: "given", "camera.yaml", "timestamps", "sensor fps
+  /// given" (`options.sensor_fps`), "sensor <name>" or "assumed[: camera.yaml has no fps]"
+  /// (30).  A camera.yaml or timestamps that win over another `sensor_fps` say so:
+  /// "camera.yaml, not the sensor fps given (10)".
   const std::string& fps_source() const noexcept { return fps_source_; }
   /// One line for programs to print: frames, size, intrinsics, depth scale, frame rate and
   /// where each came from.
@@ -357,6 +365,8 @@ class rgbd_sequence {
   void check_options() const {
     if (options_.fps && !(*options_.fps > 0 && std::isfinite(*options_.fps)))
       throw invalid_argument("rgbd_sequence: fps must be finite and > 0");
+    if (options_.sensor_fps && !(*options_.sensor_fps > 0 && std::isfinite(*options_.sensor_fps)))
+      throw invalid_argument("rgbd_sequence: sensor_fps must be finite and > 0");
     if (options_.sensor) (void)sensor_model_named(*options_.sensor);
     if (!(options_.max_time_difference_s > 0 && std::isfinite(options_.max_time_difference_s)))
       throw invalid_argument("rgbd_sequence: max_time_difference_s must be finite and > 0");
@@ -464,10 +474,13 @@ class rgbd_sequence {
       fps_source_ = "given";
     } else if (file_fps) {
       fps_ = *file_fps;
-      fps_source_ = "camera.yaml";
+      fps_source_ = "camera.yaml" + sensor_fps_unused(fps_);
     } else if (timed_ && files_.size() >= 2 && files_.back().timestamp_s > files_.front().timestamp_s) {
       fps_ = static_cast<double>(files_.size() - 1) / (files_.back().timestamp_s - files_.front().timestamp_s);
-      fps_source_ = "timestamps";
+      fps_source_ = "timestamps" + sensor_fps_unused(fps_);
+    } else if (options_.sensor_fps) {
+      fps_ = *options_.sensor_fps;
+      fps_source_ = "sensor fps given";
     } else if (sensor) {
       fps_ = sensor->fps;
       fps_source_ = "sensor " + std::string(sensor->name);
@@ -477,6 +490,15 @@ class rgbd_sequence {
     }
     if (!timed_)
       for (std::size_t i = 0; i < files_.size(); ++i) files_[i].timestamp_s = static_cast<double>(i) / fps_;
+  }
+
+  // ", not the sensor fps given (F)" when a `sensor_fps` other than the sequence's own rate
+  // `fps` was given, else "".
+  std::string sensor_fps_unused(double fps) const {
+    if (!options_.sensor_fps || *options_.sensor_fps == fps) return {};
+    char b[64];
+    std::snprintf(b, sizeof b, ", not the sensor fps given (%.6g)", *options_.sensor_fps);
+    return b;
   }
 
   std::filesystem::path folder_;

@@ -34,7 +34,7 @@ struct sequence_setup {
   /// "given", "sensor <name>", "TUM defaults", "camera.yaml <path>" when the folders share one
   /// camera file, or "camera.yaml (N files)" when each has its own with the same contents.
   std::string camera_source;
-  std::string fps_source;  ///< "given", "camera.yaml", "timestamps", "sensor <name>", "assumed..."
+  std::string fps_source;  ///< "given", "camera.yaml", "timestamps", "sensor fps given", "sensor <name>", "assumed..."
   std::vector<std::filesystem::path> folders;  ///< the folders with this setup, in input order
 
   /// One line: "N sequences of WxH; camera fx .. fy .. cx .. cy .., depth S units/m (source);
@@ -75,7 +75,7 @@ inline sequence_survey survey_sequences(const std::vector<std::filesystem::path>
     } catch (const camera_setup_error&) {
       throw;
     } catch (const invalid_argument& e) {
-      // Bad options (an unknown sensor, a non-positive fps): a setting, named with the folder.
+      // Bad options (an unknown sensor, a non-positive fps or sensor fps): a setting, named with the folder.
       throw camera_setup_error(folder, e.what());
     } catch (const file_error& e) {
       out.unopened.emplace_back(folder, e.what());
