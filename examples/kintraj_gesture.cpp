@@ -9,6 +9,8 @@
 //   eval: videos with no descriptors are named in a warning; --strict on makes it an error (exit 1).
 //   A video that cannot be processed (unreadable, wrong frame rate, ...) is named in a warning, left
 //   out of the folds and listed in the report ("failed"); with --strict on eval then exits 1.
+// Sequence folders without camera.yaml: --sensor NAME (camera, depth units), --sensor-fps F (their
+//   frame rate; a camera.yaml's fps wins), or --camera FILE.
 //   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
 //                           [--track-stride PX] [--track-length FRAMES] [--min-spread METRES]
 //                           [--difficulty X] [--noise X] [--variation X] [--protocol loso|train:K|...]
@@ -72,7 +74,7 @@ struct options {
   /// RGB-D sequences (sequence manifests, predict --sequence): scene flow + dense tracker,
   /// with the library's one tracker default (pipeline/video_tracker.hpp).
   pipeline::video_tracking_params tracking{};
-  cli::sequence_texts seq;  ///< --camera, --sensor: the camera of sequence folders without camera.yaml
+  cli::sequence_texts seq;  ///< --camera, --sensor, --sensor-fps: sequence folders without camera.yaml
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {

@@ -6,7 +6,8 @@
 // The tracker is the one the model's videos were tracked with (its `tracking` section, written
 // by kintraj_gesture train); a tracker option given on the command line overrides it, and the
 // line "tracking: from model M; --opt given: V" says so.  A model without that section tracks
-// with the library's one default (pipeline/video_tracker.hpp), as kintraj_track does.
+// with the library's one default (pipeline/video_tracker.hpp), as kintraj_track does.  A
+// folder without camera.yaml: --sensor, --sensor-fps.
 // (--help lists every option with its default.)
 // Plays the sequence frame by frame through the online recogniser (the same code as
 // kintraj_capture --model) and prints one line per decision, then the labelled segments
@@ -35,7 +36,7 @@ struct options {
   pipeline::online_params online{};  ///< online.tracking: the library's one tracker default
   kintraj::cli::tracking_texts tracking;
   int smooth = 2;
-  kintraj::cli::sequence_texts seq;  ///< --camera, --sensor, --fps
+  kintraj::cli::sequence_texts seq;  ///< --camera, --sensor, --sensor-fps, --fps
 };
 
 /// `tracking` says where o.online.tracking came from (one line, printed before the setup).

@@ -5,7 +5,9 @@
 //                 [--min-spread M] [--static-test noise|spread] [--static-camera on|off]
 //                 [--visualize tracks.png] [--video tracks.avi]      (--help lists every option)
 //
-// DIR is a sequence folder (rgb/ + depth/ folders, or the TUM layout; docs/formats.md).
+// DIR is a sequence folder (rgb/ + depth/ folders, or the TUM layout; docs/formats.md).  Without
+// camera.yaml: --sensor NAME gives the camera and --sensor-fps F the frame rate (a camera.yaml's
+// fps wins; --fps F overrides every source).
 // The tracking is kintraj::pipeline::track_video with the library's one tracker default
 // (pipeline/video_tracker.hpp), the same as kintraj_gesture's on sequences and kintraj_online's,
 // so these tracks given to `kintraj_gesture predict --tracks` give what `--sequence` gives.
@@ -41,7 +43,7 @@ struct arguments {
   fs::path sequence, camera, out, flows, visualize, video;
   pipeline::video_tracking_params tracking{};  ///< the library's one tracker default
   kintraj::cli::tracking_texts tracking_texts;
-  kintraj::cli::sequence_texts seq;  ///< --sensor, --fps (--camera is `camera`)
+  kintraj::cli::sequence_texts seq;  ///< --sensor, --sensor-fps, --fps (--camera is `camera`)
 };
 
 /// The .pfm files of a folder in natural order.

@@ -4,7 +4,8 @@
 /// \file
 /// The options every program that reads RGB-D sequence folders shares: where the camera
 /// and the frame rate come from when the folder's camera.yaml is missing or wrong
-/// (`io::rgbd_sequence`, docs/formats.md): `--camera FILE`, `--sensor NAME`, `--fps F`.
+/// (`io::rgbd_sequence`, docs/formats.md): `--camera FILE`, `--sensor NAME`, `--sensor-fps F`
+/// (the rate of folders that state none) and `--fps F` (overrides every folder's rate).
 
 #include <optional>
 #include <string>
@@ -22,6 +23,7 @@ namespace kintraj::cli {
 struct sequence_texts {
   std::string camera, sensor;
   double fps = 0;  ///< 0: from the sequence (camera.yaml, TUM timestamps or the sensor)
+  double sensor_fps = 0;  ///< 0: the sensor's (or 30, assumed) where the sequence states none
 
   /// The options of `io::rgbd_sequence` (reads the camera file).
   io::sequence_options options() const {
@@ -29,13 +31,14 @@ struct sequence_texts {
     if (!camera.empty()) o.camera = io::read_camera(camera);
     if (!sensor.empty()) o.sensor = sensor;
     if (fps > 0) o.fps = fps;
+    if (sensor_fps > 0) o.sensor_fps = sensor_fps;
     return o;
   }
 };
 
-/// Adds --camera (unless `with_camera` is false: the program has its own), --sensor, and --fps
-/// (unless `with_fps` is false: kintraj_gesture's --fps is the descriptors' frame rate, which
-/// a sequence recorded at another rate is refused against).
+/// Adds --camera (unless `with_camera` is false: the program has its own), --sensor,
+/// --sensor-fps and --fps (unless `with_fps` is false: kintraj_gesture's --fps is the
+/// descriptors' frame rate, which a sequence recorded at another rate is refused against).
 inline void add_sequence_options(CLI::App& app, sequence_texts& t, bool with_camera = true, bool with_fps = true) {
   if (with_camera)
     app.add_option("--camera", t.camera, "camera.yaml to use (default: the nearest one in the sequence folder or above it)")
@@ -43,8 +46,14 @@ inline void add_sequence_options(CLI::App& app, sequence_texts& t, bool with_cam
   app.add_option("--sensor", t.sensor,
                  "Without camera.yaml: the sensor's intrinsics (scaled to the frame size), depth units and frame rate")
       ->check(parsed_by([](const std::string& v) { (void)io::sensor_model_named(v); }, "{" + io::sensor_model_names() + "}"));
+  app.add_option("--sensor-fps", t.sensor_fps,
+                 "Frame rate of folders that state none (no fps in camera.yaml, no TUM timestamps), frames per second; "
+                 "a folder's own rate wins (default: the sensor's, else 30 assumed)")
+      ->check(positive());
   if (with_fps)
-    app.add_option("--fps", t.fps, "Frame rate of the sequence, frames per second (default: camera.yaml's, the TUM timestamps' or the sensor's)")
+    app.add_option("--fps", t.fps,
+                   "Frame rate of every sequence folder, overriding its own, frames per second (default: the folder's: camera.yaml's "
+                   "or the TUM timestamps', else --sensor-fps or the sensor's)")
         ->check(positive());
 }
 

@@ -163,6 +163,14 @@ if(EXISTS "${tum}/rgb1.png")
   if(NOT rc EQUAL 0 OR NOT err MATCHES "640x480; camera fx 525 fy 525 cx 319.5 cy 239.5, depth 5000 units/m \\(sensor tum\\); 30 fps \\(given\\)")
     message(FATAL_ERROR "kintraj_track --sensor tum (${rc}): ${err}")
   endif()
+  # Their frame rate: --sensor-fps states it for a folder that states none (no camera.yaml).
+  execute_process(
+    COMMAND "${PROGRAM}" --sequence "${tseq}" --sensor tum --sensor-fps 10 --flow-preset fast --track-length 1 --track-stride 16
+            --out "${WORK_DIR}/tum10.csv"
+    RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT err MATCHES "depth 5000 units/m \\(sensor tum\\); 10 fps \\(sensor fps given\\)")
+    message(FATAL_ERROR "kintraj_track --sensor tum --sensor-fps 10 (${rc}): ${err}")
+  endif()
   file(STRINGS "${WORK_DIR}/tum.csv" rows)
   list(LENGTH rows n_rows)
   if(n_rows LESS 101)

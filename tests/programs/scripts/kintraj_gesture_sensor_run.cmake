@@ -1,7 +1,8 @@
 # Script for programs.kintraj_gesture.sensor (run with cmake -P): sequence manifests whose
 # folders lack camera.yaml (issue 18).  kintraj_gesture prints one line per distinct camera
 # setup before any work, not one per video; a folder without camera.yaml and no --camera or
-# --sensor is an error naming it before any descriptor; --sensor supplies the camera.
+# --sensor is an error naming it before any descriptor; --sensor supplies the camera and
+# --sensor-fps the frame rate of folders that state none (a camera.yaml's fps wins).
 file(REMOVE_RECURSE "${WORK}")
 include("${CMAKE_CURRENT_LIST_DIR}/run_checked.cmake")
 # 4 videos (2 subjects x ring, push) at 160x120, 30 fps (the sensors' rate), one camera.yaml at the root.
@@ -70,6 +71,20 @@ if(NOT nl EQUAL 1 OR NOT err MATCHES "4 sequences of 160x120; camera fx 131\\.25
   message(FATAL_ERROR "expected one setup line of the Kinect v1 sensor, got ${nl}:\n${err}")
 endif()
 
+# A dataset recorded at another rate than the sensor's nominal one: --sensor-fps states it for
+# folders without camera.yaml (the setup line says so), and the descriptors' --fps then agrees;
+# without it the recording counts as the sensor's 30 fps and the 10 fps descriptors refuse it.
+run_err(err "${PROG}" extract --dataset "${manifest}" --out "${WORK}/x10" --shard 0/4 --sensor kinect-v1 --sensor-fps 10 --fps 10)
+setup_lines(nl "${err}")
+if(NOT nl EQUAL 1 OR NOT err MATCHES "4 sequences of 160x120; camera fx 131\\.25 [^\n]*\\(sensor kinect-v1\\); 10 fps \\(sensor fps given\\)")
+  message(FATAL_ERROR "expected one setup line at the given 10 fps, got ${nl}:\n${err}")
+endif()
+execute_process(COMMAND "${PROG}" extract --dataset "${manifest}" --out "${WORK}/x30" --shard 0/4 --sensor kinect-v1 --fps 10
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "is recorded at 30 fps \\(sensor kinect-v1\\) but the descriptors are computed at 10 fps")
+  message(FATAL_ERROR "expected the 30 fps sensor rate refused by 10 fps descriptors (${rc}):\n${err}")
+endif()
+
 # One folder with its own camera.yaml, the others the sensor's: one line per setup (1 + 3).
 list(GET folders 2 third)
 file(RENAME "${WORK}/camera.yaml.away" "${WORK}/data/${third}/camera.yaml")
@@ -77,6 +92,14 @@ run_err(err "${PROG}" extract --dataset "${manifest}" --out "${WORK}/x3" --shard
 setup_lines(nl "${err}")
 if(NOT nl EQUAL 2 OR NOT err MATCHES "3 sequences of 160x120;[^\n]*\\(sensor kinect-v1\\)" OR NOT err MATCHES "1 sequence of 160x120;[^\n]*\\(camera\\.yaml [^\n]*${third}/camera\\.yaml\\)")
   message(FATAL_ERROR "expected two setup lines (3 of the sensor, 1 of ${third}/camera.yaml), got ${nl}:\n${err}")
+endif()
+# The folder's own camera.yaml fps wins over --sensor-fps, and its setup line says so (shard 2/4
+# tracks that folder alone, at its 30 fps).
+run_err(err "${PROG}" extract --dataset "${manifest}" --out "${WORK}/x4" --shard 2/4 --sensor kinect-v1 --sensor-fps 10)
+setup_lines(nl "${err}")
+if(NOT nl EQUAL 2 OR NOT err MATCHES "3 sequences of 160x120;[^\n]*\\(sensor kinect-v1\\); 10 fps \\(sensor fps given\\)"
+   OR NOT err MATCHES "1 sequence of 160x120;[^\n]*${third}/camera\\.yaml\\); 30 fps \\(camera\\.yaml, not the sensor fps given \\(10\\)\\)")
+  message(FATAL_ERROR "expected the camera.yaml's fps to win over --sensor-fps, and said, got ${nl}:\n${err}")
 endif()
 
 # predict --sequence takes --sensor too and prints the sequence's setup.
