@@ -6,9 +6,10 @@
 //   --static-camera on|off  --track-stride W  --track-length L  --min-spread M
 //   --static-test noise|spread (default noise: relative to the Kinect v1 noise at the track's depth,
 //   calibrated per video; spread: the absolute --min-spread)  --region-noise on|off
-//   eval: videos with no descriptors are named in a warning; --strict on makes it an error (exit 1).
+//   eval, train: videos with no descriptors are named in a warning; --strict on makes it an error (exit 1).
 //   A video that cannot be processed (unreadable, wrong frame rate, ...) is named in a warning, left
-//   out of the folds and listed in the report ("failed"); with --strict on eval then exits 1.
+//   out of the folds and listed in the report ("failed"); with --strict on eval then exits 1, and
+//   train exits 1 without writing the model.
 // Sequence folders without camera.yaml: --sensor NAME (camera, depth units), --sensor-fps F (their
 //   frame rate; a camera.yaml's fps wins), or --camera FILE.
 //   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
@@ -68,7 +69,7 @@ struct options {
   std::string gestures, kernel = "chi2", encoding = "soft", c_grid;  // encoding: the dense preset's
   int codebook = 250;
   unsigned seed = 1;
-  bool strict = false;  ///< eval: videos without descriptors are an error, not a warning
+  bool strict = false;  ///< eval, train: videos without descriptors, or failed, are an error
   /// How tracks become descriptors (the `dense` feature preset by default; docs/learning.md).
   pipeline::video_descriptor_params desc{};
   /// RGB-D sequences (sequence manifests, predict --sequence): scene flow + dense tracker,
@@ -103,15 +104,20 @@ long long integer(const std::string& flag, const std::string& v, long long lo, l
   return static_cast<long long>(x);
 }
 
+/// "a, b, c".
+std::string joined(const std::vector<std::string>& names) {
+  std::string list;
+  for (std::size_t i = 0; i < names.size(); ++i) list += (i ? ", " : "") + names[i];
+  return list;
+}
+
 /// Warns on stderr, naming them, about the videos that gave no descriptors
 /// (pipeline::without_descriptors); with `strict` it is an error.
 void check_descriptors(const std::vector<learn::video_features>& videos, const std::vector<std::string>& names, bool strict) {
   const auto empty = pipeline::without_descriptors(videos, names);
   if (empty.empty()) return;
-  std::string list;
-  for (std::size_t i = 0; i < empty.size(); ++i) list += (i ? ", " : "") + empty[i];
   const std::string msg = std::to_string(empty.size()) + " of " + std::to_string(videos.size()) +
-                          " videos gave no descriptors (no accepted tracks): " + list;
+                          " videos gave no descriptors (no accepted tracks): " + joined(empty);
   if (strict) throw error(msg + " (--strict on)");
   std::fprintf(stderr, "kintraj_gesture: warning: %s\n", msg.c_str());
 }
@@ -269,7 +275,14 @@ int train(const options& o) {
   io::check_output_path(o.model);
   if (!o.dataset.empty()) io::refuse_output_equal_to_inputs({o.model}, {o.dataset});
   const auto d = load(o);
-  check_descriptors(d.videos, d.names, false);  // named, as in eval (train has no --strict)
+  check_descriptors(d.videos, d.names, o.strict);  // named, as in eval; an error under --strict on
+  // Under --strict on a failed video (named by load) is an error too: no model is written.
+  if (o.strict && !d.failed.empty()) {
+    std::vector<std::string> failed;
+    for (const auto& f : d.failed) failed.push_back(f.first);
+    throw error(std::to_string(failed.size()) + " of " + std::to_string(failed.size() + d.videos.size()) +
+                " videos failed (--strict on; no model written): " + joined(failed));
+  }
   std::vector<const learn::video_features*> v;
   for (const auto& x : d.videos) v.push_back(&x);
   learn::bow_classifier m(classifier(o));
@@ -696,6 +709,8 @@ int main(int argc, char** argv) {
       ->excludes(train_dataset);
   train_cmd->add_option("--model", o.model, "Model to write (YAML)")->required();
   train_cmd->add_option("--gestures", o.gestures, "Only these gestures of the manifest, comma-separated");
+  train_cmd->add_option("--strict", t.strict, "Videos without descriptors, or failed, are an error (no model written), not a warning")
+      ->check(on_off_values);
 
   CLI::App* predict_cmd = app.add_subcommand("predict", "Classify one video (tracks CSV or RGB-D sequence) with a model");
   cli::set_example(*predict_cmd, "kintraj_gesture predict --model model.yml --sequence recording/");

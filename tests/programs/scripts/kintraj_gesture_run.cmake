@@ -116,3 +116,31 @@ run_ok(eval --dataset "${WORK}/data/manifest.csv" --protocol loso --codebook 8 -
 if(ERR MATCHES "no descriptors")
   message(FATAL_ERROR "a warning although every video has tracks:\n${ERR}")
 endif()
+# train --strict on, as eval's: the video without descriptors is an error naming it, and no model
+# is written; with every video described it trains as without.
+run_fails("gave no descriptors.*p1_wave2.csv.*--strict" train --dataset "${WORK}/empty/manifest.csv" --codebook 8 --C 10 --strict on
+          --model "${WORK}/strict.yml")
+if(EXISTS "${WORK}/strict.yml")
+  message(FATAL_ERROR "train --strict on wrote a model although a video gave no descriptors")
+endif()
+run_ok(train --dataset "${WORK}/empty/manifest.csv" --codebook 8 --C 10 --model "${WORK}/lenient.yml")
+if(NOT ERR MATCHES "warning: 1 of 48 videos gave no descriptors.*p1_wave2.csv" OR NOT EXISTS "${WORK}/lenient.yml")
+  message(FATAL_ERROR "train without --strict should warn, naming the video, and write the model:\n${ERR}")
+endif()
+run_ok(train --dataset "${WORK}/data/manifest.csv" --codebook 8 --C 10 --strict on --model "${WORK}/strict.yml")
+if(NOT EXISTS "${WORK}/strict.yml" OR ERR MATCHES "no descriptors")
+  message(FATAL_ERROR "train --strict on with every video described:\n${ERR}")
+endif()
+# A video that cannot be read at all: left out with a warning, or under --strict on an error
+# naming it, before any model is written.
+file(COPY "${WORK}/data/" DESTINATION "${WORK}/broken")
+file(WRITE "${WORK}/broken/tracks/p2_wave1.csv" "not,a,tracks,file\n1,2\n")
+run_ok(train --dataset "${WORK}/broken/manifest.csv" --codebook 8 --C 10 --model "${WORK}/broken.yml")
+if(NOT ERR MATCHES "warning: [^\n]*p2_wave1.csv: left out")
+  message(FATAL_ERROR "train does not name the unreadable video:\n${ERR}")
+endif()
+run_fails("1 of 48 videos failed \\(--strict on; no model written\\): [^\n]*p2_wave1.csv" train --dataset "${WORK}/broken/manifest.csv"
+          --codebook 8 --C 10 --strict on --model "${WORK}/broken_strict.yml")
+if(EXISTS "${WORK}/broken_strict.yml")
+  message(FATAL_ERROR "train --strict on wrote a model although a video failed")
+endif()
