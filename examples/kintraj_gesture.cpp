@@ -11,7 +11,8 @@
 //   out of the folds and listed in the report ("failed"); with --strict on eval then exits 1, and
 //   train exits 1 without writing the model.
 // Sequence folders without camera.yaml: --sensor NAME (camera, depth units), --sensor-fps F (their
-//   frame rate; a camera.yaml's fps wins), or --camera FILE.
+//   frame rate; a camera.yaml's fps wins), or --camera FILE.  train on a tracks manifest writes no
+//   tracking section (the tracks were made elsewhere).
 //   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
 //                           [--track-stride PX] [--track-length FRAMES] [--min-spread METRES]
 //                           [--difficulty X] [--noise X] [--variation X] [--protocol loso|train:K|...]
@@ -146,8 +147,9 @@ std::string extraction_settings(const options& o, const pipeline::trajectory_pro
 }
 
 /// The labelled descriptors of --dataset (computed, through --cache when given) or of
-/// --extracted (read), printing the warnings (pipeline/dataset.hpp).
-pipeline::labelled_videos load(const options& o) {
+/// --extracted (read), printing the warnings (pipeline/dataset.hpp); `kind`, when given,
+/// receives the manifest's kind (sequences are tracked with `o.tracking`, tracks are not).
+pipeline::labelled_videos load(const options& o, io::manifest_kind* kind = nullptr) {
   const bool extracted = !o.extracted.empty();
   if (!extracted && o.dataset.empty()) throw invalid_argument("--dataset manifest.csv is required");
   // An extraction folder carries a copy of its manifest: the same checks, no frames read.
@@ -155,6 +157,7 @@ pipeline::labelled_videos load(const options& o) {
   if (extracted && !fs::exists(manifest_path))
     throw file_error(o.extracted, "not an extraction folder (no manifest.csv; made by kintraj_gesture extract)");
   const auto m = io::read_manifest(manifest_path, !extracted);
+  if (kind) *kind = m.kind;
   const auto provider = manifest_provider(o, m);
   const auto s = pipeline::select_gestures(m, split(o.gestures, ','), manifest_path);
   for (std::size_t i = 0; i < std::min<std::size_t>(s.imbalanced.size(), 5); ++i) {
@@ -274,7 +277,8 @@ int train(const options& o) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
   io::check_output_path(o.model);
   if (!o.dataset.empty()) io::refuse_output_equal_to_inputs({o.model}, {o.dataset});
-  const auto d = load(o);
+  io::manifest_kind kind{};
+  const auto d = load(o, &kind);
   check_descriptors(d.videos, d.names, o.strict);  // named, as in eval; an error under --strict on
   // Under --strict on a failed video (named by load) is an error too: no model is written.
   if (o.strict && !d.failed.empty()) {
@@ -288,8 +292,12 @@ int train(const options& o) {
   learn::bow_classifier m(classifier(o));
   m.fit(v, d.labels, d.classes);
   for (const auto& n : m.notes()) std::fprintf(stderr, "kintraj_gesture: warning: %s\n", n.c_str());
-  pipeline::save_gesture_model(o.model, m, o.desc, o.tracking);  // pipeline/model_file.hpp
-  std::printf("trained on %zu videos, %zu classes (C = %g); model written to %s\n", d.videos.size(), d.classes.size(), m.chosen_c(), o.model.c_str());
+  // The tracking section says how the training videos were tracked: a tracks manifest's were
+  // tracked elsewhere (kintraj_track, another tool), so its model has none (pipeline/model_file.hpp).
+  const auto tracking = kind == io::manifest_kind::sequences ? std::optional(o.tracking) : std::nullopt;
+  pipeline::save_gesture_model(o.model, m, o.desc, tracking);
+  std::printf("trained on %zu videos, %zu classes (C = %g); model written to %s%s\n", d.videos.size(), d.classes.size(), m.chosen_c(),
+              o.model.c_str(), tracking ? "" : " (no tracking section: the videos were tracks files)");
   return 0;
 }
 
@@ -324,7 +332,7 @@ int predict(options o, const CLI::App& cmd, const cli::tracking_texts& tracking)
     return 0;
   }
   if (!o.sequence.empty()) {
-    std::string from = model.tracking ? "from model " + o.model : "the options (" + o.model + " has no tracking section)";
+    std::string from = model.tracking ? "from model " + o.model : "the library default (" + o.model + " has no tracking section)";
     for (const auto& g : given) from += "; " + g;
     std::fprintf(stderr, "kintraj_gesture: tracking: %s\n", from.c_str());
     std::fprintf(stderr, "kintraj_gesture: %s: %s; tracking: %s\n", o.sequence.c_str(),

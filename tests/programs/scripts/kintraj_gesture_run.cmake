@@ -85,6 +85,16 @@ run_ok(predict --model "${WORK}/model.yml" --tracks "${WORK}/data/tracks/p0_heli
 if(NOT OUT MATCHES "^helix\n" OR NOT OUT MATCHES "circle")
   message(FATAL_ERROR "predict output:\n${OUT}")
 endif()
+# A tracks manifest's videos were tracked elsewhere: the model has no tracking section to
+# pretend otherwise (predict --sequence and kintraj_online then say so), and train says why.
+file(STRINGS "${WORK}/model.yml" tracking_keys REGEX "^tracking:")
+if(tracking_keys)
+  message(FATAL_ERROR "a model trained on a tracks manifest has a tracking section: ${tracking_keys}")
+endif()
+run_ok(train --dataset "${WORK}/data/manifest.csv" --model "${WORK}/model2.yml" --codebook 16 --C 10)
+if(NOT OUT MATCHES "model written to [^\n]*model2\\.yml \\(no tracking section: the videos were tracks files\\)")
+  message(FATAL_ERROR "train on tracks does not say the model has no tracking section:\n${OUT}")
+endif()
 
 # bad input: clear one-line messages, non-zero exit, nothing half-written
 file(WRITE "${WORK}/bad/missing.csv" "tracks,subject,gesture\nnope.csv,p1,circle\n")

@@ -1,7 +1,8 @@
 # Script for programs.kintraj_online.model_tracking (run with cmake -P): kintraj_online tracks
 # with the settings in the model's tracking section (how kintraj_gesture train tracked its
 # videos), says so in one line and prints them in the setup line; a tracker option given on
-# the command line overrides the model's and is named (issue 18).
+# the command line overrides the model's and is named; a model trained on tracks files has no
+# tracking section and both programs say so (issue 18).
 file(REMOVE_RECURSE "${WORK}")
 include("${CMAKE_CURRENT_LIST_DIR}/run_checked.cmake")
 run("${SYNTH}" --out "${WORK}/data" --subjects 2 --reps 1 --gestures ring,push --size 160x120 --fps 10 --seed 5)
@@ -12,8 +13,12 @@ set(video "${WORK}/data/${CMAKE_MATCH_1}")
 run("${PROG_GESTURE}" train --dataset "${WORK}/data/manifest.csv" --fps 10 --codebook 8
     --track-stride 4 --static-test spread --min-spread 0.02 --model "${WORK}/model.yml")
 
+# online(<var> <csv> [options...]): kintraj_online on the ring video (MODEL: model.yml unless set).
 function(online var csv)
-  execute_process(COMMAND "${PROG}" --model "${WORK}/model.yml" --sequence "${video}" --every 5 --min-parts 1 --out "${csv}" ${ARGN}
+  if(NOT MODEL)
+    set(MODEL "${WORK}/model.yml")
+  endif()
+  execute_process(COMMAND "${PROG}" --model "${MODEL}" --sequence "${video}" --every 5 --min-parts 1 --out "${csv}" ${ARGN}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 240)
   message(STATUS "kintraj_online ${ARGN}: exit ${rc}\n${err}")
   if(NOT rc EQUAL 0)
@@ -50,4 +55,37 @@ file(READ "${WORK}/model.csv" a)
 file(READ "${WORK}/defaults.csv" b)
 if(a STREQUAL b)
   message(FATAL_ERROR "the model's tracking and the library default gave the same decisions:\n${a}")
+endif()
+
+# A model trained on tracks files (made by kintraj_track here, with non-default settings the
+# model cannot know) has no tracking section: kintraj_online and predict --sequence say so and
+# track with the library default.
+string(REGEX MATCH "\n([^,\n]+),[^,\n]+,push" _ "${manifest}")
+set(push "${WORK}/data/${CMAKE_MATCH_1}")
+set(tracks_manifest "tracks,subject,gesture\n")
+foreach(v ring push)
+  set(dir "${video}")
+  if(v STREQUAL push)
+    set(dir "${push}")
+  endif()
+  run("${TRACK}" --sequence "${dir}" --track-stride 4 --out "${WORK}/${v}.csv")
+  string(APPEND tracks_manifest "${v}.csv,s,${v}\n")
+endforeach()
+file(WRITE "${WORK}/tracks.csv" "${tracks_manifest}")
+run("${PROG_GESTURE}" train --dataset "${WORK}/tracks.csv" --fps 10 --codebook 4 --model "${WORK}/from_tracks.yml")
+file(STRINGS "${WORK}/from_tracks.yml" tracking_keys REGEX "^tracking:")
+if(tracking_keys)
+  message(FATAL_ERROR "a model trained on tracks files has a tracking section: ${tracking_keys}")
+endif()
+set(MODEL "${WORK}/from_tracks.yml")
+online(err "${WORK}/from_tracks.csv")
+if(NOT err MATCHES "kintraj_online: tracking: the library default \\([^\n]*from_tracks\\.yml has no tracking section\\)\n"
+   OR NOT err MATCHES "; tracking: flow preset fast, track stride 5 px")
+  message(FATAL_ERROR "kintraj_online on a model trained on tracks files:\n${err}")
+endif()
+execute_process(COMMAND "${PROG_GESTURE}" predict --model "${WORK}/from_tracks.yml" --fps 10 --sequence "${video}"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message(STATUS "predict --sequence on a model trained on tracks files: exit ${rc}\n${err}")
+if(NOT rc EQUAL 0 OR NOT err MATCHES "kintraj_gesture: tracking: the library default \\([^\n]*from_tracks\\.yml has no tracking section\\)\n")
+  message(FATAL_ERROR "predict --sequence on a model trained on tracks files (${rc}):\n${out}\n${err}")
 endif()
