@@ -302,7 +302,9 @@ int train(const options& o) {
 }
 
 /// `cmd` and `tracking` are the subcommand and its tracker option texts: an option given there
-/// overrides the model's tracking section (as in kintraj_online).
+/// overrides the model's tracking section (as in kintraj_online), and the settings are checked
+/// once merged (`cli::tracking_over`); a model without one: the library default with the options
+/// given.
 int predict(options o, const CLI::App& cmd, const cli::tracking_texts& tracking) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
   const int inputs = !o.tracks.empty() + !o.sequence.empty() + !o.extracted.empty();
@@ -312,7 +314,7 @@ int predict(options o, const CLI::App& cmd, const cli::tracking_texts& tracking)
   auto model = pipeline::load_gesture_model(o.model);
   static_cast<pipeline::feature_spec&>(o.desc) = model.descriptors;
   std::vector<std::string> given;
-  if (model.tracking) o.tracking = cli::tracking_over(cmd, tracking, o.tracking, *model.tracking, given);
+  o.tracking = cli::tracking_over(cmd, tracking, o.tracking, model.tracking.value_or(pipeline::video_tracking_params{}), given);
   const auto& m = model.classifier;
   if (!o.extracted.empty()) {
     // Every video of an extraction folder made with the model's descriptor settings: one
@@ -595,7 +597,8 @@ void finish_learning_options(const CLI::App& c, options& o, const option_texts& 
     if (!given("--depth-sigma")) o.desc.depth_sigma_frames = preset.depth_sigma_frames;
     o.preset = t.feature_preset;
     if (given("--window-frames")) parse_window(t.window, o.desc.window, o.desc.stride);
-    cli::apply_tracking_options(t.tracking, o.tracking);
+    // predict checks the tracker options merged with the model's tracking section (predict()).
+    if (c.get_name() != "predict") cli::apply_tracking_options(t.tracking, o.tracking);
     o.strict = t.strict == "on";
     o.desc.normalise = t.normalise == "on";
   } catch (const invalid_argument& e) {

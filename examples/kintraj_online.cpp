@@ -6,8 +6,9 @@
 // The tracker is the one the model's videos were tracked with (its `tracking` section, written
 // by kintraj_gesture train); a tracker option given on the command line overrides it, and the
 // line "tracking: from model M; --opt given: V" says so.  A model without that section tracks
-// with the library's one default (pipeline/video_tracker.hpp), as kintraj_track does.  A
-// folder without camera.yaml: --sensor, --sensor-fps.
+// with the library's one default (pipeline/video_tracker.hpp), as kintraj_track does.  The
+// options given are checked merged with the model's (--region-noise on alone suits a model
+// tracked with the static camera).  A folder without camera.yaml: --sensor, --sensor-fps.
 // (--help lists every option with its default.)
 // Plays the sequence frame by frame through the online recogniser (the same code as
 // kintraj_capture --model) and prints one line per decision, then the labelled segments

@@ -10,8 +10,8 @@ add_test(NAME programs.kintraj_online.end_to_end
           -P "${CMAKE_CURRENT_LIST_DIR}/scripts/kintraj_online_run.cmake")
 set_tests_properties(programs.kintraj_online.end_to_end PROPERTIES TIMEOUT 400 LABELS "programs;slow")
 # The model's tracking section: a model trained by kintraj_gesture with non-default tracker
-# settings is tracked with them; an option given overrides them; a model trained on tracks
-# files (kintraj_track's) has none, and says so.
+# settings is tracked with them; an option given overrides them, checked merged with the
+# model's; a model trained on tracks files (kintraj_track's) has none, and says so.
 if(TARGET kintraj_gesture AND TARGET kintraj_synth AND TARGET kintraj_track)
   add_test(NAME programs.kintraj_online.model_tracking
     COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_online> -DPROG_GESTURE=$<TARGET_FILE:kintraj_gesture>

@@ -1,7 +1,8 @@
 # Script for programs.kintraj_online.model_tracking (run with cmake -P): kintraj_online tracks
 # with the settings in the model's tracking section (how kintraj_gesture train tracked its
 # videos), says so in one line and prints them in the setup line; a tracker option given on
-# the command line overrides the model's and is named; a model trained on tracks files has no
+# the command line overrides the model's and is named, the merged settings are what is checked
+# (--region-noise on alone over a static-camera model); a model trained on tracks files has no
 # tracking section and both programs say so (issue 18).
 file(REMOVE_RECURSE "${WORK}")
 include("${CMAKE_CURRENT_LIST_DIR}/run_checked.cmake")
@@ -56,6 +57,36 @@ file(READ "${WORK}/defaults.csv" b)
 if(a STREQUAL b)
   message(FATAL_ERROR "the model's tracking and the library default gave the same decisions:\n${a}")
 endif()
+
+# The options are checked merged with the model's section: over a model tracked with the static
+# camera, --region-noise on alone is valid (kintraj_online and predict --sequence alike).
+run("${PROG_GESTURE}" train --dataset "${WORK}/data/manifest.csv" --fps 10 --codebook 8 --static-camera on
+    --model "${WORK}/static.yml")
+set(MODEL "${WORK}/static.yml")
+online(err "${WORK}/static.csv" --region-noise on)
+if(NOT err MATCHES "tracking: from model [^\n]*static\\.yml; --region-noise given: on\n" OR NOT err MATCHES "static camera on \\(region noise on\\)\n")
+  message(FATAL_ERROR "kintraj_online --region-noise on over a static-camera model:\n${err}")
+endif()
+execute_process(COMMAND "${PROG_GESTURE}" predict --model "${WORK}/static.yml" --fps 10 --sequence "${video}" --region-noise on
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message(STATUS "predict --sequence --region-noise on over a static-camera model: exit ${rc}\n${err}")
+if(NOT rc EQUAL 0 OR NOT err MATCHES "tracking: from model [^\n]*static\\.yml; --region-noise given: on\n"
+   OR NOT err MATCHES "static camera on \\(region noise on\\)\n")
+  message(FATAL_ERROR "predict --sequence --region-noise on over a static-camera model (${rc}):\n${out}\n${err}")
+endif()
+# Over a model without the static camera it is still a usage error (exit 2), in both programs.
+foreach(program online gesture)
+  if(program STREQUAL online)
+    set(cmd "${PROG}")
+  else()
+    set(cmd "${PROG_GESTURE}" predict)
+  endif()
+  execute_process(COMMAND ${cmd} --model "${WORK}/model.yml" --sequence "${video}" --region-noise on
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "--region-noise on needs --static-camera on")
+    message(FATAL_ERROR "${cmd} --region-noise on over a model without the static camera (${rc}):\n${err}")
+  endif()
+endforeach()
 
 # A model trained on tracks files (made by kintraj_track here, with non-default settings the
 # model cannot know) has no tracking section: kintraj_online and predict --sequence say so and
