@@ -6,9 +6,13 @@
 //   --static-camera on|off  --track-stride W  --track-length L  --min-spread M
 //   --static-test noise|spread (default noise: relative to the Kinect v1 noise at the track's depth,
 //   calibrated per video; spread: the absolute --min-spread)  --region-noise on|off
-//   eval: videos with no descriptors are named in a warning; --strict on makes it an error (exit 1).
+//   eval, train: videos with no descriptors are named in a warning; --strict on makes it an error (exit 1).
 //   A video that cannot be processed (unreadable, wrong frame rate, ...) is named in a warning, left
-//   out of the folds and listed in the report ("failed"); with --strict on eval then exits 1.
+//   out of the folds and listed in the report ("failed"); with --strict on eval then exits 1, and
+//   train exits 1 without writing the model.
+// Sequence folders without camera.yaml: --sensor NAME (camera, depth units), --sensor-fps F (their
+//   frame rate; a camera.yaml's fps wins), or --camera FILE.  train on a tracks manifest writes no
+//   tracking section (the tracks were made elsewhere).
 //   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
 //                           [--track-stride PX] [--track-length FRAMES] [--min-spread METRES]
 //                           [--difficulty X] [--noise X] [--variation X] [--protocol loso|train:K|...]
@@ -66,13 +70,13 @@ struct options {
   std::string gestures, kernel = "chi2", encoding = "soft", c_grid;  // encoding: the dense preset's
   int codebook = 250;
   unsigned seed = 1;
-  bool strict = false;  ///< eval: videos without descriptors are an error, not a warning
+  bool strict = false;  ///< eval, train: videos without descriptors, or failed, are an error
   /// How tracks become descriptors (the `dense` feature preset by default; docs/learning.md).
   pipeline::video_descriptor_params desc{};
   /// RGB-D sequences (sequence manifests, predict --sequence): scene flow + dense tracker,
   /// with the library's one tracker default (pipeline/video_tracker.hpp).
   pipeline::video_tracking_params tracking{};
-  cli::sequence_texts seq;  ///< --camera, --sensor: the camera of sequence folders without camera.yaml
+  cli::sequence_texts seq;  ///< --camera, --sensor, --sensor-fps: sequence folders without camera.yaml
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -101,15 +105,20 @@ long long integer(const std::string& flag, const std::string& v, long long lo, l
   return static_cast<long long>(x);
 }
 
+/// "a, b, c".
+std::string joined(const std::vector<std::string>& names) {
+  std::string list;
+  for (std::size_t i = 0; i < names.size(); ++i) list += (i ? ", " : "") + names[i];
+  return list;
+}
+
 /// Warns on stderr, naming them, about the videos that gave no descriptors
 /// (pipeline::without_descriptors); with `strict` it is an error.
 void check_descriptors(const std::vector<learn::video_features>& videos, const std::vector<std::string>& names, bool strict) {
   const auto empty = pipeline::without_descriptors(videos, names);
   if (empty.empty()) return;
-  std::string list;
-  for (std::size_t i = 0; i < empty.size(); ++i) list += (i ? ", " : "") + empty[i];
   const std::string msg = std::to_string(empty.size()) + " of " + std::to_string(videos.size()) +
-                          " videos gave no descriptors (no accepted tracks): " + list;
+                          " videos gave no descriptors (no accepted tracks): " + joined(empty);
   if (strict) throw error(msg + " (--strict on)");
   std::fprintf(stderr, "kintraj_gesture: warning: %s\n", msg.c_str());
 }
@@ -138,8 +147,9 @@ std::string extraction_settings(const options& o, const pipeline::trajectory_pro
 }
 
 /// The labelled descriptors of --dataset (computed, through --cache when given) or of
-/// --extracted (read), printing the warnings (pipeline/dataset.hpp).
-pipeline::labelled_videos load(const options& o) {
+/// --extracted (read), printing the warnings (pipeline/dataset.hpp); `kind`, when given,
+/// receives the manifest's kind (sequences are tracked with `o.tracking`, tracks are not).
+pipeline::labelled_videos load(const options& o, io::manifest_kind* kind = nullptr) {
   const bool extracted = !o.extracted.empty();
   if (!extracted && o.dataset.empty()) throw invalid_argument("--dataset manifest.csv is required");
   // An extraction folder carries a copy of its manifest: the same checks, no frames read.
@@ -147,6 +157,7 @@ pipeline::labelled_videos load(const options& o) {
   if (extracted && !fs::exists(manifest_path))
     throw file_error(o.extracted, "not an extraction folder (no manifest.csv; made by kintraj_gesture extract)");
   const auto m = io::read_manifest(manifest_path, !extracted);
+  if (kind) *kind = m.kind;
   const auto provider = manifest_provider(o, m);
   const auto s = pipeline::select_gestures(m, split(o.gestures, ','), manifest_path);
   for (std::size_t i = 0; i < std::min<std::size_t>(s.imbalanced.size(), 5); ++i) {
@@ -265,20 +276,34 @@ int train(const options& o) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
   io::check_output_path(o.model);
   if (!o.dataset.empty()) io::refuse_output_equal_to_inputs({o.model}, {o.dataset});
-  const auto d = load(o);
-  check_descriptors(d.videos, d.names, false);  // named, as in eval (train has no --strict)
+  io::manifest_kind kind{};
+  const auto d = load(o, &kind);
+  check_descriptors(d.videos, d.names, o.strict);  // named, as in eval; an error under --strict on
+  // Under --strict on a failed video (named by load) is an error too: no model is written.
+  if (o.strict && !d.failed.empty()) {
+    std::vector<std::string> failed;
+    for (const auto& f : d.failed) failed.push_back(f.first);
+    throw error(std::to_string(failed.size()) + " of " + std::to_string(failed.size() + d.videos.size()) +
+                " videos failed (--strict on; no model written): " + joined(failed));
+  }
   std::vector<const learn::video_features*> v;
   for (const auto& x : d.videos) v.push_back(&x);
   learn::bow_classifier m(classifier(o));
   m.fit(v, d.labels, d.classes);
   for (const auto& n : m.notes()) std::fprintf(stderr, "kintraj_gesture: warning: %s\n", n.c_str());
-  pipeline::save_gesture_model(o.model, m, o.desc, o.tracking);  // pipeline/model_file.hpp
-  std::printf("trained on %zu videos, %zu classes (C = %g); model written to %s\n", d.videos.size(), d.classes.size(), m.chosen_c(), o.model.c_str());
+  // The tracking section says how the training videos were tracked: a tracks manifest's were
+  // tracked elsewhere (kintraj_track, another tool), so its model has none (pipeline/model_file.hpp).
+  const auto tracking = kind == io::manifest_kind::sequences ? std::optional(o.tracking) : std::nullopt;
+  pipeline::save_gesture_model(o.model, m, o.desc, tracking);
+  std::printf("trained on %zu videos, %zu classes (C = %g); model written to %s%s\n", d.videos.size(), d.classes.size(), m.chosen_c(),
+              o.model.c_str(), tracking ? "" : " (no tracking section: the videos were tracks files)");
   return 0;
 }
 
 /// `cmd` and `tracking` are the subcommand and its tracker option texts: an option given there
-/// overrides the model's tracking section (as in kintraj_online).
+/// overrides the model's tracking section (as in kintraj_online), and the settings are checked
+/// once merged (`cli::tracking_over`); a model without one: the library default with the options
+/// given.
 int predict(options o, const CLI::App& cmd, const cli::tracking_texts& tracking) {
   if (o.model.empty()) throw invalid_argument("--model model.yml is required");
   const int inputs = !o.tracks.empty() + !o.sequence.empty() + !o.extracted.empty();
@@ -288,7 +313,7 @@ int predict(options o, const CLI::App& cmd, const cli::tracking_texts& tracking)
   auto model = pipeline::load_gesture_model(o.model);
   static_cast<pipeline::feature_spec&>(o.desc) = model.descriptors;
   std::vector<std::string> given;
-  if (model.tracking) o.tracking = cli::tracking_over(cmd, tracking, o.tracking, *model.tracking, given);
+  o.tracking = cli::tracking_over(cmd, tracking, o.tracking, model.tracking.value_or(pipeline::video_tracking_params{}), given);
   const auto& m = model.classifier;
   if (!o.extracted.empty()) {
     // Every video of an extraction folder made with the model's descriptor settings: one
@@ -308,7 +333,7 @@ int predict(options o, const CLI::App& cmd, const cli::tracking_texts& tracking)
     return 0;
   }
   if (!o.sequence.empty()) {
-    const std::string from = cli::tracking_origin(o.model, model.tracking.has_value(), "the options", given);
+    const std::string from = cli::tracking_origin(o.model, model.tracking.has_value(), "the library default", given);
     std::fprintf(stderr, "kintraj_gesture: tracking: %s\n", from.c_str());
     std::fprintf(stderr, "kintraj_gesture: %s: %s; tracking: %s\n", o.sequence.c_str(),
                  io::rgbd_sequence(o.sequence, o.seq.options()).setup().c_str(), o.tracking.describe().c_str());
@@ -570,7 +595,8 @@ void finish_learning_options(const CLI::App& c, options& o, const option_texts& 
     if (!given("--depth-sigma")) o.desc.depth_sigma_frames = preset.depth_sigma_frames;
     o.preset = t.feature_preset;
     if (given("--window-frames")) parse_window(t.window, o.desc.window, o.desc.stride);
-    cli::apply_tracking_options(t.tracking, o.tracking);
+    // predict checks the tracker options merged with the model's tracking section (predict()).
+    if (c.get_name() != "predict") cli::apply_tracking_options(t.tracking, o.tracking);
     o.strict = t.strict == "on";
     o.desc.normalise = t.normalise == "on";
   } catch (const invalid_argument& e) {
@@ -692,6 +718,8 @@ int main(int argc, char** argv) {
       ->excludes(train_dataset);
   train_cmd->add_option("--model", o.model, "Model to write (YAML)")->required();
   train_cmd->add_option("--gestures", o.gestures, "Only these gestures of the manifest, comma-separated");
+  train_cmd->add_option("--strict", t.strict, "Videos without descriptors, or failed, are an error (no model written), not a warning")
+      ->check(on_off_values);
 
   CLI::App* predict_cmd = app.add_subcommand("predict", "Classify one video (tracks CSV or RGB-D sequence) with a model");
   cli::set_example(*predict_cmd, "kintraj_gesture predict --model model.yml --sequence recording/");

@@ -85,6 +85,16 @@ run_ok(predict --model "${WORK}/model.yml" --tracks "${WORK}/data/tracks/p0_heli
 if(NOT OUT MATCHES "^helix\n" OR NOT OUT MATCHES "circle")
   message(FATAL_ERROR "predict output:\n${OUT}")
 endif()
+# A tracks manifest's videos were tracked elsewhere: the model has no tracking section to
+# pretend otherwise (predict --sequence and kintraj_online then say so), and train says why.
+file(STRINGS "${WORK}/model.yml" tracking_keys REGEX "^tracking:")
+if(tracking_keys)
+  message(FATAL_ERROR "a model trained on a tracks manifest has a tracking section: ${tracking_keys}")
+endif()
+run_ok(train --dataset "${WORK}/data/manifest.csv" --model "${WORK}/model2.yml" --codebook 16 --C 10)
+if(NOT OUT MATCHES "model written to [^\n]*model2\\.yml \\(no tracking section: the videos were tracks files\\)")
+  message(FATAL_ERROR "train on tracks does not say the model has no tracking section:\n${OUT}")
+endif()
 
 # bad input: clear one-line messages, non-zero exit, nothing half-written
 file(WRITE "${WORK}/bad/missing.csv" "tracks,subject,gesture\nnope.csv,p1,circle\n")
@@ -115,4 +125,32 @@ run_fails("gave no descriptors.*p1_wave2.csv.*--strict" eval --dataset "${WORK}/
 run_ok(eval --dataset "${WORK}/data/manifest.csv" --protocol loso --codebook 8 --C 10 --strict on)
 if(ERR MATCHES "no descriptors")
   message(FATAL_ERROR "a warning although every video has tracks:\n${ERR}")
+endif()
+# train --strict on, as eval's: the video without descriptors is an error naming it, and no model
+# is written; with every video described it trains as without.
+run_fails("gave no descriptors.*p1_wave2.csv.*--strict" train --dataset "${WORK}/empty/manifest.csv" --codebook 8 --C 10 --strict on
+          --model "${WORK}/strict.yml")
+if(EXISTS "${WORK}/strict.yml")
+  message(FATAL_ERROR "train --strict on wrote a model although a video gave no descriptors")
+endif()
+run_ok(train --dataset "${WORK}/empty/manifest.csv" --codebook 8 --C 10 --model "${WORK}/lenient.yml")
+if(NOT ERR MATCHES "warning: 1 of 48 videos gave no descriptors.*p1_wave2.csv" OR NOT EXISTS "${WORK}/lenient.yml")
+  message(FATAL_ERROR "train without --strict should warn, naming the video, and write the model:\n${ERR}")
+endif()
+run_ok(train --dataset "${WORK}/data/manifest.csv" --codebook 8 --C 10 --strict on --model "${WORK}/strict.yml")
+if(NOT EXISTS "${WORK}/strict.yml" OR ERR MATCHES "no descriptors")
+  message(FATAL_ERROR "train --strict on with every video described:\n${ERR}")
+endif()
+# A video that cannot be read at all: left out with a warning, or under --strict on an error
+# naming it, before any model is written.
+file(COPY "${WORK}/data/" DESTINATION "${WORK}/broken")
+file(WRITE "${WORK}/broken/tracks/p2_wave1.csv" "not,a,tracks,file\n1,2\n")
+run_ok(train --dataset "${WORK}/broken/manifest.csv" --codebook 8 --C 10 --model "${WORK}/broken.yml")
+if(NOT ERR MATCHES "warning: [^\n]*p2_wave1.csv: left out")
+  message(FATAL_ERROR "train does not name the unreadable video:\n${ERR}")
+endif()
+run_fails("1 of 48 videos failed \\(--strict on; no model written\\): [^\n]*p2_wave1.csv" train --dataset "${WORK}/broken/manifest.csv"
+          --codebook 8 --C 10 --strict on --model "${WORK}/broken_strict.yml")
+if(EXISTS "${WORK}/broken_strict.yml")
+  message(FATAL_ERROR "train --strict on wrote a model although a video failed")
 endif()
