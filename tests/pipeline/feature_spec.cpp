@@ -5,6 +5,8 @@
 #include <kintraj/pipeline/online_recognizer.hpp>
 #include <kintraj/testing/synthetic_gestures.hpp>
 
+#include "pipeline/skeletons.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -28,28 +30,6 @@ trajectory curved_track(std::int64_t id, int start, int n, double phase) {
     t.points.emplace_back(0.1 * std::cos(a) + 0.002 * i, 0.08 * std::sin(1.3 * a), 2.0 + 0.01 * std::sin(0.7 * a + phase));
   }
   return t;
-}
-
-/// A 20-joint skeleton (Kinect v1 ids; 0 hip centre, 2 shoulder centre, 4 and 8 the
-/// shoulders) over `n` frames, the joints 5-7 (left arm) drawing a circle.
-std::vector<trajectory> skeleton(int n) {
-  std::vector<trajectory> out;
-  for (int j = 0; j < 20; ++j) {
-    trajectory t;
-    t.id = j;
-    for (int i = 0; i < n; ++i) {
-      Eigen::Vector3d p(0.02 * (j % 5) - 0.04, 0.05 * j - 0.3, 2.5 + 0.003 * j);
-      if (j == 4) p = {-0.2, 0.4, 2.5};
-      if (j == 8) p = {0.2, 0.4, 2.5};
-      if (j == 2) p = {0, 0.45, 2.5};
-      if (j == 0) p = {0, 0, 2.5};
-      if (j >= 5 && j <= 7) p += (j - 4) * 0.1 * Eigen::Vector3d(std::cos(0.2 * i), std::sin(0.2 * i), 0.1 * std::sin(0.1 * i));
-      p += 0.001 * Eigen::Vector3d(std::sin(0.3 * i + j), std::cos(0.5 * i), 0);  // the whole body sways a little
-      t.points.push_back(p);
-    }
-    out.push_back(std::move(t));
-  }
-  return out;
 }
 
 /// Equal sizes and equal entries (Eigen's == asserts on different sizes).
@@ -133,7 +113,7 @@ TEST_CASE("the row of two features is the two single-feature rows side by side, 
 }
 
 TEST_CASE("body-frame features are the camera features of the tracks in the body frame", "[pipeline]") {
-  const std::vector<trajectory> tracks = skeleton(45);
+  const std::vector<trajectory> tracks = testing_support::skeleton_video(45);
   const auto frame = kinematics::estimate_body_frame(tracks);
   pipeline::feature_spec s;
   s.features = "bkin,pos,disp,shape,kin";

@@ -4,6 +4,8 @@
 #include <kintraj/pipeline/video_descriptors.hpp>
 #include <kintraj/testing/synthetic_gestures.hpp>
 
+#include "pipeline/skeletons.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -16,31 +18,11 @@ using namespace kintraj;
 
 namespace {
 
-/// A 20-joint skeleton (Kinect v1 ids: 0 hip centre, 2 shoulder centre, 4 and 8 the
-/// shoulders) over `n` frames whose left arm (joints 5-7) draws gesture `g`: a circle (0) or
-/// a horizontal swipe (1), at a speed and size set by `seed`.
+/// The skeleton of gesture `g` (0 circle, 1 swipe) at a speed and size set by `seed`.
 std::vector<trajectory> model_skeleton_video(int g, int seed, int n = 61) {
-  const double w = 0.15 + 0.02 * (seed % 5), size = 0.08 + 0.01 * (seed % 3);
-  std::vector<trajectory> out;
-  for (int j = 0; j < 20; ++j) {
-    trajectory t;
-    t.id = j;
-    for (int i = 0; i < n; ++i) {
-      Eigen::Vector3d p(0.02 * (j % 5) - 0.04, 0.05 * j - 0.3, 2.5 + 0.003 * j);
-      if (j == 4) p = {-0.2, 0.4, 2.5};
-      if (j == 8) p = {0.2, 0.4, 2.5};
-      if (j == 2) p = {0, 0.45, 2.5};
-      if (j == 0) p = {0, 0, 2.5};
-      const double a = w * i + 0.3 * seed;
-      const Eigen::Vector3d arm = g == 0 ? Eigen::Vector3d(std::cos(a), std::sin(a), 0.1 * std::sin(0.5 * a))
-                                         : Eigen::Vector3d(1.5 * std::sin(a), 0.05 * std::sin(3 * a), 0.02 * a);
-      if (j >= 5 && j <= 7) p += (j - 4) * size * arm;
-      p += 0.001 * Eigen::Vector3d(std::sin(0.3 * i + j + seed), std::cos(0.5 * i), 0);
-      t.points.push_back(p);
-    }
-    out.push_back(std::move(t));
-  }
-  return out;
+  return testing_support::skeleton_video(n, g == 0 ? testing_support::skeleton_gesture::circle
+                                                   : testing_support::skeleton_gesture::swipe,
+                                         0.15 + 0.02 * (seed % 5), 0.08 + 0.01 * (seed % 3), seed);
 }
 
 /// A classifier fitted on `videos` (labels `y`, two classes), k = 6, one C.
