@@ -109,17 +109,21 @@ run_result run(const std::vector<std::string>& args, const fs::path& work, doubl
   run_result r;
   int st = 0;
   const double limit = kill_after > 0 ? kill_after : timeout_s;
+  // A SIGINT / SIGTERM is sent `kill_after` seconds after the program has installed its
+  // handler, not after its start: before the handler (the dynamic loader and static
+  // initialisation, which take a good part of a short run on a loaded machine) it dies by the
+  // default action with nothing written yet, which is not what the signal runs test; and
+  // counting from the start let a run that went faster than the reference run (the load
+  // dropped) finish before every signal.
+  const bool from_handler = kill_after > 0 && signal != SIGKILL;
   for (;;) {
     const pid_t w = waitpid(pid, &st, WNOHANG);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (w == pid) break;
     if (r.handler_seconds < 0 && catches(pid, SIGINT)) r.handler_seconds = r.seconds;
-    // A SIGINT / SIGTERM is sent only once the program has installed its handler: before
-    // that (the dynamic loader and static initialisation, which take a good part of a short
-    // run on a loaded machine) it dies by the default action with nothing written yet, which
-    // is not what the signal runs test.
-    const bool ready = kill_after <= 0 || signal == SIGKILL || catches(pid, signal) || r.seconds > timeout_s;
-    if (r.seconds > limit && ready) {
+    const bool ready = !from_handler || (r.handler_seconds >= 0 && catches(pid, signal));
+    const double elapsed = from_handler ? (ready ? r.seconds - r.handler_seconds : 0) : r.seconds;
+    if ((elapsed > limit && ready) || r.seconds > timeout_s) {
       kill(pid, kill_after > 0 && r.seconds <= timeout_s ? signal : SIGKILL);
       waitpid(pid, &st, 0);
       r.timed_out = kill_after <= 0 || r.seconds > timeout_s;
@@ -672,10 +676,12 @@ int atomic_test(const fs::path& work, const std::string& prog) {
   for (int k = 0; k < 8; ++k) {
     const int sig = k % 2 ? SIGTERM : SIGINT;
     for (const auto& p : outputs) fs::remove(p);
-    // Moments over the part of the run after the handler is installed (the full run's).
-    const double f = k < 2 ? U(rng) : 0.85 + 0.2 * U(rng);
+    // Moments over the part of the run after the handler is installed (as long as the full
+    // run's), counted from this run's handler: half in the first 70 %, half near the end
+    // (where the outputs are written and renamed).
+    const double f = k < 4 ? 0.7 * U(rng) : 0.85 + 0.2 * U(rng);
     const double from = std::max(0.0, full.handler_seconds);
-    const run_result r = run(args, work, 300, std::max(0.01, from + f * (full.seconds - from)), sig);
+    const run_result r = run(args, work, 300, std::max(0.01, f * (full.seconds - from)), sig);
     if (r.signalled || (r.status != 0 && r.status != 128 + sig)) {
       std::printf("FAIL %s at %.3f s: %s %d, expected exit %d or 0\n", strsignal(sig), r.seconds,
                   r.signalled ? "killed by signal" : "exit", r.status, 128 + sig);
