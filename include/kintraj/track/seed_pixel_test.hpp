@@ -1,0 +1,107 @@
+#ifndef KINTRAJ_TRACK_SEED_PIXEL_TEST_HPP
+#define KINTRAJ_TRACK_SEED_PIXEL_TEST_HPP
+
+/// \file
+/// `seed_pixel_test`: for a fixed camera, is a track a static surface point that the flow let
+/// drift?  Decided by what its first pixel sees over the track's frames, not by the track.
+
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <cstddef>
+
+#include "kintraj/core/error.hpp"
+#include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/core/sensor_noise.hpp"
+#include "kintraj/core/trajectory.hpp"
+
+namespace kintraj::track {
+
+/// A static-camera test on the track's seed pixel.  With the camera fixed, the pixel where a
+/// track starts sees the same surface for the whole track when the tracked point is static,
+/// however far noisy flow lets the track's own pixel path drift; when the point moves, the seed
+/// pixel soon sees something else (another part of the surface, the background behind it).
+/// So, with m_k the means over the (2r+1) x (2r+1) patch around the seed pixel x_0 (clamped
+/// to the image; NaN depths left out) in the track's k-th frame: the track is static when for
+/// every k = 1..n-1
+///   |m_k(I) - m_0(I)| <= intensity_change, and
+///   |m_k(Z) - m_0(Z)| <= z_score * sqrt(1/N_0 + 1/N_k) * sigma_z(m_0(Z))
+/// (N the patch's pixels with depth; the difference of two means of N independent readings),
+/// and depth neither appears nor vanishes in the patch.  Static points fail the depth bound with
+/// probability about 1 - Phi(z_score) per frame (1e-3 at 3.09); `intensity_change` 0.03 is half
+/// the motion region's per-pixel 0.06 (`flow::motion_region_params`), the patch mean being three
+/// times steadier than a pixel.  Measured (docs/results.md, "Robust recognition"): on the
+/// renderer's wall at 2x Kinect v1 noise it tells 155 of 164 drifting static tracks from 231 of
+/// 231 moving ones.  Only for a fixed camera: a moving camera changes every pixel.
+/// Laws (tests/track/seed_pixel_test.cpp): a static noisy scene gives static tracks whatever
+/// their pixel paths; a textured surface translating across the image, or one moving in depth,
+/// gives moving ones; depth vanishing at the seed pixel is a change; a track of fewer than two
+/// points is static; a track without pixels is never called static (nothing to look at).
+struct seed_pixel_test {
+  sensor_noise noise{};          ///< axial depth noise (Kinect v1; `scale` as calibrated per video)
+  double z_score = 3.09;         ///< one-sided normal quantile of the depth bound
+  float intensity_change = 0.03f;  ///< largest change of the patch's mean intensity (intensity in [0, 1])
+  int radius_px = 1;             ///< patch half-size r: (2r+1)^2 pixels
+
+  /// Throws `invalid_argument` on a bad noise model or a negative / NaN parameter.
+  void validate() const {
+    noise.validate();
+    if (!(z_score > 0) || !(intensity_change > 0) || radius_px < 0)
+      throw invalid_argument("seed_pixel_test: z_score and intensity_change must be > 0, radius_px >= 0");
+  }
+
+  /// Whether `t` is a static point: `frame(k)` is the frame of the track's point k
+  /// (k = 0..points.size()-1), all of one size.  Throws `invalid_argument` when a frame's size
+  /// differs from the first.
+  template <class FrameAt>
+    requires std::invocable<FrameAt&, std::size_t>
+  bool is_static(const trajectory& t, FrameAt&& frame) const {
+    if (t.pixels.empty() || t.pixels.size() != t.points.size()) return false;
+    if (t.points.size() < 2) return true;
+    const rgbd_frame& f0 = frame(std::size_t{0});
+    const int x0 = static_cast<int>(std::lround(t.pixels.front().x())), y0 = static_cast<int>(std::lround(t.pixels.front().y()));
+    const patch_mean a = mean_at(f0, x0, y0);
+    for (std::size_t k = 1; k < t.points.size(); ++k) {
+      const rgbd_frame& fk = frame(k);
+      if (fk.width() != f0.width() || fk.height() != f0.height())
+        throw invalid_argument("seed_pixel_test: the track's frames differ in size");
+      const patch_mean b = mean_at(fk, x0, y0);
+      if (std::abs(b.intensity - a.intensity) > intensity_change) return false;
+      if ((a.depth_count == 0) != (b.depth_count == 0)) return false;
+      if (a.depth_count > 0) {
+        const double sd = std::sqrt(1.0 / a.depth_count + 1.0 / b.depth_count) * noise.sigma_m(a.depth);
+        if (std::abs(b.depth - a.depth) > z_score * sd) return false;
+      }
+    }
+    return true;
+  }
+
+ private:
+  struct patch_mean {
+    double intensity = 0, depth = 0;
+    int depth_count = 0;
+  };
+
+  patch_mean mean_at(const rgbd_frame& f, int x0, int y0) const {
+    patch_mean m;
+    int n = 0;
+    for (int dy = -radius_px; dy <= radius_px; ++dy)
+      for (int dx = -radius_px; dx <= radius_px; ++dx) {
+        const int x = std::clamp(x0 + dx, 0, f.width() - 1), y = std::clamp(y0 + dy, 0, f.height() - 1);
+        m.intensity += f.intensity(x, y);
+        ++n;
+        const float z = f.depth_m(x, y);
+        if (std::isfinite(z) && z > 0) {
+          m.depth += z;
+          ++m.depth_count;
+        }
+      }
+    m.intensity /= n;
+    if (m.depth_count > 0) m.depth /= m.depth_count;
+    return m;
+  }
+};
+
+}  // namespace kintraj::track
+
+#endif  // KINTRAJ_TRACK_SEED_PIXEL_TEST_HPP

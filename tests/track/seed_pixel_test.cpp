@@ -1,0 +1,138 @@
+#include "kintraj/track/seed_pixel_test.hpp"
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "kintraj/core/camera.hpp"
+
+using namespace kintraj;
+using namespace kintraj::track;
+
+namespace {
+
+constexpr int W = 80, H = 60, n_frames = 16;
+
+// A fronto-parallel plane at depth z(k) whose texture (uniform noise in [0.2, 0.8] per pixel)
+// is shifted by shift(k) pixels to the right, with Kinect v1 depth noise x2 and intensity noise
+// of 0.01 drawn anew in every frame.
+template <class Z, class Shift>
+std::vector<rgbd_frame> plane_video(std::uint64_t seed, Z z, Shift shift) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> texture(0.2f, 0.8f);
+  std::vector<float> tex((W + n_frames * 4) * H);
+  for (auto& v : tex) v = texture(rng);
+  std::normal_distribution<double> g(0, 1);
+  sensor_noise noise;
+  noise.scale = 2;
+  std::vector<rgbd_frame> frames;
+  for (int k = 0; k < n_frames; ++k) {
+    rgbd_frame f;
+    f.camera = kinect_v1_camera<double>().scaled(0.125);
+    f.intensity = image<float>(W, H);
+    f.depth_m = image<float>(W, H);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const int tx = x - shift(k) + n_frames * 4 / 2;
+        f.intensity(x, y) = tex[static_cast<std::size_t>(y * (W + n_frames * 4) + tx)] + static_cast<float>(0.01 * g(rng));
+        f.depth_m(x, y) = static_cast<float>(z(k) + noise.sigma_m(z(k)) * g(rng));
+      }
+    frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+// A track seeded at (x, y) whose pixel path drifts by (dx, dy) per frame (what noisy flow does to a
+// static point), its points at depth 2 m.
+trajectory drifting(float x, float y, float dx, float dy) {
+  trajectory t;
+  for (int k = 0; k < n_frames; ++k) {
+    t.pixels.emplace_back(x + dx * k, y + dy * k);
+    t.points.emplace_back(0, 0, 2.0);
+  }
+  return t;
+}
+
+seed_pixel_test at_twice_the_noise() {
+  seed_pixel_test s;
+  s.noise.scale = 2;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("seed pixel test: a static noisy scene gives static tracks whatever their pixel paths", "[track]") {
+  const auto frames = plane_video(3, [](int) { return 2.5; }, [](int) { return 0; });
+  const seed_pixel_test s = at_twice_the_noise();
+  int fixed = 0, drifted = 0, tracks = 0;
+  for (int y = 4; y < H - 4; y += 4)
+    for (int x = 4; x < W - 8; x += 4) {
+      ++tracks;
+      fixed += s.is_static(drifting(x, y, 0, 0), [&](std::size_t k) -> const rgbd_frame& { return frames[k]; });
+      drifted += s.is_static(drifting(x, y, 0.3f, -0.2f), [&](std::size_t k) -> const rgbd_frame& { return frames[k]; });
+    }
+  INFO(fixed << " and " << drifted << " of " << tracks << " static");
+  // 15 frames at a 1e-3 false alarm each on the depth: about 98.5 % expected.
+  CHECK(fixed >= 0.95 * tracks);
+  CHECK(drifted == fixed);  // the seed pixel alone decides
+}
+
+TEST_CASE("seed pixel test: a surface moving across the image or in depth gives moving tracks", "[track]") {
+  const seed_pixel_test s = at_twice_the_noise();
+  const auto across = plane_video(4, [](int) { return 2.5; }, [](int k) { return k; });  // 1 px per frame
+  const auto toward = plane_video(5, [](int k) { return 2.5 - 0.01 * k; }, [](int) { return 0; });  // 1 cm per frame
+  int moving_across = 0, moving_toward = 0, tracks = 0;
+  for (int y = 4; y < H - 4; y += 4)
+    for (int x = 4; x < W - 8; x += 4) {
+      ++tracks;
+      const trajectory t = drifting(x, y, 1, 0);
+      moving_across += !s.is_static(t, [&](std::size_t k) -> const rgbd_frame& { return across[k]; });
+      moving_toward += !s.is_static(t, [&](std::size_t k) -> const rgbd_frame& { return toward[k]; });
+    }
+  INFO(moving_across << " and " << moving_toward << " of " << tracks << " moving");
+  CHECK(moving_across >= 0.97 * tracks);
+  CHECK(moving_toward == tracks);  // 15 cm of motion against a bound of ~2.8 cm (3.09 sqrt(2/9) sigma_z(2.5 m) at x2)
+}
+
+TEST_CASE("seed pixel test: depth vanishing at the seed pixel is a change, short and pixel-less tracks are decided", "[track]") {
+  auto frames = plane_video(6, [](int) { return 2.0; }, [](int) { return 0; });
+  const seed_pixel_test s = at_twice_the_noise();
+  const auto at = [&](std::size_t k) -> const rgbd_frame& { return frames[k]; };
+  const trajectory t = drifting(40, 30, 0, 0);
+  REQUIRE(s.is_static(t, at));
+  for (int y = 29; y <= 31; ++y)
+    for (int x = 39; x <= 41; ++x) frames[9].depth_m(x, y) = std::numeric_limits<float>::quiet_NaN();
+  CHECK_FALSE(s.is_static(t, at));
+
+  trajectory one = drifting(40, 30, 0, 0);
+  one.points.resize(1);
+  one.pixels.resize(1);
+  CHECK(s.is_static(one, at));
+  trajectory joints = t;  // a skeleton joint: no pixels to look at
+  joints.pixels.clear();
+  CHECK_FALSE(s.is_static(joints, at));
+
+  std::vector<rgbd_frame> mixed(frames.begin(), frames.end());
+  mixed[5].intensity = image<float>(W / 2, H / 2);
+  mixed[5].depth_m = image<float>(W / 2, H / 2);
+  CHECK_THROWS_AS(s.is_static(t, [&](std::size_t k) -> const rgbd_frame& { return mixed[k]; }), invalid_argument);
+}
+
+TEST_CASE("seed pixel test: parameters are validated", "[track]") {
+  seed_pixel_test s;
+  CHECK_NOTHROW(s.validate());
+  s.z_score = 0;
+  CHECK_THROWS_AS(s.validate(), invalid_argument);
+  s = {};
+  s.intensity_change = std::numeric_limits<float>::quiet_NaN();
+  CHECK_THROWS_AS(s.validate(), invalid_argument);
+  s = {};
+  s.radius_px = -1;
+  CHECK_THROWS_AS(s.validate(), invalid_argument);
+  s = {};
+  s.noise.scale = 0;
+  CHECK_THROWS_AS(s.validate(), invalid_argument);
+}
