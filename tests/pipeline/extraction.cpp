@@ -217,9 +217,12 @@ TEST_CASE("for_each_video visits every item once on its workers and passes the f
     for (const auto& s : seen) CHECK(s == 1);
   }
   std::atomic<int> calls{0};
+  // Items after the bad one take 5 ms, so the other worker cannot drain all 50 while the first
+  // throws (the first throw of a process can take a millisecond: unwind tables are loaded).
   CHECK_THROWS_WITH(pipeline::for_each_video(50, 2, [&](std::size_t i) {
                       ++calls;
                       if (i == 3) throw kintraj::file_error("v3", "bad frame");
+                      if (i > 3) std::this_thread::sleep_for(std::chrono::milliseconds(5));
                     }),
                     Contains("v3") && Contains("bad frame"));
   CHECK(calls < 50);  // the workers stopped taking new items
