@@ -67,11 +67,6 @@ struct descriptor_settings {
     return s;
   }
 
-  /// Reads the `descriptor` map of `fs` (`read_descriptor_section`, any model format) and
-  /// refuses what online recognition cannot reproduce; `file` names the model in errors.
-  static descriptor_settings read(const cv::FileStorage& fs, const std::filesystem::path& file) {
-    return from_spec(read_descriptor_section(fs, file), file);
-  }
   /// The settings of `s`, refusing (a `file_error` naming `file`) the body-frame features, a
   /// temporal pyramid and motion normalisation: the descriptors would silently differ from
   /// the training ones.
