@@ -1,6 +1,7 @@
 #include "kintraj/track/seed_pixel_test.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <vector>
@@ -119,6 +120,69 @@ TEST_CASE("seed pixel test: depth vanishing at the seed pixel is a change, short
   mixed[5].intensity = image<float>(W / 2, H / 2);
   mixed[5].depth_m = image<float>(W / 2, H / 2);
   CHECK_THROWS_AS(s.is_static(t, [&](std::size_t k) -> const rgbd_frame& { return mixed[k]; }), invalid_argument);
+}
+
+TEST_CASE("seed pixel register: streaming over the frames decides as the test does on the whole track", "[track]") {
+  // A plane that stands still for frames 0..7 and then moves 1 px per frame: tracks of 3..9
+  // points starting at every frame, so some end before the motion, some span it, some start in it.
+  const auto frames = plane_video(7, [](int) { return 2.5; }, [](int k) { return k < 8 ? 0 : k - 7; });
+  const seed_pixel_test s = at_twice_the_noise();
+  std::vector<trajectory> all;
+  std::int64_t id = 0;
+  for (int start = 0; start < n_frames - 2; ++start)
+    for (int n = 3; n <= 9 && start + n <= n_frames; n += 3)
+      for (int x = 6; x < W - 8; x += 9) {
+        trajectory t = drifting(static_cast<float>(x), 10.f + static_cast<float>(n), 0.2f, 0.1f);
+        t.points.resize(static_cast<std::size_t>(n));
+        t.pixels.resize(static_cast<std::size_t>(n));
+        t.id = id++;
+        t.start_frame = start;
+        all.push_back(std::move(t));
+      }
+  // The tracker's timeline: a track is live after step k for start <= k < end_frame, and is
+  // judged in step end_frame (or at the end of the stream).
+  const auto live_after = [&](int k) {
+    std::vector<trajectory> live;
+    for (const auto& t : all)
+      if (t.start_frame <= k && k < t.end_frame()) live.push_back(t);
+    return live;
+  };
+  seed_pixel_register r(s);
+  std::size_t judged = 0, agree = 0, static_count = 0;
+  const auto judge = [&](const trajectory& t) {
+    const bool batch = s.is_static(t, [&](std::size_t k) -> const rgbd_frame& { return frames[static_cast<std::size_t>(t.start_frame) + k]; });
+    ++judged;
+    agree += r.is_static(t) == batch;
+    static_count += batch;
+  };
+  r.enrol(live_after(0), frames[0]);
+  for (int k = 1; k < n_frames; ++k) {
+    r.observe(live_after(k - 1), frames[static_cast<std::size_t>(k)], k);
+    for (const auto& t : all)
+      if (t.end_frame() == k) judge(t);
+    r.enrol(live_after(k), frames[static_cast<std::size_t>(k)]);
+  }
+  for (const auto& t : all)
+    if (t.end_frame() == n_frames) judge(t);
+  INFO(judged << " tracks judged, " << static_count << " static, " << agree << " agree");
+  REQUIRE(judged == all.size());
+  CHECK(agree == judged);
+  CHECK(static_count > judged / 4);  // both kinds occur, so agreement means something
+  CHECK(static_count < judged * 3 / 4);
+  CHECK(r.size() == live_after(n_frames - 1).size());
+  r.enrol(std::vector<trajectory>{}, frames[0]);
+  CHECK(r.size() == 0);  // finished tracks are forgotten
+
+  trajectory stranger = all.front();
+  stranger.id = 1'000'000;
+  CHECK_FALSE(r.is_static(stranger));  // never enrolled: nothing was looked at
+  rgbd_frame small;
+  small.intensity = image<float>(W / 2, H / 2);
+  small.depth_m = image<float>(W / 2, H / 2);
+  CHECK_THROWS_AS(r.observe(std::vector<trajectory>{}, small, 1), invalid_argument);
+  seed_pixel_test bad;
+  bad.radius_px = -1;
+  CHECK_THROWS_AS(seed_pixel_register(bad), invalid_argument);
 }
 
 TEST_CASE("seed pixel test: parameters are validated", "[track]") {

@@ -9,6 +9,12 @@
 #include <cmath>
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <unordered_map>
+
+#include <Eigen/Core>
 
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
@@ -50,38 +56,49 @@ struct seed_pixel_test {
       throw invalid_argument("seed_pixel_test: z_score and intensity_change must be > 0, radius_px >= 0");
   }
 
+  /// The means over the patch around a seed pixel in one frame: what `unchanged` compares.
+  struct patch_mean {
+    double intensity = 0, depth = 0;
+    int depth_count = 0;  ///< pixels of the patch with depth
+  };
+
+  /// The patch means around pixel `seed` (rounded to the nearest pixel) in `f`.
+  patch_mean patch_at(const rgbd_frame& f, const Eigen::Vector2f& seed) const {
+    return mean_at(f, static_cast<int>(std::lround(seed.x())), static_cast<int>(std::lround(seed.y())));
+  }
+
+  /// Whether `b` (a later frame's patch) shows what `a` (the seed frame's) showed: the two
+  /// bounds of the class comment hold and depth neither appeared nor vanished.
+  bool unchanged(const patch_mean& a, const patch_mean& b) const {
+    if (std::abs(b.intensity - a.intensity) > intensity_change) return false;
+    if ((a.depth_count == 0) != (b.depth_count == 0)) return false;
+    if (a.depth_count > 0) {
+      const double sd = std::sqrt(1.0 / a.depth_count + 1.0 / b.depth_count) * noise.sigma_m(a.depth);
+      if (std::abs(b.depth - a.depth) > z_score * sd) return false;
+    }
+    return true;
+  }
+
   /// Whether `t` is a static point: `frame(k)` is the frame of the track's point k
   /// (k = 0..points.size()-1), all of one size.  Throws `invalid_argument` when a frame's size
-  /// differs from the first.
+  /// differs from the first.  (`seed_pixel_register` decides the same while frames stream by.)
   template <class FrameAt>
     requires std::invocable<FrameAt&, std::size_t>
   bool is_static(const trajectory& t, FrameAt&& frame) const {
     if (t.pixels.empty() || t.pixels.size() != t.points.size()) return false;
     if (t.points.size() < 2) return true;
     const rgbd_frame& f0 = frame(std::size_t{0});
-    const int x0 = static_cast<int>(std::lround(t.pixels.front().x())), y0 = static_cast<int>(std::lround(t.pixels.front().y()));
-    const patch_mean a = mean_at(f0, x0, y0);
+    const patch_mean a = patch_at(f0, t.pixels.front());
     for (std::size_t k = 1; k < t.points.size(); ++k) {
       const rgbd_frame& fk = frame(k);
       if (fk.width() != f0.width() || fk.height() != f0.height())
         throw invalid_argument("seed_pixel_test: the track's frames differ in size");
-      const patch_mean b = mean_at(fk, x0, y0);
-      if (std::abs(b.intensity - a.intensity) > intensity_change) return false;
-      if ((a.depth_count == 0) != (b.depth_count == 0)) return false;
-      if (a.depth_count > 0) {
-        const double sd = std::sqrt(1.0 / a.depth_count + 1.0 / b.depth_count) * noise.sigma_m(a.depth);
-        if (std::abs(b.depth - a.depth) > z_score * sd) return false;
-      }
+      if (!unchanged(a, patch_at(fk, t.pixels.front()))) return false;
     }
     return true;
   }
 
  private:
-  struct patch_mean {
-    double intensity = 0, depth = 0;
-    int depth_count = 0;
-  };
-
   patch_mean mean_at(const rgbd_frame& f, int x0, int y0) const {
     patch_mean m;
     int n = 0;
@@ -100,6 +117,83 @@ struct seed_pixel_test {
     if (m.depth_count > 0) m.depth /= m.depth_count;
     return m;
   }
+};
+
+/// `seed_pixel_test` for a tracker that sees each frame once: it remembers, for each live track
+/// (by id), its seed patch and the first frame whose patch changed, so a finished track is
+/// judged without keeping its frames.  Use, per frame k (k from 0, the tracker's frame index):
+/// `observe(live, f_k, k)` with the tracks alive before the tracker takes frame k, then the
+/// tracker's step (which may judge tracks: `is_static`), then `enrol(live, f_k)` with the
+/// tracks alive after it (new seeds enter, finished tracks leave).
+/// Law (tests/track/seed_pixel_test.cpp): for every track whose frames were all observed,
+/// `is_static(t)` equals `test.is_static(t, frames)`.
+class seed_pixel_register {
+ public:
+  explicit seed_pixel_register(const seed_pixel_test& test = {}) : test_(test) { test_.validate(); }
+
+  const seed_pixel_test& test() const noexcept { return test_; }
+
+  /// Compares frame `k` at the seed pixel of every enrolled track of `live` that has not
+  /// changed yet; records `k` as the first change where it differs.  Throws
+  /// `invalid_argument` when `f`'s size is not the size of the frames enrolled so far.
+  template <class Tracks>
+  void observe(const Tracks& live, const rgbd_frame& f, int k) {
+    check_size(f);
+    for (const trajectory& t : live) {
+      const auto it = entries_.find(t.id);
+      if (it == entries_.end() || it->second.first_change <= k || t.pixels.empty()) continue;
+      if (!test_.unchanged(it->second.seed, test_.patch_at(f, t.pixels.front()))) it->second.first_change = k;
+    }
+  }
+
+  /// Enrols the tracks of `live` not enrolled yet (their seed patch read in `f`, the frame
+  /// they start in) and forgets the enrolled tracks that `live` no longer holds.
+  template <class Tracks>
+  void enrol(const Tracks& live, const rgbd_frame& f) {
+    check_size(f);
+    ++generation_;
+    for (const trajectory& t : live) {
+      auto [it, fresh] = entries_.try_emplace(t.id);
+      if (fresh && !t.pixels.empty()) it->second.seed = test_.patch_at(f, t.pixels.front());
+      it->second.has_pixels = !t.pixels.empty();
+      it->second.generation = generation_;
+    }
+    std::erase_if(entries_, [&](const auto& e) { return e.second.generation != generation_; });
+  }
+
+  /// Whether `t` (an enrolled track, observed over all its frames) is static; false for a
+  /// track that is not enrolled or has no pixels (nothing was looked at).
+  bool is_static(const trajectory& t) const {
+    const auto it = entries_.find(t.id);
+    if (it == entries_.end() || !it->second.has_pixels || t.pixels.empty()) return false;
+    return it->second.first_change >= t.end_frame();
+  }
+
+  /// Tracks enrolled now.
+  std::size_t size() const noexcept { return entries_.size(); }
+
+ private:
+  struct entry {
+    seed_pixel_test::patch_mean seed{};
+    int first_change = std::numeric_limits<int>::max();
+    bool has_pixels = false;
+    std::uint64_t generation = 0;
+  };
+
+  void check_size(const rgbd_frame& f) {
+    if (width_ < 0) {
+      width_ = f.width();
+      height_ = f.height();
+    } else if (f.width() != width_ || f.height() != height_) {
+      throw invalid_argument("seed_pixel_register: a frame of " + std::to_string(f.width()) + "x" + std::to_string(f.height()) +
+                             " after frames of " + std::to_string(width_) + "x" + std::to_string(height_));
+    }
+  }
+
+  seed_pixel_test test_;
+  std::unordered_map<std::int64_t, entry> entries_;
+  std::uint64_t generation_ = 0;
+  int width_ = -1, height_ = -1;
 };
 
 }  // namespace kintraj::track
