@@ -396,9 +396,10 @@ int demo(const demo_options& d) {
               d.data.fps, total_frames);
   const pipeline::video_tracking_params& tp = d.tracking;
   const bool region_noise = tp.static_camera && tp.static_camera->noise;
-  std::printf("pipeline: scene flow (%s preset%s) -> dense trajectories (W = %d px, L = %d, static test %s) -> kinematic words (k = %d) -> %s SVM\n",
+  std::printf("pipeline: scene flow (%s preset%s) -> dense trajectories (W = %d px, L = %d, static test %s%s) -> kinematic words (k = %d) -> %s SVM\n",
               flow::to_string(tp.flow_preset), tp.static_camera ? (region_noise ? ", noise-aware static-camera motion region" : ", static-camera motion region") : "",
-              tp.sampling.stride_px, tp.pruning.length, tp.noise_aware ? "noise-aware" : "absolute spread", d.learning.codebook, d.learning.kernel.c_str());
+              tp.sampling.stride_px, tp.pruning.length, tp.noise_aware ? "noise-aware" : "absolute spread",
+              tp.uses_seed_test() ? " + seed pixel" : "", d.learning.codebook, d.learning.kernel.c_str());
   std::fflush(stdout);
 
   std::vector<learn::video_features> videos(specs.size());
@@ -437,6 +438,7 @@ int demo(const demo_options& d) {
   params.emplace_back("tracker_length", std::to_string(tp.pruning.length));
   params.emplace_back("static_test", tp.noise_aware ? "\"noise\"" : "\"spread\"");
   params.emplace_back("region_noise", region_noise ? "true" : "false");
+  params.emplace_back("seed_test", tp.uses_seed_test() ? "true" : "false");
   params.emplace_back("normalise", d.learning.desc.normalise ? "true" : "false");
   const auto e = pipeline::evaluate(videos, labels, subjects, classes, proto, std::move(folds), c, std::move(params));
   std::printf("\n");

@@ -24,17 +24,18 @@ namespace kintraj::cli {
 
 /// The option texts of `add_tracking_options`, applied by `apply_tracking_options`.
 struct tracking_texts {
-  std::string flow_preset, static_camera, static_test, region_noise;
+  std::string flow_preset, static_camera, static_test, region_noise, seed_test;
 };
 
 /// Adds --flow-preset, --track-stride, --track-length, --min-spread, --static-test,
-/// --static-camera and --region-noise to `app`; their defaults are the values `p` holds
+/// --static-camera, --region-noise and --seed-test to `app`; their defaults are the values `p` holds
 /// (the library default, or a program's own, e.g. the demo's fixed camera).
 inline void add_tracking_options(CLI::App& app, pipeline::video_tracking_params& p, tracking_texts& t) {
   t.flow_preset = flow::to_string(p.flow_preset);
   t.static_camera = p.static_camera ? "on" : "off";
   t.static_test = p.noise_aware ? "noise" : "spread";
   t.region_noise = p.static_camera && p.static_camera->noise ? "on" : "off";
+  t.seed_test = p.seed_test ? "on" : "off";
   add_flow_preset(app, t.flow_preset);
   add_track_stride(app, p.sampling.stride_px);
   add_track_length(app, p.pruning.length);
@@ -46,6 +47,10 @@ inline void add_tracking_options(CLI::App& app, pipeline::video_tracking_params&
       ->check(one_of({"on", "off"}));
   app.add_option("--region-noise", t.region_noise,
                  "Static-camera region threshold relative to the sensor noise (needs --static-camera on)")
+      ->check(one_of({"on", "off"}));
+  app.add_option("--seed-test", t.seed_test,
+                 "With --static-camera on: a track is also static when its first pixel sees the same surface "
+                 "throughout (the sensor's noise, calibrated; no effect without the static camera)")
       ->check(one_of({"on", "off"}));
 }
 
@@ -62,6 +67,7 @@ inline void apply_tracking_options(const tracking_texts& t, pipeline::video_trac
     p.static_camera->noise = region_noise ? std::optional<sensor_noise>(sensor_noise{}) : std::nullopt;
   }
   p.noise_aware = t.static_test == "noise" ? std::optional<track::noise_static_test>(track::noise_static_test{}) : std::nullopt;
+  p.seed_test = t.seed_test == "on" ? std::optional<track::seed_pixel_test>(track::seed_pixel_test{}) : std::nullopt;
   try {
     p.validate();
   } catch (const invalid_argument& e) {
@@ -126,6 +132,10 @@ inline pipeline::video_tracking_params tracking_over(const CLI::App& app, const 
       base.static_camera->noise.reset();
     }
     note("--region-noise", t.region_noise);
+  }
+  if (count("--seed-test")) {
+    base.seed_test = t.seed_test == "on" ? std::optional<track::seed_pixel_test>(track::seed_pixel_test{}) : std::nullopt;
+    note("--seed-test", t.seed_test);
   }
   try {
     base.validate();

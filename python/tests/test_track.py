@@ -159,3 +159,8 @@ def test_static_camera_tracks_a_moving_patch_at_its_speed():
     steps = np.concatenate([np.diff(tr.points, axis=0) for tr in tracks])
     np.testing.assert_allclose(np.median(steps, axis=0), [2 * 1.0 / f_px, 0, 0], atol=0.001)
     assert all(np.all(np.abs(tr.points[:, 2] - 1.0) < 0.05) for tr in tracks)  # on the patch, not the wall
+    # The seed-pixel test (on by default with the static camera) keeps the moving tracks: the
+    # patch leaves every seed pixel it covered.  Without it the tracker gives a superset.
+    plain = kintraj.track(frames, flow_preset="fast", static_camera=True, seed_test=False)
+    assert {tr.id for tr in tracks} <= {tr.id for tr in plain}
+    assert len(tracks) >= 0.9 * len(plain)

@@ -161,14 +161,16 @@ surface_counts count_surfaces(const kintraj::synth::video& v, int first, int las
 
 }  // namespace
 
-TEST_CASE("track_video with the noise-aware test keeps static surfaces out under Kinect v1 noise", "[track][slow]") {
+TEST_CASE("track_video with the noise-aware and seed-pixel tests keeps static surfaces out under Kinect v1 noise", "[track][slow]") {
   // A person drawing a ring in front of a wall at 2 m (person at 1.2 m) and at 4 m (person at
   // 2.5 m), the demo's static-camera motion region, the Kinect v1 model at 1 and 2 times its
   // noise; "moving" tracks are those on the body whose material point truly moves >= 1 cm RMS.
-  // Measured (docs/trajectories.md): at x1 the noise-aware test keeps 1.6 % and 2.6 % of its
-  // tracks on the wall and floor (the absolute 1 cm: 4.6 % and 96 %) and all moving ones; at x2
-  // 28 % and 80 % (absolute: 94 % and 88 %), the rest being wall points the flow drags along
-  // beside the moving arm, which no static test on the track can tell from lateral motion.
+  // Measured (docs/trajectories.md): the noise-aware test alone keeps 1.6 % and 2.6 % of its
+  // tracks on the wall and floor at x1 (the absolute 1 cm: 4.6 % and 96 %), but 20 % and 80 %
+  // at x2: wall points the noisy flow drags along beside the moving arm, which no test on the
+  // track's own path tells from lateral motion.  The seed-pixel test (on by default with the
+  // static camera) sees that their first pixel never changes: 0.8 % and 0 % at x1, 1.8 % and
+  // 8.7 % (2 of 23) at x2, with every moving track kept.
   for (const double wall : {2.0, 4.0})
     for (const double scale : {1.0, 2.0}) {
       kintraj::synth::sequence_spec s;
@@ -182,23 +184,30 @@ TEST_CASE("track_video with the noise-aware test keeps static surfaces out under
       absolute.flow_preset = kintraj::flow::preset::fast;
       absolute.static_camera = kintraj::flow::motion_region_params{};
       absolute.noise_aware.reset();
+      absolute.seed_test.reset();
       absolute.pruning.min_spread_m = 0.01;
       kintraj::pipeline::video_tracking_params aware = absolute;
       aware.noise_aware = kintraj::track::noise_static_test{};
-      const auto before = count_surfaces(v, first, last, absolute), after = count_surfaces(v, first, last, aware);
+      kintraj::pipeline::video_tracking_params seed = aware;
+      seed.seed_test = kintraj::track::seed_pixel_test{};
+      const auto before = count_surfaces(v, first, last, absolute), after = count_surfaces(v, first, last, aware),
+                 both = count_surfaces(v, first, last, seed);
       INFO("wall " << wall << " m, noise x" << scale << ": absolute 1 cm " << before.total << " tracks, " << before.on_static
                    << " static, " << before.moving << " moving; noise-aware " << after.total << ", " << after.on_static << ", "
-                   << after.moving);
-      const double static_before = static_cast<double>(before.on_static) / static_cast<double>(before.total);
-      const double static_after = static_cast<double>(after.on_static) / static_cast<double>(after.total);
+                   << after.moving << "; with the seed test " << both.total << ", " << both.on_static << ", " << both.moving);
+      const auto share = [](const surface_counts& c) { return static_cast<double>(c.on_static) / static_cast<double>(c.total); };
+      REQUIRE(both.total > 10);
       if (scale == 1.0) {
-        CHECK(static_after <= 0.05);
+        CHECK(share(after) <= 0.05);
         CHECK(after.moving >= 0.9 * static_cast<double>(before.moving));
       } else {
-        CHECK(static_after <= 0.95 * static_before);
+        CHECK(share(after) <= 0.95 * share(before));
         CHECK(after.on_static * 10 <= before.on_static);
         CHECK(after.moving >= 0.8 * static_cast<double>(before.moving));
       }
+      // The seed test: few static tracks at either noise, the moving ones kept.
+      CHECK(share(both) <= (wall == 4.0 && scale == 2.0 ? 0.10 : 0.05));
+      CHECK(both.moving >= 0.9 * static_cast<double>(after.moving));
     }
 }
 

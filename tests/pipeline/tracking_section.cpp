@@ -36,7 +36,10 @@ TEST_CASE("the tracking section round-trips the settings a program exposes", "[p
   b.noise_aware.reset();
   params c = b;
   c.static_camera->noise.reset();
-  for (const params& p : {a, b, c}) {
+  params d = c;
+  d.seed_test.reset();
+  REQUIRE(d.key() != c.key());
+  for (const params& p : {a, b, c, d}) {
     {
       cv::FileStorage fs(path.string(), cv::FileStorage::WRITE);
       kintraj::pipeline::write_tracking_section(fs, p);
@@ -64,6 +67,7 @@ TEST_CASE("the tracking section: absent is nullopt, older models read with the a
     CHECK_FALSE(old->noise_aware);  // before the noise-aware test
     REQUIRE(old->static_camera);
     CHECK_FALSE(old->static_camera->noise);
+    CHECK_FALSE(old->seed_test);  // before the seed-pixel test
   }
   ts_write_yaml(path, "%YAML:1.0\n---\ntracking:\n   flow_preset: quick\n   static_camera: 0\n   stride_px: 5\n   length: 15\n   min_spread_m: 0.03\n");
   {

@@ -105,6 +105,64 @@ TEST_CASE("video_tracker with the noise-aware test is noise_aware_pruning with t
   CHECK(tracker.statistics().verdicts == reference.statistics().verdicts);
 }
 
+TEST_CASE("video_tracker with the seed test drops exactly the accepted tracks its seed pixel calls static", "[pipeline]") {
+  // A person drawing a ring before a wall at 2 m, twice the Kinect v1 noise, the fixed camera:
+  // with the seed test the tracker accepts the tracks it accepts without it, less those that
+  // seed_pixel_test (at the calibrated noise) calls static over their own frames, and counts
+  // those as static.
+  kintraj::synth::sequence_spec s;
+  s.motion.kind = kintraj::synth::gesture::ring;
+  s.stage.distance_m = 1.2;
+  s.wall_distance_m = 2.0;
+  s.sensor = kintraj::synth::sensor_at(s.sensor, 2.0);
+  const kintraj::synth::video v(s);
+  std::vector<kintraj::rgbd_frame> frames;
+  for (int i = 10; i < std::min(v.size(), 36); ++i) frames.push_back(v.frame(i));
+  kintraj::pipeline::video_tracking_params with;
+  with.static_camera = kintraj::flow::motion_region_params{};
+  REQUIRE(with.seed_test);
+  REQUIRE(with.uses_seed_test());
+  kintraj::pipeline::video_tracking_params without = with;
+  without.seed_test.reset();
+  CHECK(with.key() != without.key());
+  const auto run = [&](const kintraj::pipeline::video_tracking_params& p, kintraj::track::tracker_statistics& st, double& scale) {
+    kintraj::pipeline::video_tracker<> tracker(p);
+    std::vector<kintraj::trajectory> out;
+    auto sink = [&](kintraj::trajectory&& x) { out.push_back(std::move(x)); };
+    for (const auto& f : frames) tracker.push(f, sink);
+    tracker.finish(sink);
+    st = tracker.statistics();
+    scale = tracker.noise_scale();
+    return out;
+  };
+  kintraj::track::tracker_statistics st_with, st_without;
+  double scale_with = 0, scale_without = 0;
+  const auto kept = run(with, st_with, scale_with);
+  const auto all = run(without, st_without, scale_without);
+  REQUIRE(scale_with == scale_without);
+  kintraj::track::seed_pixel_test test = *with.seed_test;
+  test.noise.scale *= scale_with;
+  std::vector<kintraj::trajectory> expected;
+  for (const auto& t : all)
+    if (!test.is_static(t, [&](std::size_t k) -> const kintraj::rgbd_frame& { return frames[static_cast<std::size_t>(t.start_frame) + k]; }))
+      expected.push_back(t);
+  INFO(all.size() << " tracks without the seed test, " << kept.size() << " with it, " << expected.size() << " expected");
+  REQUIRE(all.size() > 50);
+  CHECK(expected.size() < all.size());  // it removes some at this noise
+  CHECK(vt_same_tracks(kept, expected));
+  using kintraj::track::verdict;
+  CHECK(st_with.judged(verdict::static_track) == st_without.judged(verdict::static_track) + (all.size() - kept.size()));
+  CHECK(st_with.seeded == st_without.seeded);
+
+  // Without the static camera the seed test is not used: same key, same tracks.
+  kintraj::pipeline::video_tracking_params moving = with;
+  moving.static_camera.reset();
+  kintraj::pipeline::video_tracking_params moving_off = moving;
+  moving_off.seed_test.reset();
+  CHECK_FALSE(moving.uses_seed_test());
+  CHECK(moving.key() == moving_off.key());
+}
+
 TEST_CASE("video_tracker follows given flows exactly and refuses a flow of another size", "[pipeline]") {
   const Eigen::Vector3d t(0.015, 0.0, 0.0);
   const auto frames = translating_plane(5, t);
@@ -200,7 +258,10 @@ TEST_CASE("video_tracking_params::describe names every setting the programs expo
   p.noise_aware.reset();
   p.static_camera = kintraj::flow::motion_region_params{};
   CHECK(p.describe() ==
-        "flow preset realtime, track stride 4 px, track length 10 frames, static test spread (min spread 0.02 m), static camera on");
+        "flow preset realtime, track stride 4 px, track length 10 frames, static test spread (min spread 0.02 m), static camera on "
+        "(seed test on)");
   p.static_camera->noise = kintraj::sensor_noise{};
-  CHECK(p.describe().find("static camera on (region noise on)") != std::string::npos);
+  CHECK(p.describe().find("static camera on (region noise on, seed test on)") != std::string::npos);
+  p.seed_test.reset();
+  CHECK(p.describe().find("static camera on (region noise on, seed test off)") != std::string::npos);
 }

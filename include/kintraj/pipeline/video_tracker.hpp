@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -29,6 +30,7 @@
 #include "kintraj/track/dense_tracker.hpp"
 #include "kintraj/track/grid_sampling.hpp"
 #include "kintraj/track/noise_aware_pruning.hpp"
+#include "kintraj/track/seed_pixel_test.hpp"
 #include "kintraj/track/trajectory_pruning.hpp"
 
 namespace kintraj::pipeline {
@@ -58,7 +60,15 @@ struct video_tracking_params {
   /// `estimate_noise_scale` measures on the first two frames (a sensor noisier or quieter than
   /// the model; the frames must show a mostly static scene, as a fixed camera does).
   bool calibrate_noise = true;
+  /// With `static_camera` only (ignored without it): a track is also static when its seed
+  /// pixel sees the same surface over all its frames (track/seed_pixel_test.hpp): the static
+  /// points that noisy flow drags along, which no test on the track's own path can tell from
+  /// motion.  Its noise model is calibrated with the others.  On by default; nullopt = off.
+  std::optional<track::seed_pixel_test> seed_test = track::seed_pixel_test{};
   track::dense_tracker_options tracker{};
+
+  /// Whether the seed-pixel test is in use (`seed_test` with `static_camera`).
+  bool uses_seed_test() const noexcept { return seed_test.has_value() && static_camera.has_value(); }
 
   /// The default `pruning`: `trajectory_pruning{}` with a 3 cm static threshold.
   static track::trajectory_pruning default_pruning() {
@@ -73,20 +83,26 @@ struct video_tracking_params {
     pruning.validate();
     if (noise_aware) noise_aware->validate();
     if (static_camera && static_camera->noise) static_camera->noise->validate();
+    if (seed_test) seed_test->validate();
   }
 
   /// One line of the settings the programs expose (their tracker options, README "Options"),
   /// for a setup line: "flow preset fast, track stride 5 px, track length 15 frames, static
   /// test noise (Kinect v1 noise model), static camera off".  The spread test names its
-  /// threshold (`min spread 0.03 m`); the static camera its region-noise setting.
+  /// threshold (`min spread 0.03 m`); the static camera its region-noise and seed-test settings
+  /// ("static camera on (region noise on, seed test on)").
   std::string describe() const {
     char b[320];
     char test[80];
     if (noise_aware) std::snprintf(test, sizeof test, "noise (Kinect v1 noise model%s)", calibrate_noise ? ", calibrated on frames 0 and 1" : "");
     else std::snprintf(test, sizeof test, "spread (min spread %.6g m)", pruning.min_spread_m);
+    const char* camera = !static_camera                    ? "off"
+                         : static_camera->noise && seed_test ? "on (region noise on, seed test on)"
+                         : static_camera->noise              ? "on (region noise on, seed test off)"
+                         : seed_test                         ? "on (seed test on)"
+                                                             : "on (seed test off)";
     std::snprintf(b, sizeof b, "flow preset %s, track stride %d px, track length %d frames, static test %s, static camera %s",
-                  flow::to_string(flow_preset), sampling.stride_px, pruning.length, test,
-                  !static_camera ? "off" : static_camera->noise ? "on (region noise on)" : "on");
+                  flow::to_string(flow_preset), sampling.stride_px, pruning.length, test, camera);
     return b;
   }
 
@@ -120,16 +136,24 @@ struct video_tracking_params {
                     int(calibrate_noise));
       k += b;
     }
+    if (uses_seed_test()) {
+      const auto& q = *seed_test;
+      std::snprintf(b, sizeof b, "|seed=%.6g/%.6g/%.6g/%.6g:%.6g:%.6g:%d", q.noise.sigma_0_m, q.noise.sigma_2_per_m, q.noise.z0_m,
+                    q.noise.scale, q.z_score, static_cast<double>(q.intensity_change), q.radius_px);
+      k += b;
+    }
     return k;
   }
 };
 
 /// The pruning `video_tracking_params` asks for: `trajectory_pruning` (absolute static test),
-/// or `noise_aware_pruning` when `noise` is set.  One policy type, so every tracker of the
-/// pipeline has one type whatever the static test.
+/// or `noise_aware_pruning` when `noise` is set; then, when `seed` is set, an accepted track
+/// that `seed` (kept up to date by `video_tracker`) calls static is `static_track` too.  One
+/// policy type, so every tracker of the pipeline has one type whatever the static test.
 struct video_pruning {
   track::trajectory_pruning base{};
   std::optional<track::noise_static_test> noise;
+  std::shared_ptr<const track::seed_pixel_register> seed{};
 
   int max_steps() const noexcept { return base.max_steps(); }
   int min_steps() const noexcept { return base.min_steps(); }
@@ -139,7 +163,8 @@ struct video_pruning {
   }
   track::stop_reason check(const track::track_step& s) const noexcept { return base.check(s); }
   track::verdict judge(const trajectory& t) const {
-    return noise ? track::noise_aware_pruning{base, *noise}.judge(t) : base.judge(t);
+    const track::verdict v = noise ? track::noise_aware_pruning{base, *noise}.judge(t) : base.judge(t);
+    return v == track::verdict::accepted && seed && seed->is_static(t) ? track::verdict::static_track : v;
   }
 };
 static_assert(track::PruningPolicy<video_pruning>);
@@ -156,6 +181,8 @@ using video_dense_tracker = track::dense_tracker<track::grid_sampling, track::me
 /// Noise calibration (`calibrate_noise`, when a noise model is in use) needs frames 0 and 1,
 /// so the tracker starts at the second push: `live()` is empty after the first frame, and the
 /// trajectories are those of a tracker started on frame 0 (seeding depends on that frame only).
+/// With `uses_seed_test()` the tracker keeps a `seed_pixel_register` of its live tracks (a few
+/// numbers per track, no frames).
 /// A frame with no depth at any pixel ends nothing: the step from it has no flow (NaN), the
 /// tracks stop there and new ones start after it.  Frames must keep one size (else
 /// `invalid_argument` naming the frame).  Not thread-safe.
@@ -169,6 +196,11 @@ class video_tracker {
       : params_(p), solver_(std::move(energy), flow::parameters_for(p.flow_preset)) {
     params_.validate();
   }
+  // Not copyable: the tracker's pruning shares the seed register with this object.
+  video_tracker(const video_tracker&) = delete;
+  video_tracker& operator=(const video_tracker&) = delete;
+  video_tracker(video_tracker&&) = default;
+  video_tracker& operator=(video_tracker&&) = default;
 
   /// Pushes the next frame, solving the scene flow into it; finished, accepted tracks go to
   /// `sink`.  Returns the flow from the previous frame (nullptr for the first frame), valid
@@ -241,19 +273,28 @@ class video_tracker {
     if (tracker_) return;
     region_ = params_.static_camera;
     std::optional<track::noise_static_test> noise = params_.noise_aware;
-    if (params_.calibrate_noise && (noise || (region_ && region_->noise)))
-      if (const double s = estimate_noise_scale(*previous_, frame, noise ? noise->noise : *region_->noise); s > 0) {
+    std::optional<track::seed_pixel_test> seed;
+    if (params_.uses_seed_test()) seed = params_.seed_test;
+    if (params_.calibrate_noise && (noise || (region_ && region_->noise) || seed)) {
+      const sensor_noise& model = noise ? noise->noise : region_ && region_->noise ? *region_->noise : seed->noise;
+      if (const double s = estimate_noise_scale(*previous_, frame, model); s > 0) {
         noise_scale_ = s;
         if (noise) noise->noise.scale *= s;
         if (region_ && region_->noise) region_->noise->scale *= s;
+        if (seed) seed->noise.scale *= s;
       }
-    tracker_.emplace(params_.sampling, track::median_flow_motion{}, video_pruning{params_.pruning, noise}, params_.tracker);
+    }
+    if (seed) seeds_ = std::make_shared<track::seed_pixel_register>(*seed);
+    tracker_.emplace(params_.sampling, track::median_flow_motion{}, video_pruning{params_.pruning, noise, seeds_}, params_.tracker);
     tracker_->push(*previous_, sink);
+    if (seeds_) seeds_->enrol(tracker_->live(), *previous_);
   }
 
   template <class Sink>
   const scene_flow_field* advance(rgbd_frame frame, Sink& sink) {
+    if (seeds_) seeds_->observe(tracker_->live(), frame, tracker_->frame_index() + 1);
     tracker_->push(frame, flow_, nullptr, sink);
+    if (seeds_) seeds_->enrol(tracker_->live(), frame);
     previous_ = std::move(frame);
     ++frames_;
     return &flow_;
@@ -262,6 +303,7 @@ class video_tracker {
   video_tracking_params params_;
   flow::scene_flow_solver<Energy> solver_;
   std::optional<flow::motion_region_params> region_;
+  std::shared_ptr<track::seed_pixel_register> seeds_;  // shared with the tracker's video_pruning
   std::optional<video_dense_tracker> tracker_;
   std::optional<rgbd_frame> previous_;
   scene_flow_field flow_;

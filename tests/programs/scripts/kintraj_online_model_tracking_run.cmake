@@ -2,7 +2,7 @@
 # with the settings in the model's tracking section (how kintraj_gesture train tracked its
 # videos), says so in one line and prints them in the setup line; a tracker option given on
 # the command line overrides the model's and is named, the merged settings are what is checked
-# (--region-noise on alone over a static-camera model); a model trained on tracks files has no
+# (--region-noise on alone over a static-camera model; --seed-test off over it); a model trained on tracks files has no
 # tracking section and both programs say so (issue 18).
 file(REMOVE_RECURSE "${WORK}")
 include("${CMAKE_CURRENT_LIST_DIR}/run_checked.cmake")
@@ -64,15 +64,20 @@ run("${PROG_GESTURE}" train --dataset "${WORK}/data/manifest.csv" --fps 10 --cod
     --model "${WORK}/static.yml")
 set(MODEL "${WORK}/static.yml")
 online(err "${WORK}/static.csv" --region-noise on)
-if(NOT err MATCHES "tracking: from model [^\n]*static\\.yml; --region-noise given: on\n" OR NOT err MATCHES "static camera on \\(region noise on\\)\n")
+if(NOT err MATCHES "tracking: from model [^\n]*static\\.yml; --region-noise given: on\n" OR NOT err MATCHES "static camera on \\(region noise on, seed test on\\)\n")
   message(FATAL_ERROR "kintraj_online --region-noise on over a static-camera model:\n${err}")
 endif()
 execute_process(COMMAND "${PROG_GESTURE}" predict --model "${WORK}/static.yml" --fps 10 --sequence "${video}" --region-noise on
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message(STATUS "predict --sequence --region-noise on over a static-camera model: exit ${rc}\n${err}")
 if(NOT rc EQUAL 0 OR NOT err MATCHES "tracking: from model [^\n]*static\\.yml; --region-noise given: on\n"
-   OR NOT err MATCHES "static camera on \\(region noise on\\)\n")
+   OR NOT err MATCHES "static camera on \\(region noise on, seed test on\\)\n")
   message(FATAL_ERROR "predict --sequence --region-noise on over a static-camera model (${rc}):\n${out}\n${err}")
+endif()
+# --seed-test off over the same model: the model's static camera without the seed-pixel test.
+online(err "${WORK}/static_noseed.csv" --seed-test off)
+if(NOT err MATCHES "tracking: from model [^\n]*static\\.yml; --seed-test given: off\n" OR NOT err MATCHES "static camera on \\(seed test off\\)\n")
+  message(FATAL_ERROR "kintraj_online --seed-test off over a static-camera model:\n${err}")
 endif()
 # Over a model without the static camera it is still a usage error (exit 2), in both programs.
 foreach(program online gesture)
