@@ -442,6 +442,95 @@ TEST_CASE("the frame rate comes from camera.yaml, and a caller's overrides it", 
   CHECK(old.fps_source().find("assumed") == 0);
 }
 
+TEST_CASE("a camera file given is read as a found camera.yaml is, frame rate included", "[io]") {
+  temp_dir tmp;
+  const auto frames = random_frames(4, 16, 12);
+  io::write_sequence(tmp / "seq", frames, 30.0);  // the sequence's own camera.yaml says 30 fps
+  auto cam = frames[0].camera;
+  cam.fx *= 1.25;  // another camera than the sequence's own, so the file read is visible
+  fs::create_directories(tmp / "calib");
+  const fs::path file = tmp / "calib" / "cam.yaml";
+  io::write_camera(file, cam, 12.5);
+  io::rgbd_sequence s(tmp / "seq", {.camera_file = file});
+  CHECK(s.camera() == cam);
+  REQUIRE(s.camera_file());
+  CHECK(*s.camera_file() == file);
+  CHECK(s.camera_source() == "camera.yaml " + file.string() + " (given)");
+  CHECK(s.fps() == 12.5);
+  CHECK(s.fps_source() == "camera.yaml");
+  CHECK(s.timestamp(2) == Approx(0.16));
+  CHECK_THAT(s.setup(), Contains("(camera.yaml " + file.string() + " (given)); 12.5 fps (camera.yaml)"));
+  // The fps option wins over the file's rate; the file's rate wins over a sensor fps, and says so.
+  io::rgbd_sequence forced(tmp / "seq", {.camera_file = file, .fps = 15.0});
+  CHECK(forced.camera() == cam);
+  CHECK(forced.fps() == 15.0);
+  CHECK(forced.fps_source() == "given");
+  CHECK(forced.timestamp(3) == Approx(0.2));
+  io::rgbd_sequence own(tmp / "seq", {.camera_file = file, .sensor = "kinect-v1", .sensor_fps = 10.0});
+  CHECK(own.camera() == cam);
+  CHECK(own.fps() == 12.5);
+  CHECK(own.fps_source() == "camera.yaml, not the sensor fps given (10)");
+  // A file without fps: neither the sequence's own camera.yaml (30) nor a silent guess.
+  io::write_camera(file, cam);
+  io::rgbd_sequence old(tmp / "seq", {.camera_file = file});
+  CHECK(old.fps() == 30.0);
+  CHECK(old.fps_source() == "assumed: camera.yaml has no fps");
+  CHECK(io::rgbd_sequence(tmp / "seq", {.camera_file = file, .sensor_fps = 10.0}).fps_source() == "sensor fps given");
+  // A file list and the TUM layout take it too; the TUM timestamps give way to the file's rate.
+  io::write_camera(file, cam, 12.5);
+  io::rgbd_sequence list({{tmp / "seq" / "rgb" / "000000.png", tmp / "seq" / "depth" / "000000.png"},
+                          {tmp / "seq" / "rgb" / "000001.png", tmp / "seq" / "depth" / "000001.png"}},
+                         {.camera_file = file});
+  CHECK(list.camera() == cam);
+  CHECK(list.fps() == 12.5);
+  CHECK(list.timestamp(1) == Approx(0.08));
+  write_tum(tmp / "tum", frames);
+  io::rgbd_sequence tum(tmp / "tum", {.camera_file = file});
+  CHECK(tum.camera_source() == "camera.yaml " + file.string() + " (given)");
+  CHECK(tum.fps() == 12.5);
+  CHECK(tum.timestamp(1) == Approx(1000 + 1 / 30.0));
+  CHECK(tum.frame(1).camera == cam);
+  require_same_pixels(tum.frame(1), frames[1]);
+}
+
+TEST_CASE("a camera file given that cannot be read is a camera setup error naming it", "[io]") {
+  temp_dir tmp;
+  const auto frames = random_frames(2, 16, 12);
+  io::write_sequence(tmp / "seq", frames, 30.0);
+  // Missing, malformed, without a key, with a bad frame rate: a camera_setup_error (a file_error)
+  // naming the file given, not the sequence's own camera.yaml read in its place.
+  const auto refused = [&](const fs::path& file, const std::string& problem) {
+    INFO(file.string() << ": " << problem);
+    try {
+      io::rgbd_sequence s(tmp / "seq", {.camera_file = file});
+      FAIL("opened with " << s.camera_source());
+    } catch (const io::camera_setup_error& e) {
+      CHECK(e.path() == file);
+      CHECK_THAT(e.what(), Contains(file.string()) && Contains(problem));
+    }
+  };
+  refused(tmp / "nowhere.yaml", "not found");
+  write_text(tmp / "garbage.yaml", "fx: [1, 2\n");
+  refused(tmp / "garbage.yaml", "not an OpenCV FileStorage file");
+  write_text(tmp / "no_fy.yaml", "%YAML:1.0\nfx: 20.\ncx: 7.5\ncy: 5.5\ndepth_scale: 1000.\n");
+  refused(tmp / "no_fy.yaml", "missing key 'fy'");
+  write_text(tmp / "bad_fps.yaml", "%YAML:1.0\nfx: 20.\nfy: 20.\ncx: 7.5\ncy: 5.5\ndepth_scale: 1000.\nfps: -3\n");
+  refused(tmp / "bad_fps.yaml", "key 'fps'");
+  // Intrinsics for another image size, given as a file: refused, saying where they came from.
+  io::write_camera(tmp / "big.yaml", kintraj::kinect_v1_camera<double>(), 30.0);
+  CHECK_THROWS_WITH(io::rgbd_sequence(tmp / "seq", {.camera_file = tmp / "big.yaml"}),
+                    Contains("principal point") && Contains((tmp / "big.yaml").string() + " (given)"));
+  // A camera and a camera file both given: no silent choice between them.
+  io::write_camera(tmp / "good.yaml", frames[0].camera, 30.0);
+  CHECK_THROWS_AS(io::rgbd_sequence(tmp / "seq", {.camera = frames[0].camera, .camera_file = tmp / "good.yaml"}),
+                  kintraj::invalid_argument);
+  CHECK_THROWS_WITH(io::rgbd_sequence(tmp / "seq", {.camera = frames[0].camera, .camera_file = tmp / "good.yaml"}),
+                    Contains("camera") && Contains("camera_file") && Contains("not both"));
+  CHECK_THROWS_AS(io::rgbd_sequence(io::frame_files_from_pairs({tmp / "seq" / "rgb" / "000000.png", tmp / "seq" / "depth" / "000000.png"}),
+                                    {.camera = frames[0].camera, .camera_file = tmp / "good.yaml"}),
+                  kintraj::invalid_argument);
+}
+
 TEST_CASE("a sensor fps serves sequences that state no frame rate, and their own rate wins", "[io]") {
   temp_dir tmp;
   const auto frames = random_frames(4, 16, 12);

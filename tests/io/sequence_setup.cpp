@@ -118,3 +118,30 @@ TEST_CASE("survey_sequences refuses a folder whose camera is unknown, naming it,
   CHECK_THROWS_WITH(io::survey_sequences({tmp / "square"}, {.sensor = "kinect-v1"}), Contains("square") && Contains("not a scaled"));
   CHECK_THROWS_WITH(io::survey_sequences({tmp / "good"}, {.sensor = "kinect"}), Contains("good") && Contains("unknown sensor 'kinect'"));
 }
+
+TEST_CASE("survey_sequences names a camera file given, with its frame rate, and refuses one it cannot read", "[io]") {
+  kintraj::testing_support::temp_dir tmp;
+  write_setup_test_sequence(tmp / "a", 16, 12, 30);  // its own camera.yaml, which the given file replaces
+  write_setup_test_sequence(tmp / "b", 16, 12, 30, false);
+  const auto cam = kintraj::kinect_v1_camera<double>().scaled(16 / 640.0);
+  const fs::path file = tmp / "calib.yaml";
+  io::write_camera(file, cam, 10.0);
+  const auto s = io::survey_sequences({tmp / "a", tmp / "b"}, {.camera_file = file});
+  CHECK(s.unopened.empty());
+  REQUIRE(s.setups.size() == 1);
+  CHECK(s.setups[0].folders.size() == 2);
+  CHECK(s.setups[0].camera_source == "camera.yaml " + file.string() + " (given)");
+  CHECK(s.setups[0].fps == 10);
+  CHECK(s.setups[0].fps_source == "camera.yaml");
+  CHECK_THAT(s.setups[0].describe(), Contains("2 sequences of 16x12") && Contains("(given)); 10 fps (camera.yaml)"));
+  // A given file that cannot be read is a setting to fix before any work, not one bad video each.
+  kintraj::testing_support::write_text(tmp / "broken.yaml", "%YAML:1.0\nfx: 20.\n");
+  try {
+    (void)io::survey_sequences({tmp / "a", tmp / "b"}, {.camera_file = tmp / "broken.yaml"});
+    FAIL("a broken camera file was accepted");
+  } catch (const io::camera_setup_error& e) {
+    CHECK(e.path() == tmp / "broken.yaml");
+    CHECK_THAT(e.what(), Contains("missing key 'fy'"));
+  }
+  CHECK_THROWS_AS(io::survey_sequences({tmp / "a"}, {.camera = cam, .camera_file = file}), io::camera_setup_error);
+}

@@ -66,8 +66,16 @@ struct frame_files {
 /// `rgbd_sequence` for the order in which they are looked for.
 struct sequence_options {
   sequence_layout layout = sequence_layout::automatic;
-  /// Overrides the camera.yaml of the sequence.
+  /// A camera (intrinsics and depth scale) used in place of any camera.yaml; the frame rate then
+  /// comes from the options, TUM timestamps or the sensor.  Not with `camera_file`.
   std::optional<pinhole_camera<double>> camera = std::nullopt;
+  /// A camera file (camera.yaml format, any name: `--camera FILE`) used in place of the one the
+  /// folder search would find, read with `read_camera_file` and handled as a found one: its
+  /// `fps` is the sequence's own rate, `camera_file()` returns it, `camera_source()` says
+  /// "camera.yaml <path> (given)".  A file that cannot be read is a `camera_setup_error`
+  /// naming it.  Setting both `camera` and `camera_file` is an `invalid_argument` (no silent
+  /// choice between two cameras).
+  std::optional<std::filesystem::path> camera_file = std::nullopt;
   /// A named sensor (`sensor_model_named`: kinect-v1, kinect-v2, tum) whose defaults,
   /// scaled to the frame size, serve when no camera.yaml is found.
   std::optional<std::string> sensor = std::nullopt;
@@ -91,6 +99,9 @@ struct sequence_options {
 class camera_setup_error : public file_error {
  public:
   using file_error::file_error;
+  /// The error `e` (its file, line and message) as a camera setup error: a camera file given
+  /// that cannot be read.
+  explicit camera_setup_error(const file_error& e) : file_error(e) {}
 };
 
 /// (first index, second index) pairs matched by `associate_by_time`.
@@ -230,17 +241,18 @@ inline std::vector<frame_files> frame_files_from_pairs(const std::vector<std::fi
 /// frames are decoded only by `frame(i)` / `next()`, so long sequences never sit
 /// in memory.  Models `SizedFrameSource`.
 ///
-/// Camera: `options.camera` if given, else the nearest camera.yaml in the folder or
-/// any folder above it (`find_camera_file`), else the named `options.sensor` scaled to
-/// the frame size, else, for the TUM layout only, TUM's documented defaults (depth in
+/// Camera: `options.camera` if given, else the camera file `options.camera_file` if given
+/// (read as a found camera.yaml is, frame rate included), else the nearest camera.yaml in the
+/// folder or any folder above it (`find_camera_file`), else the named `options.sensor` scaled
+/// to the frame size, else, for the TUM layout only, TUM's documented defaults (depth in
 /// 1/5000 m); anything else is a `file_error` asking for one of them (a folder of PNGs
 /// says nothing about its depth units, and a wrong guess puts the scene 5 times too far).
 /// The camera's principal point must lie inside the first frame (intrinsics for another
 /// image size are refused).  The folder of a file list is the folder of its first colour file.
 ///
-/// Frame rate: `options.fps`, else camera.yaml's `fps`, else the TUM lists' timestamps
-/// (frames / duration), else `options.sensor_fps`, else the sensor's, else 30 (`fps_source()`
-/// then says it was assumed).
+/// Frame rate: `options.fps`, else camera.yaml's `fps` (the given camera file's or the one
+/// found), else the TUM lists' timestamps (frames / duration), else `options.sensor_fps`, else
+/// the sensor's, else 30 (`fps_source()` then says it was assumed).
 /// `setup()` describes both in one line for programs to print.
 ///
 /// A camera that cannot be set up is a `camera_setup_error` (a `file_error`).  Errors are
@@ -292,14 +304,15 @@ class rgbd_sequence {
   sequence_layout layout() const noexcept { return layout_; }
   const std::filesystem::path& folder() const noexcept { return folder_; }
   const pinhole_camera<double>& camera() const noexcept { return camera_; }
-  /// The camera.yaml used, or nullopt when the camera came from the caller or a sensor model.
+  /// The camera.yaml used (`options.camera_file`, or the one found), or nullopt when the camera
+  /// came from the caller (`options.camera`) or a sensor model.
   const std::optional<std::filesystem::path>& camera_file() const noexcept { return camera_file_; }
   /// Width and height of the first frame, pixels, as its file header announces them.
   std::pair<int, int> frame_size() const noexcept { return size_; }
   /// Frames per second (see the class comment for where it comes from).
   double fps() const noexcept { return fps_; }
-  /// Where the camera came from: "given", "camera.yaml <path>", "sensor <name>" or
-  /// "TUM defaults".
+  /// Where the camera came from: "given" (`options.camera`), "camera.yaml <path> (given)"
+  /// (`options.camera_file`), "camera.yaml <path>" (found), "sensor <name>" or "TUM defaults".
   const std::string& camera_source() const noexcept { return camera_source_; }
   /// Where the frame rate came from: "given", "camera.yaml", "timestamps", "sensor fps
   /// given" (`options.sensor_fps`), "sensor <name>" or "assumed[: camera.yaml has no fps]"
@@ -363,6 +376,9 @@ class rgbd_sequence {
 
  private:
   void check_options() const {
+    if (options_.camera && options_.camera_file)
+      throw invalid_argument("rgbd_sequence: camera and camera_file both given (" + options_.camera_file->string() +
+                             "); give one, not both");
     if (options_.fps && !(*options_.fps > 0 && std::isfinite(*options_.fps)))
       throw invalid_argument("rgbd_sequence: fps must be finite and > 0");
     if (options_.sensor_fps && !(*options_.sensor_fps > 0 && std::isfinite(*options_.sensor_fps)))
@@ -441,12 +457,19 @@ class rgbd_sequence {
       options_.camera->validate();
       camera_ = *options_.camera;
       camera_source_ = "given";
-    } else if (const auto p = find_camera_file(folder_)) {
-      const auto c = read_camera_file(*p);
+    } else if (const auto p = options_.camera_file ? options_.camera_file : find_camera_file(folder_)) {
+      camera_file_contents c;
+      try {
+        c = read_camera_file(*p);
+      } catch (const file_error& e) {
+        // A file given is a setting to fix before any work; a folder's own is one bad folder.
+        if (options_.camera_file) throw camera_setup_error(e);
+        throw;
+      }
       camera_ = c.camera;
       file_fps = c.fps;
       camera_file_ = *p;
-      camera_source_ = "camera.yaml " + p->string();
+      camera_source_ = "camera.yaml " + p->string() + (options_.camera_file ? " (given)" : "");
     } else if (sensor) {
       try {
         camera_ = sensor->camera_for(size_.first, size_.second);

@@ -32,7 +32,8 @@ struct sequence_setup {
   pinhole_camera<double> camera;       ///< intrinsics (pixels) and depth_scale (units per metre)
   double fps = 30;                     ///< frames per second
   /// "given", "sensor <name>", "TUM defaults", "camera.yaml <path>" when the folders share one
-  /// camera file, or "camera.yaml (N files)" when each has its own with the same contents.
+  /// camera file ("camera.yaml <path> (given)" when it is `sequence_options::camera_file`), or
+  /// "camera.yaml (N files)" when each has its own with the same contents.
   std::string camera_source;
   std::string fps_source;  ///< "given", "camera.yaml", "timestamps", "sensor fps given", "sensor <name>", "assumed..."
   std::vector<std::filesystem::path> folders;  ///< the folders with this setup, in input order
@@ -106,7 +107,8 @@ inline sequence_survey survey_sequences(const std::vector<std::filesystem::path>
     }
   }
   for (std::size_t k = 0; k < out.setups.size(); ++k) {
-    if (files[k].size() == 1) out.setups[k].camera_source = "camera.yaml " + files[k].front().string();
+    if (files[k].size() == 1)
+      out.setups[k].camera_source = "camera.yaml " + files[k].front().string() + (options.camera_file ? " (given)" : "");
     else if (files[k].size() > 1) out.setups[k].camera_source = "camera.yaml (" + std::to_string(files[k].size()) + " files)";
   }
   return out;
