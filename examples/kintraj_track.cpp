@@ -71,7 +71,7 @@ std::pair<double, double> frame_depth_range(const rgbd_frame& f) {
 
 int run(const arguments& a) {
   io::sequence_options options = a.seq.options();
-  if (!a.camera.empty()) options.camera = io::read_camera(a.camera);
+  if (!a.camera.empty()) options.camera_file = a.camera;
   io::rgbd_sequence sequence(a.sequence, options);
   const std::size_t n = sequence.size();
   sequence.require_frames(2, "tracking");
@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
   app.add_option("--sequence", sequence, "RGB-D sequence folder: rgb/ + depth/, or the TUM layout (docs/formats.md)")
       ->required()
       ->check(cli::existing_folder("sequence folder"));
-  app.add_option("--camera", camera, "camera.yaml (default: the nearest one in the sequence folder or above it)")
+  app.add_option("--camera", camera, "camera.yaml to use, its fps included (default: the nearest one in the sequence folder or above it)")
       ->check(cli::existing_file("camera file"));
   cli::add_sequence_options(app, a.seq, /*with_camera=*/false);
   app.add_option("--out", out, "Trajectories as CSV, track_id,frame,x,y,z,u,v ('-': standard output)")->required();

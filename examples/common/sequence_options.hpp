@@ -25,10 +25,11 @@ struct sequence_texts {
   double fps = 0;  ///< 0: from the sequence (camera.yaml, TUM timestamps or the sensor)
   double sensor_fps = 0;  ///< 0: the sensor's (or 30, assumed) where the sequence states none
 
-  /// The options of `io::rgbd_sequence` (reads the camera file).
+  /// The options of `io::rgbd_sequence`: --camera is its `camera_file`, read (camera and frame
+  /// rate) as the folder's own camera.yaml would be when a sequence is opened.
   io::sequence_options options() const {
     io::sequence_options o;
-    if (!camera.empty()) o.camera = io::read_camera(camera);
+    if (!camera.empty()) o.camera_file = camera;
     if (!sensor.empty()) o.sensor = sensor;
     if (fps > 0) o.fps = fps;
     if (sensor_fps > 0) o.sensor_fps = sensor_fps;
@@ -41,7 +42,8 @@ struct sequence_texts {
 /// descriptors' frame rate, which a sequence recorded at another rate is refused against).
 inline void add_sequence_options(CLI::App& app, sequence_texts& t, bool with_camera = true, bool with_fps = true) {
   if (with_camera)
-    app.add_option("--camera", t.camera, "camera.yaml to use (default: the nearest one in the sequence folder or above it)")
+    app.add_option("--camera", t.camera,
+                   "camera.yaml to use, its fps included (default: the nearest one in the sequence folder or above it)")
         ->check(existing_file("camera file"));
   app.add_option("--sensor", t.sensor,
                  "Without camera.yaml: the sensor's intrinsics (scaled to the frame size), depth units and frame rate")

@@ -41,9 +41,28 @@ if(NOT rc EQUAL 0)
 endif()
 # stderr is not a terminal: one line saying the camera, units and frame rate in use, then
 # progress as plain lines (never a bar redrawn with carriage returns), ending with 2/2.
-if(NOT err MATCHES "^kintraj_track: [^\n]*seq: 2 frames of 450x375; camera fx 450 fy 450 cx 224.5 cy 187, depth 1000 units/m \\(given\\); 30 fps \\(assumed\\)\n"
+# Teddy's camera.yaml states no frame rate, and the line says so.
+if(NOT err MATCHES "^kintraj_track: [^\n]*seq: 2 frames of 450x375; camera fx 450 fy 450 cx 224.5 cy 187, depth 1000 units/m \\(camera\\.yaml [^\n]*middlebury-teddy/camera\\.yaml \\(given\\)\\); 30 fps \\(assumed: camera\\.yaml has no fps\\)\n"
    OR NOT err MATCHES "2/2 frames, elapsed [0-9]+:[0-9][0-9]" OR err MATCHES "\r")
   message(FATAL_ERROR "stderr is not a terminal: expected the setup line and plain progress lines, got: ${err}")
+endif()
+
+# A camera file given with --camera is read as the folder's own camera.yaml would be, frame rate
+# included (issue 18: it was "30 fps (assumed)"); --fps still overrides it.
+file(WRITE "${WORK_DIR}/given-25fps.yaml" "%YAML:1.0\n---\nfx: 450.\nfy: 450.\ncx: 224.5\ncy: 187.\ndepth_scale: 1000.\nfps: 25.\n")
+execute_process(
+  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${WORK_DIR}/given-25fps.yaml" --flows "${WORK_DIR}/flows"
+          --out "${WORK_DIR}/given.csv" --track-length 1
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "depth 1000 units/m \\(camera\\.yaml [^\n]*given-25fps\\.yaml \\(given\\)\\); 25 fps \\(camera\\.yaml\\)\n")
+  message(FATAL_ERROR "kintraj_track --camera with fps 25 (${rc}): expected the file's 25 fps and its source, got: ${err}")
+endif()
+execute_process(
+  COMMAND "${PROGRAM}" --sequence "${seq}" --camera "${WORK_DIR}/given-25fps.yaml" --fps 12 --flows "${WORK_DIR}/flows"
+          --out "${WORK_DIR}/given.csv" --track-length 1
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "\\(given\\)\\); 12 fps \\(given\\)\n")
+  message(FATAL_ERROR "kintraj_track --camera with fps 25 --fps 12 (${rc}): expected --fps to win, got: ${err}")
 endif()
 
 file(STRINGS "${WORK_DIR}/tracks.csv" rows)

@@ -64,6 +64,18 @@ if(ms GREATER 10000)
   message(FATAL_ERROR "the camera error came after ${ms} ms, not before the work")
 endif()
 
+# --camera FILE stands for the folders' camera.yaml, frame rate included: a file stating 10 fps
+# gives one setup line naming it at 10 fps, which 10 fps descriptors accept (issue 18: the file's
+# rate was dropped, "30 fps (assumed)").
+file(READ "${WORK}/camera.yaml.away" yaml)
+string(REGEX REPLACE "\nfps: [^\n]*" "" yaml "${yaml}")
+file(WRITE "${WORK}/given-10fps.yaml" "${yaml}fps: 10.\n")
+run_err(err "${PROG}" extract --dataset "${manifest}" --out "${WORK}/xc" --shard 0/4 --camera "${WORK}/given-10fps.yaml" --fps 10)
+setup_lines(nl "${err}")
+if(NOT nl EQUAL 1 OR NOT err MATCHES "4 sequences of 160x120; camera fx [^\n]*\\(camera\\.yaml [^\n]*given-10fps\\.yaml \\(given\\)\\); 10 fps \\(camera\\.yaml\\)")
+  message(FATAL_ERROR "expected one setup line naming the given camera file at its 10 fps, got ${nl}:\n${err}")
+endif()
+
 # --sensor names the camera: one line, the Kinect v1 intrinsics scaled to 160x120 (f = 525 / 4).
 run_err(err "${PROG}" extract --dataset "${manifest}" --out "${WORK}/x2" --shard 0/4 --sensor kinect-v1)
 setup_lines(nl "${err}")
