@@ -453,12 +453,12 @@ TEST_CASE("a camera file given is read as a found camera.yaml is, frame rate inc
   io::write_camera(file, cam, 12.5);
   io::rgbd_sequence s(tmp / "seq", {.camera_file = file});
   CHECK(s.camera() == cam);
-  REQUIRE(s.camera_file());
-  CHECK(*s.camera_file() == file);
-  CHECK(s.camera_source() == "camera.yaml " + file.string() + " (given)");
   CHECK(s.fps() == 12.5);
   CHECK(s.fps_source() == "camera.yaml");
   CHECK(s.timestamp(2) == Approx(0.16));
+  CHECK(s.camera_source() == "camera.yaml " + file.string() + " (given)");
+  REQUIRE(s.camera_file());
+  CHECK(*s.camera_file() == file);
   CHECK_THAT(s.setup(), Contains("(camera.yaml " + file.string() + " (given)); 12.5 fps (camera.yaml)"));
   // The fps option wins over the file's rate; the file's rate wins over a sensor fps, and says so.
   io::rgbd_sequence forced(tmp / "seq", {.camera_file = file, .fps = 15.0});
