@@ -1,6 +1,8 @@
 #include "kintraj/learn/bow_classifier.hpp"
 
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include <catch2/catch.hpp>
 
@@ -49,6 +51,22 @@ TEST_CASE("a saved model predicts exactly as the fitted one", "[learn]") {
   CHECK(r.class_names() == d.classes);
   CHECK(r.fingerprint() == m.fingerprint());
   for (const auto& v : d.videos) CHECK((r.predict(v).scores - m.predict(v).scores).cwiseAbs().maxCoeff() < 1e-5);
+  // The encoding key: an unknown name is refused naming the file and the name; none (models
+  // written before the soft assignment) reads as hard.
+  std::string text;
+  {
+    std::ifstream in(tmp / "model.yml");
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const auto at = text.find("encoding: soft");
+  REQUIRE(at != std::string::npos);
+  std::string fuzzy = text, old = text;
+  fuzzy.replace(at, 14, "encoding: fuzzy");
+  old.replace(at, 14, "");
+  std::ofstream(tmp / "fuzzy.yml") << fuzzy;
+  std::ofstream(tmp / "old.yml") << old;
+  CHECK_THROWS_WITH(bow_classifier::load(tmp / "fuzzy.yml"), Catch::Contains("fuzzy.yml") && Catch::Contains("'fuzzy'"));
+  CHECK(bow_classifier::load(tmp / "old.yml").params().encoding == kintraj::bow::assignment::hard);
   std::ofstream(tmp / "bad.yml") << "%YAML:1.0\nfoo: 1\n";
   CHECK_THROWS_AS(bow_classifier::load(tmp / "bad.yml"), kintraj::file_error);
   CHECK_THROWS_AS(bow_classifier::load(tmp / "missing.yml"), kintraj::file_error);

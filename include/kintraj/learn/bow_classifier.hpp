@@ -191,7 +191,10 @@ class bow_classifier {
     classes_.clear();
     for (const auto& c : n["classes"]) classes_.push_back(static_cast<std::string>(c));
     params_.codebook.k = static_cast<int>(n["codebook_k"]);
-    params_.encoding = static_cast<std::string>(n["encoding"]) == "soft" ? bow::assignment::soft : bow::assignment::hard;
+    // Models written before the soft assignment have no encoding: they used the hard one.  Any
+    // other name is refused (it used to read as hard, silently).
+    params_.encoding =
+        n["encoding"].empty() ? bow::assignment::hard : bow::assignment_from_string(static_cast<std::string>(n["encoding"]));
     params_.soft_sigma = static_cast<double>(n["soft_sigma"]);
     chosen_c_ = static_cast<double>(n["C"]);
     gamma_ = static_cast<double>(n["gamma"]);
