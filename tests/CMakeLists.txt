@@ -97,11 +97,18 @@ add_test(NAME version.check_names_a_drift
 set_tests_properties(version.check_names_a_drift PROPERTIES
   PASS_REGULAR_EXPRESSION "version_minor is 2")
 
+find_program(KINTRAJ_BASH bash)
+mark_as_advanced(KINTRAJ_BASH)
+# scripts/slurm/submit.sh's sbatch command lines (its options, the array, the dependency) with a
+# fake sbatch first on PATH: no Slurm, no programs needed (issue 19).
+if(KINTRAJ_BASH)
+  add_test(NAME scale.slurm_submit_options
+    COMMAND "${KINTRAJ_BASH}" "${CMAKE_CURRENT_SOURCE_DIR}/scale/slurm_submit_options.sh" "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(scale.slurm_submit_options PROPERTIES TIMEOUT 60 LABELS scale)
+endif()
 # Scale-out on a real engine: scripts/slurm/*.sbatch on a Slurm cluster of one node that the
 # script starts on this machine (munged, slurmctld, slurmd; docs/performance.md, "Slurm").
 # Skipped (77) without Debian's slurm-wlm and munge or when not root.
-find_program(KINTRAJ_BASH bash)
-mark_as_advanced(KINTRAJ_BASH)
 if(KINTRAJ_BASH AND TARGET kintraj_gesture AND TARGET kintraj_synth)
   add_test(NAME scale.slurm_localhost
     COMMAND "${KINTRAJ_BASH}" "${CMAKE_CURRENT_SOURCE_DIR}/scale/slurm_localhost.sh"
