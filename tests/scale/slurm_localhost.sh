@@ -4,8 +4,8 @@
 # Starts munged, slurmctld and slurmd for one node = this machine (a private cluster: its own
 # munge key, socket, ports, state and spool folders, all in one temporary folder, nothing in
 # /etc touched), renders a small dataset with kintraj_synth, and submits
-#   1. scripts/slurm/submit.sh: the extraction array of 3 shards (--array=0-2) and the dependent
-#      eval job, as a user would;
+#   1. scripts/slurm/submit.sh --cpus-per-task 1 --mem 1G: the extraction array of 3 shards
+#      (--array=0-2) and the dependent eval job, as a user would, both with those resources;
 #   2. extract.sbatch directly as --array=1-5:2 --cpus-per-task=1 (shards from Slurm's own
 #      SLURM_ARRAY_TASK_MIN, _STEP and _COUNT, no KINTRAJ_SHARDS; two tasks at once on 2 CPUs),
 #      then eval.sbatch with --dependency=afterany;
@@ -162,8 +162,10 @@ say "node idle"
 cd "$tmp/jobs"
 export KINTRAJ_GESTURE=$prog
 # 1. submit.sh: --array=0-2 with KINTRAJ_SHARDS=3, then eval with afterany (prints its id);
-#    SBATCH_TIMELIMIT (as docs/performance.md tells) overrides both scripts' --time.
-eval1=$(SBATCH_TIMELIMIT=00:30:00 bash "$src/scripts/slurm/submit.sh" "$manifest" "$tmp/arr" "$tmp/report_arr" 3)
+#    SBATCH_TIMELIMIT (as docs/performance.md tells) overrides both scripts' --time, and
+#    submit.sh's --cpus-per-task and --mem their #SBATCH lines (issue 19).
+eval1=$(SBATCH_TIMELIMIT=00:30:00 bash "$src/scripts/slurm/submit.sh" --cpus-per-task 1 --mem 1G \
+  "$manifest" "$tmp/arr" "$tmp/report_arr" 3)
 # 2. extract.sbatch over an array that starts at 1 with a step of 2 (tasks 1, 3, 5), one CPU
 #    each (the command line overrides the script's #SBATCH lines), so two run at once.
 step=$(sbatch --parsable --array=1-5:2 --cpus-per-task=1 "$src/scripts/slurm/extract.sbatch" "$manifest" "$tmp/step")
@@ -200,6 +202,8 @@ bad=$(grep -v 'JobState=COMPLETED .*ExitCode=0:0' <<< "$jobs" || true)
 [ -z "$bad" ] || { echo "$bad" | grep -o 'JobId=[^ ]* .*JobName=[^ ]*\|JobState=[^ ]*\|ExitCode=[^ ]*'; fail "some jobs did not complete with exit 0"; }
 n30=$(grep -c 'JobName=kintraj-.* TimeLimit=00:30:00 ' <<< "$jobs" || true)
 [ "$n30" -eq 4 ] || fail "SBATCH_TIMELIMIT reached $n30 of submit.sh's 4 jobs"
+n1=$(grep 'JobName=kintraj-.* TimeLimit=00:30:00 ' <<< "$jobs" | grep ' CPUs/Task=1 ' | grep -c ' MinMemoryNode=1G ' || true)
+[ "$n1" -eq 4 ] || fail "submit.sh's --cpus-per-task 1 --mem 1G reached $n1 of its 4 jobs"
 for j in "$eval1" "$eval2" "$eval3"; do
   [[ $(grep "^JobId=$j " <<< "$jobs") == *"Dependency=(null)"* ]] || fail "eval job $j: its dependency is not met"
 done
