@@ -96,13 +96,14 @@ struct video_tracking_params {
     char test[80];
     if (noise_aware) std::snprintf(test, sizeof test, "noise (Kinect v1 noise model%s)", calibrate_noise ? ", calibrated on frames 0 and 1" : "");
     else std::snprintf(test, sizeof test, "spread (min spread %.6g m)", pruning.min_spread_m);
-    const char* camera = !static_camera                    ? "off"
-                         : static_camera->noise && seed_test ? "on (region noise on, seed test on)"
-                         : static_camera->noise              ? "on (region noise on, seed test off)"
-                         : seed_test                         ? "on (seed test on)"
-                                                             : "on (seed test off)";
+    std::string camera = "off";
+    if (static_camera) {
+      camera = "on (";
+      if (static_camera->noise) camera += "region noise on, ";
+      camera += seed_test ? "seed test on)" : "seed test off)";
+    }
     std::snprintf(b, sizeof b, "flow preset %s, track stride %d px, track length %d frames, static test %s, static camera %s",
-                  flow::to_string(flow_preset), sampling.stride_px, pruning.length, test, camera);
+                  flow::to_string(flow_preset), sampling.stride_px, pruning.length, test, camera.c_str());
     return b;
   }
 

@@ -147,15 +147,16 @@ class seed_pixel_register {
   }
 
   /// Enrols the tracks of `live` not enrolled yet (their seed patch read in `f`, the frame
-  /// they start in) and forgets the enrolled tracks that `live` no longer holds.
+  /// they start in; a track without pixels has no seed and is not enrolled) and forgets the
+  /// enrolled tracks that `live` no longer holds.
   template <class Tracks>
   void enrol(const Tracks& live, const rgbd_frame& f) {
     check_size(f);
     ++generation_;
     for (const trajectory& t : live) {
+      if (t.pixels.empty()) continue;
       auto [it, fresh] = entries_.try_emplace(t.id);
-      if (fresh && !t.pixels.empty()) it->second.seed = test_.patch_at(f, t.pixels.front());
-      it->second.has_pixels = !t.pixels.empty();
+      if (fresh) it->second.seed = test_.patch_at(f, t.pixels.front());
       it->second.generation = generation_;
     }
     std::erase_if(entries_, [&](const auto& e) { return e.second.generation != generation_; });
@@ -165,7 +166,7 @@ class seed_pixel_register {
   /// track that is not enrolled or has no pixels (nothing was looked at).
   bool is_static(const trajectory& t) const {
     const auto it = entries_.find(t.id);
-    if (it == entries_.end() || !it->second.has_pixels || t.pixels.empty()) return false;
+    if (it == entries_.end() || t.pixels.empty()) return false;
     return it->second.first_change >= t.end_frame();
   }
 
@@ -176,7 +177,6 @@ class seed_pixel_register {
   struct entry {
     seed_pixel_test::patch_mean seed{};
     int first_change = std::numeric_limits<int>::max();
-    bool has_pixels = false;
     std::uint64_t generation = 0;
   };
 
