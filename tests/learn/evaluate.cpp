@@ -100,3 +100,38 @@ TEST_CASE("leave one subject out: per-fold results agree with the per-video pred
   const auto p = pool(r, folds, d.labels, d.subjects);
   CHECK(p.truth.size() == d.videos.size());
 }
+
+TEST_CASE("cross-validation on a thread per fold gives the outcome of the folds one after another", "[learn]") {
+  // The folds run on the next free OpenMP thread: any state a fold's fit shared with another
+  // (an RNG, a buffer) or a result gathered into the wrong fold would show as a difference.
+  const auto d = synthetic_descriptors(5, 3, 13);
+  const auto folds = make_folds(protocol::parse("loso"), d.subjects, d.labels);
+  REQUIRE(folds.size() == 5);
+  const auto p = small_params();
+  const auto serial = cross_validate(d.videos, d.labels, d.classes, folds, p, {}, false);
+  const auto team = cross_validate(d.videos, d.labels, d.classes, folds, p, {}, true);
+  CHECK(team.predicted == serial.predicted);
+  CHECK(team.scores == serial.scores);
+  CHECK(team.fingerprints == serial.fingerprints);
+  CHECK(team.chosen_c == serial.chosen_c);
+  CHECK(team.notes == serial.notes);
+  REQUIRE(team.per_fold.size() == serial.per_fold.size());
+  for (std::size_t f = 0; f < folds.size(); ++f) {
+    CHECK(team.per_fold[f].name == folds[f].name);
+    CHECK(team.per_fold[f].name == serial.per_fold[f].name);
+    CHECK(team.per_fold[f].predicted == serial.per_fold[f].predicted);
+    CHECK(team.per_fold[f].correct == serial.per_fold[f].correct);
+  }
+  // the folds' models differ (each trains on other people), so a mix-up could not pass unseen
+  CHECK(serial.fingerprints[0] != serial.fingerprints[1]);
+}
+
+TEST_CASE("cross-validation refuses a fold without training or test videos before fitting any", "[learn]") {
+  const auto d = synthetic_descriptors(3, 2, 7);
+  auto folds = make_folds(protocol::parse("loso"), d.subjects, d.labels);
+  folds.back().test.clear();
+  std::size_t calls = 0;
+  CHECK_THROWS_AS(cross_validate(d.videos, d.labels, d.classes, folds, small_params(), [&](std::size_t, std::size_t) { ++calls; }),
+                  kintraj::invalid_argument);
+  CHECK(calls == 0);
+}

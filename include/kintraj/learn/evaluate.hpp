@@ -10,10 +10,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "kintraj/core/error.hpp"
+#include "kintraj/detail/openmp.hpp"
 #include "kintraj/learn/bow_classifier.hpp"
 #include "kintraj/learn/protocol.hpp"
 
@@ -61,39 +63,67 @@ inline pooled_predictions pool(const cv_outcome& r, const std::vector<fold>& fol
   return p;
 }
 
-/// Runs the folds.  `progress(done, total)` (optional) is called after each fold.
-/// `predicted`/`scores` keep one result per video; `per_fold` keeps every fold's.
-/// Throws `invalid_argument` if a fold has no training or no test video.
+/// Runs the folds, each on the next free OpenMP thread when `parallel` holds and there are
+/// several (a fold's codebook and SVM are its own; its k-means then runs on that one thread).
+/// The outcome does not depend on `parallel` or on the threads' order (tests/learn/evaluate.cpp).
+/// `progress(done, total)` (optional) is called after each fold, one call at a time, from the
+/// thread that finished it.  `predicted`/`scores` keep one result per video; `per_fold` keeps
+/// every fold's.  Throws `invalid_argument` if a fold has no training or no test video (before
+/// any fit), else the first failing fold's exception once all folds are done.
 inline cv_outcome cross_validate(const std::vector<video_features>& videos, const std::vector<int>& labels,
                                  const std::vector<std::string>& class_names, const std::vector<fold>& folds,
                                  const classifier_params& params,
-                                 const std::function<void(std::size_t, std::size_t)>& progress = {}) {
-  cv_outcome out;
-  out.predicted.assign(videos.size(), -1);
-  out.scores.assign(videos.size(), {});
-  for (std::size_t f = 0; f < folds.size(); ++f) {
-    const auto& fo = folds[f];
+                                 const std::function<void(std::size_t, std::size_t)>& progress = {}, bool parallel = true) {
+  for (const auto& fo : folds)
     if (fo.train.empty() || fo.test.empty()) throw invalid_argument("fold '" + fo.name + "' has no training or no test video");
+  struct fold_result {
+    fold_outcome outcome;
+    std::vector<std::vector<double>> scores;  // aligned with the fold's test
+    std::uint64_t fingerprint = 0;
+    double chosen_c = 0;
+    std::vector<std::string> notes;
+  };
+  std::vector<fold_result> results(folds.size());
+  std::mutex mu;
+  std::size_t done = 0;
+  kintraj::detail::parallel_jobs(static_cast<int>(folds.size()), parallel && folds.size() > 1, [&](int j) {
+    const auto& fo = folds[static_cast<std::size_t>(j)];
+    auto& r = results[static_cast<std::size_t>(j)];
     std::vector<const video_features*> train;
     std::vector<int> y;
     for (std::size_t i : fo.train) train.push_back(&videos.at(i)), y.push_back(labels.at(i));
     bow_classifier model(params);
     model.fit(train, y, class_names);
-    out.fingerprints.push_back(model.fingerprint());
-    out.chosen_c.push_back(model.chosen_c());
-    for (const auto& n : model.notes()) out.notes.push_back("fold " + fo.name + ": " + n);
-    fold_outcome fr;
-    fr.name = fo.name;
+    r.fingerprint = model.fingerprint();
+    r.chosen_c = model.chosen_c();
+    for (const auto& n : model.notes()) r.notes.push_back("fold " + fo.name + ": " + n);
+    r.outcome.name = fo.name;
     for (std::size_t i : fo.test) {
       const auto p = model.predict(videos.at(i));
-      out.predicted[i] = p.label;
-      out.scores[i].assign(p.scores.data(), p.scores.data() + p.scores.size());
-      fr.predicted.push_back(p.label);
-      fr.correct += p.label == labels.at(i);
+      r.scores.emplace_back(p.scores.data(), p.scores.data() + p.scores.size());
+      r.outcome.predicted.push_back(p.label);
+      r.outcome.correct += p.label == labels.at(i);
     }
-    fr.accuracy = static_cast<double>(fr.correct) / static_cast<double>(fo.test.size());
-    out.per_fold.push_back(std::move(fr));
-    if (progress) progress(f + 1, folds.size());
+    r.outcome.accuracy = static_cast<double>(r.outcome.correct) / static_cast<double>(fo.test.size());
+    if (progress) {
+      std::lock_guard lock(mu);
+      progress(++done, folds.size());
+    }
+  });
+  cv_outcome out;
+  out.predicted.assign(videos.size(), -1);
+  out.scores.assign(videos.size(), {});
+  for (std::size_t f = 0; f < folds.size(); ++f) {
+    auto& r = results[f];
+    for (std::size_t j = 0; j < folds[f].test.size(); ++j) {
+      const std::size_t i = folds[f].test[j];
+      out.predicted[i] = r.outcome.predicted[j];
+      out.scores[i] = std::move(r.scores[j]);
+    }
+    out.fingerprints.push_back(r.fingerprint);
+    out.chosen_c.push_back(r.chosen_c);
+    for (auto& n : r.notes) out.notes.push_back(std::move(n));
+    out.per_fold.push_back(std::move(r.outcome));
   }
   return out;
 }
