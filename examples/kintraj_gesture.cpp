@@ -516,8 +516,6 @@ std::vector<synth::gesture> parse_gestures(const std::string& v) {
   return out;
 }
 
-const CLI::Validator on_off_values = cli::one_of({"on", "off"});
-
 CLI::Validator kernel_validator() {
   return cli::parsed_by(learn::kernel_from_string, cli::names_of({learn::kernel_type::chi2, learn::kernel_type::rbf,
                                                                    learn::kernel_type::linear},
@@ -537,7 +535,7 @@ void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_cl
       ->check(cli::one_of({"dense", "paper", "skeleton"}));
   cli::add_tracking_options(c, o.tracking, t.tracking);
   cli::add_sequence_options(c, o.seq, /*with_camera=*/true, /*with_fps=*/false);  // --fps: the descriptors'
-  c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(on_off_values);
+  c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(cli::on_off_values());
   c.add_option("--channels", o.desc.channels, "all, or track-id groups 0-3/4-7/...")
                        ->check(cli::parsed_by(
           [](const std::string& v) {
@@ -599,8 +597,8 @@ void finish_learning_options(const CLI::App& c, options& o, const option_texts& 
     if (given("--window-frames")) parse_window(t.window, o.desc.window, o.desc.stride);
     // predict checks the tracker options merged with the model's tracking section (predict()).
     if (c.get_name() != "predict") cli::apply_tracking_options(t.tracking, o.tracking);
-    o.strict = t.strict == "on";
-    o.desc.normalise = t.normalise == "on";
+    o.strict = cli::on_off(t.strict);
+    o.desc.normalise = cli::on_off(t.normalise);
   } catch (const invalid_argument& e) {
     throw cli::usage_error(e.what());
   }
@@ -643,8 +641,8 @@ void add_demo_options(CLI::App& c, demo_options& d, demo_texts& t) {
   c.add_option("--fps", d.data.fps, "Frame rate, frames per second")->check(cli::positive());
   c.add_option("--protocol", d.protocol, "Evaluation protocol")->check(protocol_validator());
   cli::add_tracking_options(c, d.tracking, t.tracking);
-  c.add_option("--strict", t.strict, "Videos without descriptors are an error, not a warning")->check(on_off_values);
-  c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(on_off_values);
+  c.add_option("--strict", t.strict, "Videos without descriptors are an error, not a warning")->check(cli::on_off_values());
+  c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(cli::on_off_values());
   c.add_option("--encoding", d.learning.encoding, "Word assignment")->check(cli::one_of({"hard", "soft"}));
   c.add_option("--kernel", d.learning.kernel, "SVM kernel")->check(kernel_validator());
   c.add_option("--codebook", d.learning.codebook, "Codebook size k (words)")->check(cli::integer(1, 1000000));
@@ -673,8 +671,8 @@ void finish_demo_options(demo_options& d, const demo_texts& t) {
     if (t.variation_opt->count() > 0) d.data.variation_scale = t.variation;
     if (t.window_opt->count() > 0) parse_window(t.window, d.learning.desc.window, d.learning.desc.stride);
     cli::apply_tracking_options(t.tracking, d.tracking);
-    d.strict = t.strict == "on";
-    d.learning.desc.normalise = t.normalise == "on";
+    d.strict = cli::on_off(t.strict);
+    d.learning.desc.normalise = cli::on_off(t.normalise);
     d.data.validate();
     learn::protocol::parse(d.protocol);
   } catch (const invalid_argument& e) {
@@ -710,7 +708,7 @@ int main(int argc, char** argv) {
       ->check(protocol_validator());
   eval_cmd->add_option("--report", o.report, "Report folder (report.json, confusion.png, per_fold.csv)");
   eval_cmd->add_option("--gestures", o.gestures, "Only these gestures of the manifest, comma-separated");
-  eval_cmd->add_option("--strict", t.strict, "Videos without descriptors are an error, not a warning")->check(on_off_values);
+  eval_cmd->add_option("--strict", t.strict, "Videos without descriptors are an error, not a warning")->check(cli::on_off_values());
 
   CLI::App* train_cmd = app.add_subcommand("train", "Train on a dataset manifest and write the model");
   cli::set_example(*train_cmd, "kintraj_gesture train --dataset manifest.csv --model model.yml");
@@ -721,7 +719,7 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--model", o.model, "Model to write (YAML)")->required();
   train_cmd->add_option("--gestures", o.gestures, "Only these gestures of the manifest, comma-separated");
   train_cmd->add_option("--strict", t.strict, "Videos without descriptors, or failed, are an error (no model written), not a warning")
-      ->check(on_off_values);
+      ->check(cli::on_off_values());
 
   CLI::App* predict_cmd = app.add_subcommand("predict", "Classify one video (tracks CSV or RGB-D sequence) with a model");
   cli::set_example(*predict_cmd, "kintraj_gesture predict --model model.yml --sequence recording/");

@@ -109,6 +109,12 @@ inline CLI::Validator one_of(std::vector<std::string> words) {
       names);
 }
 
+/// "on" or "off", the values of every switch option (--strict, --static-camera, ...).
+inline CLI::Validator on_off_values() { return one_of({"on", "off"}); }
+
+/// The switch a text checked by `on_off_values` holds: true for "on", false for "off".
+inline bool on_off(std::string_view text) { return text == "on"; }
+
 /// A finite number in [lo, hi] (NaN and infinities refused; CLI::Range lets NaN through).
 inline CLI::Validator in_range(double lo, double hi, std::string what = "") {
   if (what.empty()) {

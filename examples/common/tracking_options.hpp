@@ -44,21 +44,21 @@ inline void add_tracking_options(CLI::App& app, pipeline::video_tracking_params&
                  "noise: relative to the sensor noise at the track's depth (calibrated on frames 0 and 1); spread: --min-spread")
       ->check(one_of({"noise", "spread"}));
   app.add_option("--static-camera", t.static_camera, "Solve the flow only where the frames change (a fixed camera)")
-      ->check(one_of({"on", "off"}));
+      ->check(on_off_values());
   app.add_option("--region-noise", t.region_noise,
                  "Static-camera region threshold relative to the sensor noise (needs --static-camera on)")
-      ->check(one_of({"on", "off"}));
+      ->check(on_off_values());
   app.add_option("--seed-test", t.seed_test,
                  "With --static-camera on: a track is also static when its first pixel sees the same surface "
                  "throughout (the sensor's noise, calibrated; no effect without the static camera)")
-      ->check(one_of({"on", "off"}));
+      ->check(on_off_values());
 }
 
 /// Sets `p` from the texts (after parsing).  --region-noise on without the static camera is
 /// a `usage_error`.
 inline void apply_tracking_options(const tracking_texts& t, pipeline::video_tracking_params& p) {
   p.flow_preset = flow::preset_from_string(t.flow_preset);
-  const bool region = t.static_camera == "on", region_noise = t.region_noise == "on";
+  const bool region = on_off(t.static_camera), region_noise = on_off(t.region_noise);
   if (region_noise && !region) throw usage_error("--region-noise on needs --static-camera on");
   if (!region) {
     p.static_camera.reset();
@@ -67,7 +67,7 @@ inline void apply_tracking_options(const tracking_texts& t, pipeline::video_trac
     p.static_camera->noise = region_noise ? std::optional<sensor_noise>(sensor_noise{}) : std::nullopt;
   }
   p.noise_aware = t.static_test == "noise" ? std::optional<track::noise_static_test>(track::noise_static_test{}) : std::nullopt;
-  p.seed_test = t.seed_test == "on" ? std::optional<track::seed_pixel_test>(track::seed_pixel_test{}) : std::nullopt;
+  p.seed_test = on_off(t.seed_test) ? std::optional<track::seed_pixel_test>(track::seed_pixel_test{}) : std::nullopt;
   try {
     p.validate();
   } catch (const invalid_argument& e) {
@@ -120,12 +120,12 @@ inline pipeline::video_tracking_params tracking_over(const CLI::App& app, const 
     note("--static-test", t.static_test);
   }
   if (count("--static-camera")) {
-    if (t.static_camera == "off") base.static_camera.reset();
+    if (!on_off(t.static_camera)) base.static_camera.reset();
     else if (!base.static_camera) base.static_camera = flow::motion_region_params{};
     note("--static-camera", t.static_camera);
   }
   if (count("--region-noise")) {
-    if (t.region_noise == "on") {
+    if (on_off(t.region_noise)) {
       if (!base.static_camera) throw usage_error("--region-noise on needs --static-camera on (the tracking in use has no static camera)");
       base.static_camera->noise = sensor_noise{};
     } else if (base.static_camera) {
@@ -134,7 +134,7 @@ inline pipeline::video_tracking_params tracking_over(const CLI::App& app, const 
     note("--region-noise", t.region_noise);
   }
   if (count("--seed-test")) {
-    base.seed_test = t.seed_test == "on" ? std::optional<track::seed_pixel_test>(track::seed_pixel_test{}) : std::nullopt;
+    base.seed_test = on_off(t.seed_test) ? std::optional<track::seed_pixel_test>(track::seed_pixel_test{}) : std::nullopt;
     note("--seed-test", t.seed_test);
   }
   try {
