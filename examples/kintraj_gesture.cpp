@@ -52,7 +52,8 @@
 #include <kintraj/pipeline/video_descriptors.hpp>
 
 #include "cli.hpp"
-#include "sequence_options.hpp"
+#include "gesture_data.hpp"
+#include "learning_options.hpp"
 #include "tracking_options.hpp"
 
 namespace fs = std::filesystem;
@@ -61,131 +62,7 @@ using namespace kintraj;
 
 namespace {
 
-struct options {
-  std::string command, dataset, protocol = "loso", report, cache, model, tracks, sequence, preset = "dense";
-  std::string extracted;  ///< eval/train: an extraction folder (extract --out) instead of --dataset
-  std::string out;        ///< extract: the extraction folder
-  pipeline::shard_spec shard{};
-  int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));  ///< videos at a time
-  std::string gestures, kernel = "chi2", encoding = "soft", c_grid;  // encoding: the dense preset's
-  int codebook = 250;
-  unsigned seed = 1;
-  bool strict = false;  ///< eval, train: videos without descriptors, or failed, are an error
-  /// How tracks become descriptors (the `dense` feature preset by default; docs/learning.md).
-  pipeline::video_descriptor_params desc{};
-  /// RGB-D sequences (sequence manifests, predict --sequence): scene flow + dense tracker,
-  /// with the library's one tracker default (pipeline/video_tracker.hpp).
-  pipeline::video_tracking_params tracking{};
-  cli::sequence_texts seq;  ///< --camera, --sensor, --sensor-fps: sequence folders without camera.yaml
-};
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string x; std::getline(ss, x, sep);)
-    if (!x.empty()) out.push_back(x);
-  return out;
-}
-
-double number(const std::string& flag, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const double x = std::stod(v, &used);
-    if (used == v.size() && std::isfinite(x)) return x;
-  } catch (...) {
-  }
-  throw invalid_argument(flag + ": '" + v + "' is not a finite number");
-}
-
-/// An integer option in [lo, hi] (checked before any cast, so huge values cannot overflow).
-long long integer(const std::string& flag, const std::string& v, long long lo, long long hi) {
-  const double x = number(flag, v);
-  if (x != std::floor(x) || x < static_cast<double>(lo) || x > static_cast<double>(hi))
-    throw invalid_argument(flag + ": '" + v + "' is not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return static_cast<long long>(x);
-}
-
-/// "a, b, c".
-std::string joined(const std::vector<std::string>& names) {
-  std::string list;
-  for (std::size_t i = 0; i < names.size(); ++i) list += (i ? ", " : "") + names[i];
-  return list;
-}
-
-/// Warns on stderr, naming them, about the videos that gave no descriptors
-/// (pipeline::without_descriptors); with `strict` it is an error.
-void check_descriptors(const std::vector<learn::video_features>& videos, const std::vector<std::string>& names, bool strict) {
-  const auto empty = pipeline::without_descriptors(videos, names);
-  if (empty.empty()) return;
-  const std::string msg = std::to_string(empty.size()) + " of " + std::to_string(videos.size()) +
-                          " videos gave no descriptors (no accepted tracks): " + joined(empty);
-  if (strict) throw error(msg + " (--strict on)");
-  std::fprintf(stderr, "kintraj_gesture: warning: %s\n", msg.c_str());
-}
-
-/// How the videos of `m` become trajectories: its tracks files, or scene flow + the tracker
-/// with `o.tracking` over its sequence folders (refusing another frame rate than the data's).
-pipeline::trajectory_provider manifest_provider(const options& o, const io::manifest& m) {
-  const auto sequences = pipeline::rgbd_sequence_provider(o.tracking, o.seq.options(), o.desc.kin.fps);
-  return pipeline::provider_for(m, &sequences);
-}
-
-/// Sequence manifests: one line per distinct camera setup of `entries` (io/sequence_setup.hpp),
-/// before any work; a folder whose camera is unknown (no camera.yaml, no --camera/--sensor)
-/// is an error naming it.
-void print_sequence_setups(const options& o, const io::manifest& m, const std::vector<io::manifest_entry>& entries) {
-  if (m.kind != io::manifest_kind::sequences) return;
-  std::vector<fs::path> folders;
-  for (const auto& e : entries) folders.push_back(m.resolve(e));
-  for (const auto& s : io::survey_sequences(folders, o.seq.options()).setups)
-    std::fprintf(stderr, "kintraj_gesture: %s\n", s.describe().c_str());
-}
-
-/// The settings an extraction folder is made with (its settings.txt).
-std::string extraction_settings(const options& o, const pipeline::trajectory_provider& p) {
-  return pipeline::extraction_settings(o.desc, p, o.tracking);
-}
-
-/// The labelled descriptors of --dataset (computed, through --cache when given) or of
-/// --extracted (read), printing the warnings (pipeline/dataset.hpp); `kind`, when given,
-/// receives the manifest's kind (sequences are tracked with `o.tracking`, tracks are not).
-pipeline::labelled_videos load(const options& o, io::manifest_kind* kind = nullptr) {
-  const bool extracted = !o.extracted.empty();
-  if (!extracted && o.dataset.empty()) throw invalid_argument("--dataset manifest.csv is required");
-  // An extraction folder carries a copy of its manifest: the same checks, no frames read.
-  const std::string manifest_path = extracted ? (fs::path(o.extracted) / "manifest.csv").string() : o.dataset;
-  if (extracted && !fs::exists(manifest_path))
-    throw file_error(o.extracted, "not an extraction folder (no manifest.csv; made by kintraj_gesture extract)");
-  const auto m = io::read_manifest(manifest_path, !extracted);
-  if (kind) *kind = m.kind;
-  const auto provider = manifest_provider(o, m);
-  const auto s = pipeline::select_gestures(m, split(o.gestures, ','), manifest_path);
-  for (std::size_t i = 0; i < std::min<std::size_t>(s.imbalanced.size(), 5); ++i) {
-    const auto& c = s.imbalanced[i];
-    std::fprintf(stderr, "kintraj_gesture: warning: %s: gesture '%s' has %d to %d videos per subject (%s: %d); the classes are unbalanced across subjects\n",
-                 manifest_path.c_str(), c.gesture.c_str(), c.fewest_videos, c.most_videos, c.fewest.c_str(), c.fewest_videos);
-  }
-  if (o.command == "eval") pipeline::check_evaluable(s, o.protocol, o.seed, manifest_path);
-  if (!extracted) print_sequence_setups(o, m, s.entries);
-  std::vector<pipeline::video_outcome> got;
-  if (extracted) {
-    auto x = pipeline::read_extracted(o.extracted, extraction_settings(o, provider));
-    got = pipeline::match_extracted(x, s.entries);
-  } else {
-    std::optional<pipeline::descriptor_cache> cache;
-    if (!o.cache.empty()) cache.emplace(o.cache);
-    auto bar = kintraj::detail::progress_bar::on_stderr(s.entries.size(), "videos", "descriptors");
-    got = pipeline::describe_entries(m, s.entries, provider, o.desc, cache ? &*cache : nullptr, o.jobs,
-                                     [&](std::size_t done, std::size_t) { bar.update(done); });
-    bar.finish();
-    const auto hits = std::count_if(got.begin(), got.end(), [](const auto& v) { return v.cache_hit; });
-    if (cache) std::fprintf(stderr, "cache: %zu of %zu videos reused\n", static_cast<std::size_t>(hits), s.entries.size());
-  }
-  // Under --strict on a failed video is an error (the run still ends with its report).
-  return pipeline::collect(s, std::move(got), o.command == "eval" ? 2 : 1, manifest_path, [&](const std::string& name, const std::string& why) {
-    std::fprintf(stderr, "kintraj_gesture: %s%s: left out: %s\n", o.strict ? "" : "warning: ", name.c_str(), why.c_str());
-  });
-}
+using namespace kintraj::cli::gesture;
 
 /// extract: every video's descriptors into an extraction folder (pipeline/extraction.hpp),
 /// for the shard `--shard I/N`, `--jobs` videos at a time; exit 1 when some video failed.
@@ -208,36 +85,6 @@ int extract(const options& o) {
   return s.failed > 0 ? 1 : 0;
 }
 
-learn::classifier_params classifier(const options& o) {
-  learn::classifier_params p;
-  p.codebook.k = o.codebook;
-  p.codebook.seed = o.seed;
-  p.kernel = learn::kernel_from_string(o.kernel);
-  p.encoding = bow::assignment_from_string(o.encoding);
-  p.channel_weights = o.desc.channel_weights();  // a pyramid's cells weigh as one channel
-  if (!o.c_grid.empty()) {
-    p.c_grid.clear();
-    for (const auto& c : split(o.c_grid, ',')) p.c_grid.push_back(number("--C", c));
-  }
-  return p;
-}
-
-/// Prints the per-fold table (pipeline::fold_table) and, with a report folder, writes
-/// per_fold.csv.
-void report_folds(const pipeline::evaluation& e, const std::vector<std::string>& subjects, std::size_t n_videos,
-                  const std::string& report_dir) {
-  std::size_t pairs = 0;
-  for (const auto& f : e.folds) pairs += f.test.size();
-  std::printf("\nper fold: trained on -> accuracy on the held-out videos (the report above counts all %zu (fold, video) pairs of %zu videos)\n",
-              pairs, n_videos);
-  std::printf("%-28s %-20s %7s %8s\n", "trained on", "tested on", "videos", "accuracy");
-  const auto rows = pipeline::fold_table(e.outcome, e.folds, subjects);
-  for (const auto& r : rows)
-    std::printf("%-28s %-20s %7zu %7.1f%%\n", r.trained_on.c_str(), r.tested_on.c_str(), r.videos, 100 * r.accuracy);
-  const auto s = pipeline::summarise(e.outcome);
-  std::printf("%-28s %-20s %7s %7.1f%%  (min %.1f%%, max %.1f%%)\n", "mean of folds", "", "", 100 * s.mean, 100 * s.min, 100 * s.max);
-  if (!report_dir.empty()) io::write_file(fs::path(report_dir) / "per_fold.csv", pipeline::fold_table_csv(rows));
-}
 
 /// The first of the models' notes (e.g. a codebook clamped to the descriptors there were),
 /// and how many more there are: usually one per fold and channel, all alike.
@@ -475,35 +322,6 @@ int demo(const demo_options& d) {
 // The command line (examples/common/cli.hpp): every option of every subcommand is checked by
 // a validator before any work, so a bad value fails at once (exit 2) whatever the data size.
 
-/// The option texts applied after parsing (their order matters: the feature preset first).
-struct option_texts {
-  cli::tracking_texts tracking;  ///< --flow-preset, --static-camera, ... (tracking_options.hpp)
-  std::string strict = "off", normalise = "off";
-  std::string window = "0:5";  ///< --window-frames L[:STRIDE]
-  std::string feature_preset = "dense";
-};
-
-/// --window-frames L[:STRIDE]: per-window descriptors of L frames every STRIDE frames (0: whole
-/// trajectories).
-void parse_window(const std::string& v, int& window, int& stride) {
-  const auto p = split(v, ':');
-  if (p.empty() || p.size() > 2) throw invalid_argument("expected L or L:STRIDE (frames), got '" + v + "'");
-  window = static_cast<int>(integer("L", p[0], 0, 1000000));
-  if (p.size() > 1) stride = static_cast<int>(integer("STRIDE", p[1], 1, 1000000));
-}
-
-CLI::Validator window_validator() {
-  return cli::parsed_by(
-      [](const std::string& v) {
-        int w = 0, s = 5;
-        parse_window(v, w, s);
-      },
-      "L[:STRIDE]");
-}
-
-/// --features a,b: each of kin, tshape, bkin, pos, disp, shape (pipeline::parse_features).
-void check_features(const std::string& v) { (void)pipeline::parse_features(v); }
-
 /// --gestures a,b (demo): the synthetic gestures, by the library's names.
 std::vector<synth::gesture> parse_gestures(const std::string& v) {
   std::vector<synth::gesture> out;
@@ -514,94 +332,6 @@ std::vector<synth::gesture> parse_gestures(const std::string& v) {
   }
   if (out.empty()) throw invalid_argument("no gestures in '" + v + "'");
   return out;
-}
-
-CLI::Validator kernel_validator() {
-  return cli::parsed_by(learn::kernel_from_string, cli::names_of({learn::kernel_type::chi2, learn::kernel_type::rbf,
-                                                                   learn::kernel_type::linear},
-                                                                  [](learn::kernel_type k) { return learn::to_string(k); }));
-}
-
-CLI::Validator protocol_validator() {
-  return cli::parsed_by(learn::protocol::parse, "{loso,kfold:K,subjects:a+b,train:K}");
-}
-
-/// The options of the kinematic words and the classifier (eval, train, predict).
-void add_learning_options(CLI::App& c, options& o, option_texts& t, bool with_classifier = true) {
-  if (with_classifier) c.add_option("--cache", o.cache, "Descriptor cache folder (reused across runs)");
-  c.add_option("--feature-preset", t.feature_preset,
-               "dense: kin + tshape on depth-smoothed whole tracks, k = 250; paper: the paper's 8 scalars alone; "
-               "skeleton: 30-frame windows, joint groups, body frame")
-      ->check(cli::one_of({"dense", "paper", "skeleton"}));
-  cli::add_tracking_options(c, o.tracking, t.tracking);
-  cli::add_sequence_options(c, o.seq, /*with_camera=*/true, /*with_fps=*/false);  // --fps: the descriptors'
-  c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(cli::on_off_values());
-  c.add_option("--channels", o.desc.channels, "all, or track-id groups 0-3/4-7/...")
-                       ->check(cli::parsed_by(
-          [](const std::string& v) {
-            try {
-              (void)pipeline::channel_map(v);
-            } catch (const invalid_argument& e) {
-              const std::string m = e.what(), prefix = "channels: ";
-              throw invalid_argument(m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m);
-            }
-          },
-          ""));
-  c.add_option("--features", o.desc.features, "Per-window features, comma-separated: kin, tshape, bkin, pos, disp, shape")
-                       ->check(cli::parsed_by(check_features, ""));
-  c.add_option("--depth-sigma", o.desc.depth_sigma_frames, "Depth smoothing along the tracks before the features, frames (0: off)")
-      ->check(cli::non_negative());
-  c.add_option("--pyramid", o.desc.pyramid, "Temporal pyramid levels (channels per joint group: 2^LEVELS - 1)")
-      ->check(cli::integer(1, 4));
-  c.add_option("--fps", o.desc.kin.fps, "Frame rate of the data, frames per second")->check(cli::positive());
-  c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
-                     ->check(window_validator());
-  c.add_option("--jobs", o.jobs, "Videos processed at a time (each on one thread)")->check(cli::integer(1, 4096));
-  if (!with_classifier) return;
-  c.add_option("--kernel", o.kernel, "SVM kernel")->check(kernel_validator());
-  c.add_option("--encoding", o.encoding, "Word assignment (default: the feature preset's: soft for dense, hard for paper and skeleton)")->check(cli::one_of({"hard", "soft"}));
-  c.add_option("--C", o.c_grid, "SVM C values to cross-validate, comma-separated (default: the library's grid)")
-      ->check(cli::parsed_by(
-          [](const std::string& v) {
-            for (const auto& x : split(v, ','))
-              if (!(number("C", x) > 0)) throw invalid_argument("C must be > 0, got '" + x + "'");
-          },
-          "C1,C2,..."));
-  c.add_option("--codebook", o.codebook, "Codebook size k (words)")->check(cli::integer(1, 1000000));
-  c.add_option("--seed", o.seed, "Seed of k-means and of the folds")->check(cli::integer(0, 4294967295LL));
-  c.add_option("--step", o.desc.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
-  c.add_option("--sigma", o.desc.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
-}
-
-/// Applies the option texts of the parsed subcommand `c` in the order the pipeline needs;
-/// `invalid_argument` from contradicting options becomes a usage error.
-void finish_learning_options(const CLI::App& c, options& o, const option_texts& t) {
-  const auto given = [&](const char* name) {
-    const CLI::Option* opt = c.get_option_no_throw(name);  // extract has no classifier options
-    return opt && opt->count() > 0;
-  };
-  try {
-    // The library's presets (pipeline::video_descriptor_params::preset); explicit flags win.
-    const auto preset = pipeline::video_descriptor_params::preset(t.feature_preset);
-    if (!given("--window-frames")) {
-      o.desc.window = preset.window;
-      o.desc.stride = preset.stride;
-    }
-    if (!given("--channels")) o.desc.channels = preset.channels;
-    if (!given("--codebook")) o.codebook = pipeline::video_descriptor_params::default_codebook(t.feature_preset);
-    if (!given("--encoding"))
-      o.encoding = bow::to_string(pipeline::video_descriptor_params::default_encoding(t.feature_preset));
-    if (!given("--features")) o.desc.features = preset.features;
-    if (!given("--depth-sigma")) o.desc.depth_sigma_frames = preset.depth_sigma_frames;
-    o.preset = t.feature_preset;
-    if (given("--window-frames")) parse_window(t.window, o.desc.window, o.desc.stride);
-    // predict checks the tracker options merged with the model's tracking section (predict()).
-    if (c.get_name() != "predict") cli::apply_tracking_options(t.tracking, o.tracking);
-    o.strict = cli::on_off(t.strict);
-    o.desc.normalise = cli::on_off(t.normalise);
-  } catch (const invalid_argument& e) {
-    throw cli::usage_error(e.what());
-  }
 }
 
 /// --size WxH.
