@@ -40,10 +40,10 @@ namespace fs = std::filesystem;
 using namespace kintraj;
 
 struct arguments {
-  fs::path sequence, camera, out, flows, visualize, video;
+  fs::path sequence, out, flows, visualize, video;
   pipeline::video_tracking_params tracking{};  ///< the library's one tracker default
   kintraj::cli::tracking_texts tracking_texts;
-  kintraj::cli::sequence_texts seq;  ///< --sensor, --sensor-fps, --fps (--camera is `camera`)
+  kintraj::cli::sequence_texts seq;  ///< --camera, --sensor, --sensor-fps, --fps
 };
 
 /// The .pfm files of a folder in natural order.
@@ -70,15 +70,13 @@ std::pair<double, double> frame_depth_range(const rgbd_frame& f) {
 }
 
 int run(const arguments& a) {
-  io::sequence_options options = a.seq.options();
-  if (!a.camera.empty()) options.camera_file = a.camera;
-  io::rgbd_sequence sequence(a.sequence, options);
+  io::rgbd_sequence sequence(a.sequence, a.seq.options());
   const std::size_t n = sequence.size();
   sequence.require_frames(2, "tracking");
   io::check_output_path(a.out, io::standard_output::allowed);
   for (const fs::path& p : {a.visualize, a.video})
     if (!p.empty()) io::check_output_path(p);
-  std::vector<fs::path> inputs = {a.camera};
+  std::vector<fs::path> inputs = {a.seq.camera};
   for (std::size_t i = 0; i < n; ++i) {
     inputs.push_back(sequence.files(i).colour);
     inputs.push_back(sequence.files(i).depth);
@@ -186,13 +184,11 @@ int main(int argc, char** argv) {
   CLI::App app{"Dense 3D+t trajectories of an RGB-D sequence, followed through its scene flow.", "kintraj_track"};
   cli::setup(app, "kintraj_track --sequence recording/ --out tracks.csv --track-stride 5 --track-length 15 --visualize tracks.png");
   arguments a;
-  std::string sequence, camera, out, flows, visualize, video;
+  std::string sequence, out, flows, visualize, video;
   app.add_option("--sequence", sequence, "RGB-D sequence folder: rgb/ + depth/, or the TUM layout (docs/formats.md)")
       ->required()
       ->check(cli::existing_folder("sequence folder"));
-  app.add_option("--camera", camera, "camera.yaml to use, its fps included (default: the nearest one in the sequence folder or above it)")
-      ->check(cli::existing_file("camera file"));
-  cli::add_sequence_options(app, a.seq, /*with_camera=*/false);
+  cli::add_sequence_options(app, a.seq);
   app.add_option("--out", out, "Trajectories as CSV, track_id,frame,x,y,z,u,v ('-': standard output)")->required();
   cli::add_tracking_options(app, a.tracking, a.tracking_texts);
   app.add_option("--flows", flows, "Read precomputed scene flows (.pfm, natural order) instead of solving them")
@@ -202,7 +198,6 @@ int main(int argc, char** argv) {
   return cli::run(app, argc, argv, {{"--preset", "--flow-preset"}, {"--stride", "--track-stride"}, {"--length", "--track-length"}},
                   [&] {
                     a.sequence = sequence;
-                    a.camera = camera;
                     a.out = out;
                     a.flows = flows;
                     a.visualize = visualize;
