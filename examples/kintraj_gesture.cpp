@@ -57,6 +57,7 @@ using namespace kintraj;
 
 namespace {
 
+// options, load, classifier, demo, ... (examples/common/learning_options.hpp, gesture_data.hpp, gesture_demo.hpp).
 using namespace kintraj::cli::gesture;
 
 /// extract: every video's descriptors into an extraction folder (pipeline/extraction.hpp),
