@@ -141,7 +141,7 @@ inline void add_learning_options(CLI::App& c, options& o, option_texts& t, bool 
                "skeleton: 30-frame windows, joint groups, body frame")
       ->check(cli::one_of({"dense", "paper", "skeleton"}));
   cli::add_tracking_options(c, o.tracking, t.tracking);
-  cli::add_sequence_options(c, o.seq, /*with_camera=*/true, /*with_fps=*/false);  // --fps: the descriptors'
+  cli::add_sequence_options(c, o.seq, /*with_fps=*/false);  // --fps: the descriptors'
   c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(cli::on_off_values());
   c.add_option("--channels", o.desc.channels, "all, or track-id groups 0-3/4-7/...")
       ->check(cli::parsed_by(

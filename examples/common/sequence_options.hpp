@@ -37,14 +37,13 @@ struct sequence_texts {
   }
 };
 
-/// Adds --camera (unless `with_camera` is false: the program has its own), --sensor,
-/// --sensor-fps and --fps (unless `with_fps` is false: kintraj_gesture's --fps is the
-/// descriptors' frame rate, which a sequence recorded at another rate is refused against).
-inline void add_sequence_options(CLI::App& app, sequence_texts& t, bool with_camera = true, bool with_fps = true) {
-  if (with_camera)
-    app.add_option("--camera", t.camera,
-                   "camera.yaml to use, its fps included (default: the nearest one in the sequence folder or above it)")
-        ->check(existing_file("camera file"));
+/// Adds --camera, --sensor, --sensor-fps and --fps (unless `with_fps` is false:
+/// kintraj_gesture's --fps is the descriptors' frame rate, which a sequence recorded at another
+/// rate is refused against).
+inline void add_sequence_options(CLI::App& app, sequence_texts& t, bool with_fps = true) {
+  app.add_option("--camera", t.camera,
+                 "camera.yaml to use, its fps included (default: the nearest one in the sequence folder or above it)")
+      ->check(existing_file("camera file"));
   app.add_option("--sensor", t.sensor,
                  "Without camera.yaml: the sensor's intrinsics (scaled to the frame size), depth units and frame rate")
       ->check(parsed_by([](const std::string& v) { (void)io::sensor_model_named(v); }, "{" + io::sensor_model_names() + "}"));
