@@ -9,9 +9,9 @@
 #include <opencv2/core.hpp>
 
 #include <kintraj/bow/kmeans.hpp>
-#include <kintraj/kinematics/descriptor.hpp>
 #include <kintraj/learn/evaluate.hpp>
-#include <kintraj/testing/synthetic_gestures.hpp>
+
+#include "learn/synthetic_data.hpp"  // tests/: the learn tests' synthetic descriptors
 
 namespace {
 const Eigen::MatrixXd& data() {
@@ -72,32 +72,16 @@ void bm_kintraj_encode(benchmark::State& st) {
 }
 BENCHMARK(bm_kintraj_encode)->Unit(benchmark::kMillisecond);
 
-// 5 people x 4 synthetic gestures x 5 repetitions, the paper's 8 scalars per trajectory, the
-// library's default classifier (k = 250, chi2 kernel, five C candidates); LOSO: 5 folds.
+// 5 people x 4 synthetic gestures x 5 repetitions (the learn tests' synthetic descriptors:
+// the paper's 8 scalars per trajectory), the library's default classifier (k = 250, chi2
+// kernel, five C candidates); LOSO: 5 folds.
 void bm_kintraj_cross_validate(benchmark::State& st) {
   namespace learn = kintraj::learn;
-  static const auto set = [] {
-    struct set_t {
-      std::vector<learn::video_features> videos;
-      std::vector<int> labels;
-      std::vector<std::string> subjects;
-    } s;
-    const auto f = kintraj::kinematics::make_paper_descriptor();
-    for (int p = 0; p < 5; ++p)
-      for (int g = 0; g < 4; ++g)
-        for (int r = 0; r < 5; ++r) {
-          const auto tracks = kintraj::testing::synthetic_gesture_video(g, static_cast<unsigned>(p * 1000 + g * 100 + r));
-          s.videos.push_back({{kintraj::kinematics::descriptor_matrix(f, tracks)}});
-          s.labels.push_back(g);
-          s.subjects.push_back("p" + std::to_string(p));
-        }
-    return s;
-  }();
-  const auto classes = kintraj::testing::synthetic_gesture_names();
+  static const auto set = kintraj::testing_support::synthetic_descriptors(5, 5, 0);
   const auto folds = learn::make_folds(learn::protocol::parse("loso"), set.subjects, set.labels);
   learn::cv_outcome out;
   for (auto _ : st) {
-    out = learn::cross_validate(set.videos, set.labels, classes, folds, learn::classifier_params{}, {}, st.range(0) != 0);
+    out = learn::cross_validate(set.videos, set.labels, set.classes, folds, learn::classifier_params{}, {}, st.range(0) != 0);
     benchmark::DoNotOptimize(out.predicted.data());
   }
   std::size_t hits = 0;
