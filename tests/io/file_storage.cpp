@@ -6,6 +6,7 @@
 
 #include "test_support.hpp"
 
+using kintraj::io::check_xml_tags;
 using kintraj::io::check_yaml_top_level_map;
 using kintraj::io::detect_file_storage_format;
 using kintraj::io::file_storage_format;
@@ -65,6 +66,48 @@ TEST_CASE("the YAML top-level check finds what is not one map of keys, with its 
   CHECK(problem("--- # fine\n---x: 1\n").line == 2);
 }
 
+TEST_CASE("the XML tag check accepts what OpenCV writes", "[io]") {
+  CHECK_FALSE(check_xml_tags("<?xml version=\"1.0\"?>\n<opencv_storage>\n<fx>525.</fx>\n</opencv_storage>\n").has_value());
+  CHECK_FALSE(check_xml_tags("<?xml version = '1.0' ?><a b=\"x>y\" c='\"'/><!-- <a b= --><!x>text > more").has_value());
+  CHECK_FALSE(check_xml_tags("").has_value());
+  CHECK_FALSE(check_xml_tags("\r\n\t<a\r\n b\t=\n\"1\"\n></a>").has_value());
+  // A file written by OpenCV itself (a matrix with its type_id attribute, a sequence, a map).
+  temp_dir tmp;
+  {
+    cv::FileStorage fs((tmp / "w.xml").string(), cv::FileStorage::WRITE);
+    fs.writeComment("a comment");
+    fs << "k" << 1 << "m" << cv::Mat::eye(2, 2, CV_64F) << "seq" << "[" << 1 << "two" << "]" << "map" << "{" << "x" << 1.5 << "}";
+  }
+  std::ifstream in(tmp / "w.xml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(text.find("type_id=\"opencv-matrix\"") != std::string::npos);
+  CHECK_FALSE(check_xml_tags(text).has_value());
+}
+
+TEST_CASE("the XML tag check finds unclosed tags and unquoted attributes, with their line", "[io]") {
+  auto problem = [](std::string_view text) {
+    const auto p = check_xml_tags(text);
+    REQUIRE(p.has_value());
+    return *p;
+  };
+  // The inputs fuzz_camera found (CI, 2026-12-23): OpenCV 4.6 reads a null pointer on each.
+  CHECK(problem("<?xml on=").what.find("not in quotes") != std::string::npos);
+  CHECK(problem("<?xml veiocy=").line == 1);
+  CHECK(problem("<?xml version=\"1.0\"?>\n<opencv_storage>\n<a b=\n\n").line == 3);  // the attribute's line
+  CHECK(problem("<?xml on =\r\n").what.find("not in quotes") != std::string::npos);
+  CHECK(problem("<?xml version=\"1.0\"?>\n<opencv_storage b=").line == 2);
+  CHECK(problem("<a b=1>").what.find("not in quotes") != std::string::npos);
+  CHECK(problem("<a b>").what.find("without '='") != std::string::npos);
+  CHECK(problem("<a b=\"1>").what.find("quote is never closed") != std::string::npos);
+  CHECK(problem("<?xml version=\"1.0\"?>\r\n<a").line == 2);
+  CHECK(problem("<a>\r<b").what.find("never closed by '>'") != std::string::npos);
+  CHECK(problem("<a>\r<b").line == 2);
+  CHECK(problem("<a>\n<!-- x").what.find("comment") != std::string::npos);
+  CHECK(problem("<!DOCTYPE x").what.find("directive") != std::string::npos);
+  CHECK(problem("<a>< b>").what.find("tag name") != std::string::npos);
+  CHECK(problem("<a \"b\"=\"1\">").what.find("unexpected '\"'") != std::string::npos);
+}
+
 TEST_CASE("open_file_storage reads YAML, XML and JSON by content", "[io]") {
   temp_dir tmp;
   const auto p = tmp / "f.yaml";
@@ -95,6 +138,9 @@ TEST_CASE("open_file_storage fails naming the file and the problem", "[io]") {
   write("%YAML:1.0\nfx: 1\n- 2\n");
   CHECK_THROWS_WITH(kintraj::io::open_file_storage(p, "test file"),
                     Catch::Contains("f.yaml, line 3") && Catch::Contains("sequence item"));
+  write("<?xml version=\"1.0\"?>\n<opencv_storage>\n<fx a=\n");  // OpenCV 4.6 itself crashes on this
+  CHECK_THROWS_WITH(kintraj::io::open_file_storage(p, "test file"),
+                    Catch::Contains("f.yaml, line 3") && Catch::Contains("not in quotes"));
   write("<opencv_storage><fx>1</opencv_storage>");
   CHECK_THROWS_WITH(kintraj::io::open_file_storage(p, "test file"), Catch::Contains("f.yaml"));
   write("{ \"fx\": ");

@@ -10,7 +10,14 @@
 /// past it (found by fuzz_camera).  Every file kintraj reads through FileStorage is a map at
 /// the top level, so `open_file_storage` first checks, line by line, that YAML text has that
 /// shape (`check_yaml_top_level_map`) and refuses, with the line number, what does not,
-/// before OpenCV sees the text.  XML and JSON go to OpenCV unchanged.
+/// before OpenCV sees the text.
+///
+/// OpenCV 4.6's XML reader (persistence_xml.cpp, `XMLParser::parseTag`) reads a null pointer
+/// (SIGSEGV) when a tag's attribute has `=` and then only white space up to the end of the
+/// text (`<?xml on=`, found by fuzz_camera in CI).  XML text is therefore first checked to
+/// be a sequence of closed comments and closed tags whose attributes are `name="value"`
+/// (`check_xml_tags`), the syntax OpenCV writes and the only one it reads.  JSON goes to
+/// OpenCV unchanged.
 
 #include <algorithm>
 #include <cctype>
@@ -45,8 +52,8 @@ inline std::optional<file_storage_format> detect_file_storage_format(std::string
   return std::nullopt;
 }
 
-/// A problem found in YAML text: 1-based line and what is wrong.
-struct yaml_problem {
+/// A problem found in FileStorage text (YAML or XML): 1-based line and what is wrong.
+struct text_problem {
   long line = 0;
   std::string what;
 };
@@ -63,7 +70,7 @@ struct yaml_problem {
 /// Why: after the root collection, OpenCV 4.6's top-level loop skips three characters and
 /// never moves past a `-` that follows (e.g. "%YAML:1.0\n---f: .\ny: -\n" or
 /// "%YAML:1.0\n----d\n-\n", both found by fuzz_camera, hang it).
-inline std::optional<yaml_problem> check_yaml_top_level_map(std::string_view text) {
+inline std::optional<text_problem> check_yaml_top_level_map(std::string_view text) {
   if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // UTF-8 byte-order mark
   auto key_start = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
   long line = 0;
@@ -82,21 +89,89 @@ inline std::optional<yaml_problem> check_yaml_top_level_map(std::string_view tex
     if (body.starts_with("---") || body.starts_with("...")) {
       const auto rest = body.find_first_not_of(" \t", 3);
       if (rest != std::string_view::npos && (body[rest] != '#' || rest == 3))
-        return yaml_problem{line, "content after the document marker '" + std::string(body.substr(0, 3)) +
+        return text_problem{line, "content after the document marker '" + std::string(body.substr(0, 3)) +
                                       "'; put it on the next line"};
       continue;
     }
     if (root_line == 0) {
-      if (!key_start(body[0])) return yaml_problem{line, "the top level must be a map of keys (a key starts with a letter or '_')"};
+      if (!key_start(body[0])) return text_problem{line, "the top level must be a map of keys (a key starts with a letter or '_')"};
       root_line = line;
       root_indent = indent;
       continue;
     }
     if (indent < root_indent)
-      return yaml_problem{line, "indented less than the first key (line " + std::to_string(root_line) + ")"};
+      return text_problem{line, "indented less than the first key (line " + std::to_string(root_line) + ")"};
     if (indent == root_indent && !key_start(body[0]))
-      return yaml_problem{line, body[0] == '-' ? "a sequence item ('-') at the top level; the file must hold a map of keys"
+      return text_problem{line, body[0] == '-' ? "a sequence item ('-') at the top level; the file must hold a map of keys"
                                                : "expected a key at the top level (a letter or '_')"};
+  }
+  return std::nullopt;
+}
+
+/// Checks that XML text is, tag by tag, in the syntax cv::FileStorage writes and reads: text,
+/// comments `<!-- ... -->` that are closed, and tags `<name attr="value" ...>` (also `</name>`,
+/// `<name/>`, `<?xml ...?>` and `<!...>`) that are closed by `>`, whose attributes are a name,
+/// `=` and a value in matching double or single quotes (spaces allowed around `=`).
+/// Returns the first offending line, or nullopt.  A precondition, not a parser: OpenCV still
+/// reports every other error (unknown tags, unbalanced nesting, bad values).
+/// Why: OpenCV 4.6's `XMLParser::parseTag` dereferences a null pointer when an attribute's
+/// `=` is followed by nothing but white space to the end of the text; it refuses unquoted
+/// values anyway ("<a b=1>": "Attribute value should be put into single or double quotes").
+inline std::optional<text_problem> check_xml_tags(std::string_view text) {
+  auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  auto name_char = [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+           c == ':' || c == '.';
+  };
+  auto line_at = [&](std::size_t at) {
+    // Lines end at '\n', '\r\n' or a lone '\r'.
+    long line = 1;
+    for (std::size_t i = 0; i < at && i < text.size(); ++i)
+      if (text[i] == '\n' || (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))) ++line;
+    return line;
+  };
+  std::size_t pos = 0;
+  while ((pos = text.find('<', pos)) != std::string_view::npos) {
+    const std::size_t open = pos;
+    if (text.substr(pos).starts_with("<!--")) {
+      const std::size_t end = text.find("-->", pos + 4);
+      if (end == std::string_view::npos) return text_problem{line_at(open), "a comment '<!--' that is never closed by '-->'"};
+      pos = end + 3;
+      continue;
+    }
+    if (text.substr(pos).starts_with("<!")) {
+      const std::size_t end = text.find('>', pos + 2);
+      if (end == std::string_view::npos) return text_problem{line_at(open), "a '<!' directive that is never closed by '>'"};
+      pos = end + 1;
+      continue;
+    }
+    ++pos;
+    if (pos < text.size() && (text[pos] == '?' || text[pos] == '/')) ++pos;
+    if (pos >= text.size() || !name_char(text[pos])) return text_problem{line_at(open), "a '<' that does not start a tag name"};
+    while (pos < text.size() && name_char(text[pos])) ++pos;
+    for (;;) {
+      while (pos < text.size() && space(text[pos])) ++pos;
+      if (pos >= text.size()) return text_problem{line_at(open), "a tag that is never closed by '>'"};
+      if (text[pos] == '>') break;
+      if ((text[pos] == '/' || text[pos] == '?') && pos + 1 < text.size() && text[pos + 1] == '>') {
+        ++pos;
+        break;
+      }
+      if (!name_char(text[pos])) return text_problem{line_at(pos), std::string("unexpected '") + text[pos] + "' inside a tag"};
+      const std::size_t attribute = pos;  // problems are reported at the attribute's line
+      while (pos < text.size() && name_char(text[pos])) ++pos;
+      while (pos < text.size() && space(text[pos])) ++pos;
+      if (pos >= text.size() || text[pos] != '=')
+        return text_problem{line_at(attribute), "an attribute without '=' and a quoted value"};
+      ++pos;
+      while (pos < text.size() && space(text[pos])) ++pos;
+      if (pos >= text.size() || (text[pos] != '"' && text[pos] != '\''))
+        return text_problem{line_at(attribute), "an attribute value that is not in quotes"};
+      const std::size_t close = text.find(text[pos], pos + 1);
+      if (close == std::string_view::npos) return text_problem{line_at(pos), "an attribute value whose quote is never closed"};
+      pos = close + 1;
+    }
+    ++pos;  // past '>'
   }
   return std::nullopt;
 }
@@ -109,7 +184,8 @@ inline constexpr std::uintmax_t max_file_storage_bytes = std::uintmax_t{1} << 30
 /// `what` names the kind of file in messages ("camera file", "model file").  Throws
 /// `file_error` naming the file when it is missing, unreadable, larger than
 /// `max_file_storage_bytes`, empty, holds a NUL byte, does not begin as one of the three
-/// formats, is YAML that is not one map of keys (with the line), or does not parse.
+/// formats, is YAML that is not one map of keys or XML whose tags are not closed with quoted
+/// attributes (with the line), or does not parse.
 inline cv::FileStorage open_file_storage(const std::filesystem::path& path, const std::string& what) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw file_error(path, what + " not found");
@@ -126,6 +202,8 @@ inline cv::FileStorage open_file_storage(const std::filesystem::path& path, cons
   if (!format) throw file_error(path, "not an OpenCV FileStorage file: it must begin with %YAML, <?xml or {");
   if (*format == file_storage_format::yaml)
     if (const auto p = check_yaml_top_level_map(text)) throw file_error(path, p->line, p->what);
+  if (*format == file_storage_format::xml)
+    if (const auto p = check_xml_tags(text)) throw file_error(path, p->line, p->what);
   const int flags = cv::FileStorage::READ | cv::FileStorage::MEMORY;
   cv::FileStorage fs;
   try {
