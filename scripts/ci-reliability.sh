@@ -5,7 +5,7 @@
 #   scripts/ci-reliability.sh [--fuzz-seconds N] [--fuzz-seed S] [--fuzz-jobs J] [--no-asan] [--no-fuzz] [--tsan]
 #
 #  --fuzz-seconds N  time per harness (default 60; 11 harnesses, so ~N*11 s plus the build)
-#  --fuzz-seed S     libFuzzer's -seed (default 1: CI draws the same inputs every run)
+#  --fuzz-seed S     libFuzzer's -seed (default 1: CI draws nearly the same inputs every run)
 #  --fuzz-jobs J     harnesses run at the same time (default 2, one per core of the CI machine)
 #  --fuzz-runs FILE  per-harness caps on executions, lines "harness runs" (default
 #                    tests/fuzz/ci_runs.txt; "none" = time only).  With the fixed seed a
@@ -79,7 +79,7 @@ if [[ $do_fuzz == 1 ]]; then
       [[ -n "$cap" ]] && runs_cap=(-runs="$cap")
     fi
     echo "== fuzz_$name: at most ${fuzz_seconds} s${runs_cap:+, ${runs_cap[0]#-runs=} runs}"
-    # -seed: the same inputs in the same order on every run, so a CI run repeats a prefix
+    # -seed: nearly the same inputs in the same order on every run, so a CI run repeats a prefix
     # of the longer runs by hand (docs/reliability.md) instead of drawing new ones;
     # -timeout: one input taking > 10 s is a hang; -rss_limit_mb / -malloc_limit_mb: an
     # input that makes a reader allocate > 2 GB (absurd header) is a bug.
