@@ -6,6 +6,7 @@
 
 #include "test_support.hpp"
 
+using kintraj::io::check_flow_depth;
 using kintraj::io::check_xml_tags;
 using kintraj::io::check_yaml_top_level_map;
 using kintraj::io::detect_file_storage_format;
@@ -106,6 +107,43 @@ TEST_CASE("the XML tag check finds unclosed tags and unquoted attributes, with t
   CHECK(problem("<!DOCTYPE x").what.find("directive") != std::string::npos);
   CHECK(problem("<a>< b>").what.find("tag name") != std::string::npos);
   CHECK(problem("<a \"b\"=\"1\">").what.find("unexpected '\"'") != std::string::npos);
+}
+
+TEST_CASE("nesting deeper than max_file_storage_depth is refused before OpenCV recurses into it", "[io]") {
+  using kintraj::io::max_file_storage_depth;
+  using kintraj::io::max_yaml_indent;
+  const auto n = static_cast<std::size_t>(max_file_storage_depth);
+  auto repeat = [](std::string_view s, std::size_t k) {
+    std::string r;
+    for (std::size_t i = 0; i < k; ++i) r += s;
+    return r;
+  };
+  // At the bound: accepted; one more: refused, at the line of the bracket too deep.
+  CHECK_FALSE(check_flow_depth("a: " + repeat("[", n) + repeat("]", n) + "\n").has_value());
+  CHECK_FALSE(check_flow_depth(repeat("[]", 10 * n)).has_value());  // depth, not count
+  const auto flow = check_flow_depth("a: 1\nb: " + repeat("{c: ", n) + "\n" + repeat("[", 1));
+  REQUIRE(flow.has_value());
+  CHECK(flow->line == 3);
+  CHECK(flow->what.find("deeper than 256") != std::string::npos);
+  const std::string head = "<?xml version=\"1.0\"?>\n<opencv_storage>\n";
+  CHECK_FALSE(check_xml_tags(head + repeat("<a>", n - 1) + repeat("<b/>", 3 * n) + repeat("</a>", n - 1) + "</opencv_storage>").has_value());
+  CHECK_FALSE(check_xml_tags(head + repeat("<a>x</a>", 3 * n) + "</opencv_storage>").has_value());
+  const auto xml = check_xml_tags(head + repeat("<a>", n) + "\n<a>");
+  REQUIRE(xml.has_value());
+  CHECK(xml->what.find("nested deeper than 256") != std::string::npos);
+  CHECK(xml->line == 3);  // <opencv_storage> is level 1, so the 256th <a> is too deep
+  // YAML block nesting: bounded by the indentation.
+  CHECK_FALSE(check_yaml_top_level_map("a:\n" + std::string(max_yaml_indent, ' ') + "b: 1\n").has_value());
+  const auto deep = check_yaml_top_level_map("a:\n" + std::string(max_yaml_indent + 1, ' ') + "b: 1\n");
+  REQUIRE(deep.has_value());
+  CHECK(deep->line == 2);
+  // Through open_file_storage: 30,000 nested elements (OpenCV 4.6 itself overflows its stack).
+  temp_dir tmp;
+  std::ofstream(tmp / "deep.xml", std::ios::binary) << head << repeat("<a>", 30000);
+  CHECK_THROWS_WITH(kintraj::io::open_file_storage(tmp / "deep.xml", "test file"),
+                    Catch::Contains("deep.xml, line 3") && Catch::Contains("nested deeper"));
+  std::ofstream(tmp / "deep.json", std::ios::binary) << "{\"a\": " << repeat("[", 30000);
+  CHECK_THROWS_WITH(kintraj::io::open_file_storage(tmp / "deep.json", "test file"), Catch::Contains("deep.json, line 1"));
 }
 
 TEST_CASE("open_file_storage reads YAML, XML and JSON by content", "[io]") {

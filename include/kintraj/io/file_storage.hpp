@@ -16,8 +16,12 @@
 /// (SIGSEGV) when a tag's attribute has `=` and then only white space up to the end of the
 /// text (`<?xml on=`, found by fuzz_camera in CI).  XML text is therefore first checked to
 /// be a sequence of closed comments and closed tags whose attributes are `name="value"`
-/// (`check_xml_tags`), the syntax OpenCV writes and the only one it reads.  JSON goes to
-/// OpenCV unchanged.
+/// (`check_xml_tags`), the syntax OpenCV writes and the only one it reads.
+///
+/// All three readers recurse once per nesting level and overflow the stack on deep enough
+/// nesting (30,000 nested XML elements, a 90 KB file, crash OpenCV 4.6); nesting is bounded
+/// by `max_file_storage_depth` (`check_flow_depth`, `check_xml_tags`) and YAML indentation
+/// by `max_yaml_indent`.
 
 #include <algorithm>
 #include <cctype>
@@ -58,6 +62,34 @@ struct text_problem {
   std::string what;
 };
 
+/// Deepest nesting read from a FileStorage file: `[`/`{` collections (YAML flow style, JSON)
+/// and XML elements.  kintraj's own files nest 4 levels deep.  OpenCV 4.6's readers recurse
+/// once per level and overflow the stack (SIGSEGV) somewhere past 20,000 levels (an XML file
+/// of 30,000 nested `<a>`, 90 KB, crashes it).
+inline constexpr int max_file_storage_depth = 256;
+/// Deepest YAML block indentation read (columns): block nesting recurses in OpenCV too, and
+/// costs time quadratic in the depth (5,000 levels: 10 s); OpenCV writes 3 columns a level.
+inline constexpr std::size_t max_yaml_indent = 1024;
+
+/// Checks that the `[`/`{` nesting of YAML or JSON text stays within `max_file_storage_depth`
+/// (brackets counted wherever they are, quoted or not: a bound, not a parser).  Returns the
+/// line of the first bracket too deep, or nullopt.
+inline std::optional<text_problem> check_flow_depth(std::string_view text) {
+  int depth = 0;
+  long line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n' || (c == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))) ++line;
+    if (c == '[' || c == '{') {
+      if (++depth > max_file_storage_depth)
+        return text_problem{line, "nested deeper than " + std::to_string(max_file_storage_depth) + " levels of [ or {"};
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return std::nullopt;
+}
+
 /// Checks, line by line, that YAML text is one block map of keys at its top level, the shape
 /// of every file kintraj reads and of what cv::FileStorage writes:
 ///  - blank lines, `#` comments and `%` directives may come anywhere;
@@ -85,6 +117,9 @@ inline std::optional<text_problem> check_yaml_top_level_map(std::string_view tex
     const std::size_t indent = l.find_first_not_of(' ');
     if (indent == std::string_view::npos) continue;  // blank
     const std::string_view body = l.substr(indent);
+    if (indent > max_yaml_indent)
+      return text_problem{line, "indented " + std::to_string(indent) + " columns, more than the " + std::to_string(max_yaml_indent) +
+                                    " read"};
     if (body[0] == '#' || body[0] == '%') continue;
     if (body.starts_with("---") || body.starts_with("...")) {
       const auto rest = body.find_first_not_of(" \t", 3);
@@ -131,6 +166,7 @@ inline std::optional<text_problem> check_xml_tags(std::string_view text) {
     return line;
   };
   std::size_t pos = 0;
+  int depth = 0;  // open elements
   while ((pos = text.find('<', pos)) != std::string_view::npos) {
     const std::size_t open = pos;
     if (text.substr(pos).starts_with("<!--")) {
@@ -146,15 +182,18 @@ inline std::optional<text_problem> check_xml_tags(std::string_view text) {
       continue;
     }
     ++pos;
-    if (pos < text.size() && (text[pos] == '?' || text[pos] == '/')) ++pos;
+    const bool closing = pos < text.size() && text[pos] == '/', declaration = pos < text.size() && text[pos] == '?';
+    if (closing || declaration) ++pos;
     if (pos >= text.size() || !name_char(text[pos])) return text_problem{line_at(open), "a '<' that does not start a tag name"};
     while (pos < text.size() && name_char(text[pos])) ++pos;
+    bool empty = false;  // <name/> or <?...?>
     for (;;) {
       while (pos < text.size() && space(text[pos])) ++pos;
       if (pos >= text.size()) return text_problem{line_at(open), "a tag that is never closed by '>'"};
       if (text[pos] == '>') break;
       if ((text[pos] == '/' || text[pos] == '?') && pos + 1 < text.size() && text[pos + 1] == '>') {
         ++pos;
+        empty = true;
         break;
       }
       if (!name_char(text[pos])) return text_problem{line_at(pos), std::string("unexpected '") + text[pos] + "' inside a tag"};
@@ -172,6 +211,10 @@ inline std::optional<text_problem> check_xml_tags(std::string_view text) {
       pos = close + 1;
     }
     ++pos;  // past '>'
+    if (closing)
+      depth = std::max(depth - 1, 0);
+    else if (!empty && !declaration && ++depth > max_file_storage_depth)
+      return text_problem{line_at(open), "elements nested deeper than " + std::to_string(max_file_storage_depth) + " levels"};
   }
   return std::nullopt;
 }
@@ -185,7 +228,7 @@ inline constexpr std::uintmax_t max_file_storage_bytes = std::uintmax_t{1} << 30
 /// `file_error` naming the file when it is missing, unreadable, larger than
 /// `max_file_storage_bytes`, empty, holds a NUL byte, does not begin as one of the three
 /// formats, is YAML that is not one map of keys or XML whose tags are not closed with quoted
-/// attributes (with the line), or does not parse.
+/// attributes, nests deeper than `max_file_storage_depth` (with the line), or does not parse.
 inline cv::FileStorage open_file_storage(const std::filesystem::path& path, const std::string& what) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw file_error(path, what + " not found");
@@ -204,6 +247,8 @@ inline cv::FileStorage open_file_storage(const std::filesystem::path& path, cons
     if (const auto p = check_yaml_top_level_map(text)) throw file_error(path, p->line, p->what);
   if (*format == file_storage_format::xml)
     if (const auto p = check_xml_tags(text)) throw file_error(path, p->line, p->what);
+  if (*format != file_storage_format::xml)
+    if (const auto p = check_flow_depth(text)) throw file_error(path, p->line, p->what);
   const int flags = cv::FileStorage::READ | cv::FileStorage::MEMORY;
   cv::FileStorage fs;
   try {
