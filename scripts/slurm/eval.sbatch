@@ -11,6 +11,9 @@
 set -euo pipefail
 [ $# -ge 2 ] || { echo "usage: sbatch $0 OUT_DIR REPORT_DIR [eval options...]" >&2; exit 2; }
 prog=${KINTRAJ_GESTURE:-kintraj_gesture}
+# eval runs its folds on OpenMP threads: as many as the task's CPUs (without CPU binding
+# OpenMP would count every core of the node), unless the caller set OMP_NUM_THREADS.
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-${SLURM_CPUS_PER_TASK:-1}}
 out=$1 report=$2
 shift 2
 exec "$prog" eval --extracted "$out" --report "$report" "$@"
