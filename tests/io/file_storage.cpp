@@ -179,6 +179,9 @@ TEST_CASE("open_file_storage fails naming the file and the problem", "[io]") {
   write("<?xml version=\"1.0\"?>\n<opencv_storage>\n<fx a=\n");  // OpenCV 4.6 itself crashes on this
   CHECK_THROWS_WITH(kintraj::io::open_file_storage(p, "test file"),
                     Catch::Contains("f.yaml, line 3") && Catch::Contains("not in quotes"));
+  write("%YAML:1.0\nfy: { :a1}\n");  // OpenCV 4.6 lets std::length_error out of this one
+  CHECK_THROWS_AS(kintraj::io::open_file_storage(p, "test file"), kintraj::file_error);
+  CHECK_THROWS_WITH(kintraj::io::open_file_storage(p, "test file"), Catch::Contains("f.yaml") && Catch::Contains("cannot parse test file"));
   write("<opencv_storage><fx>1</opencv_storage>");
   CHECK_THROWS_WITH(kintraj::io::open_file_storage(p, "test file"), Catch::Contains("f.yaml"));
   write("{ \"fx\": ");

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <new>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -57,6 +58,12 @@ inline camera_file_contents read_camera_file(const std::filesystem::path& path) 
     }
   } catch (const cv::Exception& e) {
     throw file_error(path, std::string("cannot read camera file: ") + e.err);
+  } catch (const file_error&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw file_error(path, std::string("cannot read camera file: ") + e.what());
   }
   try {
     cam.validate();

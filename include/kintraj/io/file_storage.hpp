@@ -31,6 +31,7 @@
 #include <functional>
 #include <fstream>
 #include <iterator>
+#include <new>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -255,6 +256,12 @@ inline cv::FileStorage open_file_storage(const std::filesystem::path& path, cons
     if (!fs.open(text, flags)) throw file_error(path, "cannot parse as an OpenCV FileStorage (YAML/XML/JSON) file");
   } catch (const cv::Exception& e) {
     throw file_error(path, "cannot parse " + what + ": " + e.err);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    // OpenCV 4.6's YAML reader lets std::length_error out on a flow map with an empty key
+    // (`a: { :1}`, found by fuzz_camera): a parse failure like any other.
+    throw file_error(path, "cannot parse " + what + " (OpenCV's reader failed: " + e.what() + ")");
   }
   return fs;
 }
