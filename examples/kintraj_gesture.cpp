@@ -163,16 +163,13 @@ int predict(options o, const CLI::App& cmd, const cli::tracking_texts& tracking)
     // line per video (video, truth, prediction), then the accuracy; no frames read.
     const auto man = io::read_manifest(fs::path(o.extracted) / "manifest.csv", false);
     const auto x = pipeline::read_extracted(o.extracted, extraction_settings(o, manifest_provider(o, man)));
-    std::size_t right = 0;
+    const auto p = pipeline::predict_extracted(m, x);
     std::printf("video,gesture,predicted\n");
-    for (std::size_t i = 0; i < x.videos.size(); ++i) {
-      const auto& name = m.class_names()[static_cast<std::size_t>(m.predict(x.videos[i]).label)];
-      right += name == x.gestures[i];
-      std::printf("%s,%s,%s\n", x.sources[i].c_str(), x.gestures[i].c_str(), name.c_str());
-    }
+    for (std::size_t i = 0; i < x.videos.size(); ++i)
+      std::printf("%s,%s,%s\n", x.sources[i].c_str(), x.gestures[i].c_str(), p.predicted[i].c_str());
     for (const auto& f : x.failed) std::fprintf(stderr, "kintraj_gesture: warning: %s: not predicted (extraction failed: %s)\n", f.video.c_str(), f.error.c_str());
-    std::fprintf(stderr, "kintraj_gesture: %zu of %zu videos predicted as their gesture (%.1f%%)\n", right, x.videos.size(),
-                 x.videos.empty() ? 0.0 : 100.0 * static_cast<double>(right) / static_cast<double>(x.videos.size()));
+    std::fprintf(stderr, "kintraj_gesture: %zu of %zu videos predicted as their gesture (%.1f%%)\n", p.right, x.videos.size(),
+                 x.videos.empty() ? 0.0 : 100.0 * static_cast<double>(p.right) / static_cast<double>(x.videos.size()));
     return 0;
   }
   if (!o.sequence.empty()) {

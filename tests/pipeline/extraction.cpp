@@ -210,6 +210,42 @@ TEST_CASE("descriptor arrays keep channels through the channel column", "[pipeli
   CHECK_THROWS_AS(pipeline::features_from_array(a, 2), kintraj::invalid_argument);
 }
 
+TEST_CASE("predict_extracted predicts each video as the classifier does and counts those naming their gesture", "[pipeline]") {
+  temp_dir tmp;
+  const auto m = make_dataset(tmp.path(), 8);
+  pipeline::extraction_folder out(tmp / "x", settings);
+  REQUIRE(pipeline::extract(m, fake_provider(), describe, out).index_written);
+  auto d = pipeline::read_extracted(tmp / "x", settings);
+  REQUIRE(d.videos.size() == 8);
+  learn::classifier_params cp;
+  cp.codebook.k = 6;
+  cp.c_grid = {1};
+  std::vector<const learn::video_features*> v;
+  std::vector<int> y;
+  for (std::size_t i = 0; i < d.videos.size(); ++i) {
+    v.push_back(&d.videos[i]);
+    y.push_back(d.gestures[i] == "g1" ? 1 : 0);
+  }
+  learn::bow_classifier c(cp);
+  c.fit(v, y, {"g0", "g1"});
+  d.gestures[3] = "g7";  // a gesture the classifier does not know: never predicted right
+  const auto p = pipeline::predict_extracted(c, d);
+  REQUIRE(p.predicted.size() == d.videos.size());
+  std::size_t right = 0;
+  for (std::size_t i = 0; i < d.videos.size(); ++i) {
+    CHECK(p.predicted[i] == c.class_names()[static_cast<std::size_t>(c.predict(d.videos[i]).label)]);
+    right += p.predicted[i] == d.gestures[i];
+  }
+  CHECK(p.right == right);
+  CHECK(p.right > 0);  // trained on these videos: most are right, so the count counts something
+  CHECK(p.right < d.videos.size());
+  d.videos.clear();
+  d.gestures.clear();
+  const auto none = pipeline::predict_extracted(c, d);
+  CHECK(none.predicted.empty());
+  CHECK(none.right == 0);
+}
+
 TEST_CASE("for_each_video visits every item once on its workers and passes the first error on", "[pipeline]") {
   for (const int jobs : {1, 2, 5}) {
     std::vector<std::atomic<int>> seen(23);

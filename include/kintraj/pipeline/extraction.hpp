@@ -6,6 +6,8 @@
 /// video of a manifest becomes `<stem>.npy` (its descriptors, readable with numpy alone)
 /// and `<stem>.row` (its line of the index) in one folder, with `settings.txt` and a copy of
 /// the manifest (`manifest.csv`), and `index.csv` gathers the rows once every video has one.  docs/formats.md, "Extracted descriptors", is the reference.
+/// `read_extracted` reads a folder back as the classifier takes it; `predict_extracted`
+/// classifies each of its videos.
 ///
 /// Concurrency contract: shard I of N owns the manifest entries i with i % N == I, and is the
 /// only writer of their files, each written atomically (io/atomic_file.hpp).  `settings.txt`
@@ -532,6 +534,25 @@ inline extracted_dataset read_extracted(const std::filesystem::path& dir, const 
     d.gestures.push_back(r.gesture);
   }
   return d;
+}
+
+/// What `predict_extracted` found for an extracted dataset.
+struct extracted_predictions {
+  std::vector<std::string> predicted;  ///< per video of the dataset, in its order: the class name predicted
+  std::size_t right = 0;               ///< videos whose predicted class name is their gesture
+};
+
+/// The class name `classifier` predicts for every video of `d` (`read_extracted`), in the
+/// order of `d.videos`, and how many of them are the video's gesture; `d.failed` is left out.
+/// Precondition: `classifier` was trained on descriptors made with the settings of `d`'s folder.
+inline extracted_predictions predict_extracted(const learn::bow_classifier& classifier, const extracted_dataset& d) {
+  extracted_predictions p;
+  p.predicted.reserve(d.videos.size());
+  for (std::size_t i = 0; i < d.videos.size(); ++i) {
+    p.predicted.push_back(classifier.class_names()[static_cast<std::size_t>(classifier.predict(d.videos[i]).label)]);
+    p.right += p.predicted.back() == d.gestures[i];
+  }
+  return p;
 }
 
 }  // namespace kintraj::pipeline
