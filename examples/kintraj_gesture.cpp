@@ -1,35 +1,14 @@
 // kintraj_gesture: bag-of-kinematic-words gesture recognition on a dataset manifest.
-//   kintraj_gesture eval    --dataset manifest.csv [--protocol loso|kfold:K|subjects:a+b|train:K] [--report DIR]
-//   kintraj_gesture train   --dataset manifest.csv --model model.yml
-//   kintraj_gesture predict --model model.yml --tracks tracks.csv | --sequence DIR
-// Sequence manifests and --sequence run scene flow + the dense tracker: --flow-preset P
-//   --static-camera on|off  --track-stride W  --track-length L  --min-spread M
-//   --static-test noise|spread (default noise: relative to the Kinect v1 noise at the track's depth,
-//   calibrated per video; spread: the absolute --min-spread)  --region-noise on|off
-//   eval, train: videos with no descriptors are named in a warning; --strict on makes it an error (exit 1).
-//   A video that cannot be processed (unreadable, wrong frame rate, ...) is named in a warning, left
-//   out of the folds and listed in the report ("failed"); with --strict on eval then exits 1, and
-//   train exits 1 without writing the model.
-// Sequence folders without camera.yaml: --sensor NAME (camera, depth units), --sensor-fps F (their
-//   frame rate; a camera.yaml's fps wins), or --camera FILE.  train on a tracks manifest writes no
-//   tracking section (the tracks were made elsewhere).
-//   kintraj_gesture demo    [--report DIR] [--size WxH] [--subjects N] [--reps N] [--gestures a,b]
-//                           [--track-stride PX] [--track-length FRAMES] [--min-spread METRES]
-//                           [--difficulty X] [--noise X] [--variation X] [--protocol loso|train:K|...]
-//                           [--flow-preset fast|realtime|balanced|accurate] [--static-camera on|off]
-//                           [--static-test noise|spread] [--region-noise on|off] [--normalise on|off] [--strict on|off]
-// Protocols: loso (leave one subject out), kfold:K, subjects:a+b (test on those), train:K (every
-//   K-subject training set, testing on the other subjects: the paper's Table 4 is train:3 of 4);
-//   when folds test a video more than once, a per-fold table (training subjects -> accuracy)
-//   follows the report, which then counts every (fold, test video) pair.
-// --difficulty X scales the person-to-person variation and the sensor noise together (0..4);
-//   --noise X and --variation X set either scale alone (docs/synth.md).
-// Common options: --codebook K  --gestures a,b,c  --cache DIR  --feature-preset dense|paper|skeleton
-//   --kernel chi2|rbf|linear  --encoding hard|soft  --window-frames L[:STRIDE]  --channels all|0-3/4-7/...
-//   --features kin,tshape|bkin,pos,disp,shape  --depth-sigma FRAMES  --pyramid LEVELS  --normalise on|off (kin: per-video scale and tempo)
-//   --step METRES  --sigma FRAMES  --fps F  --seed N  --C c1,c2,...
-// `kintraj_gesture <command> --help` lists every option with its default (README.md, "Options").
-// docs/learning.md describes the pipeline, the cache and the report.
+//   kintraj_gesture eval    --dataset manifest.csv | --extracted DIR  [--protocol loso|kfold:K|subjects:a+b|train:K] [--report DIR]
+//   kintraj_gesture train   --dataset manifest.csv | --extracted DIR  --model model.yml
+//   kintraj_gesture predict --model model.yml  --tracks tracks.csv | --sequence DIR | --extracted DIR
+//   kintraj_gesture extract --dataset manifest.csv --out DIR [--shard I/N] [--jobs N]
+//   kintraj_gesture demo    [--report DIR] [--subjects N] [--protocol ...]   (the synthetic dataset, end to end)
+// Sequence manifests and --sequence run scene flow + the dense tracker (predict: with the model's
+// tracking section, options given overriding it).  `kintraj_gesture <command> --help` lists every
+// option with its default; README.md ("Options") what each means, and what --strict does with
+// videos that fail; docs/learning.md the pipeline, the protocols, the per-fold table, the cache and
+// the report; docs/synth.md the demo's --difficulty, --noise and --variation.
 #include <cstddef>
 #include <cstdio>
 #include <filesystem>
@@ -47,6 +26,7 @@
 
 #include "cli.hpp"
 #include "gesture_data.hpp"
+#include "gesture_commands.hpp"
 #include "gesture_demo.hpp"
 #include "learning_options.hpp"
 #include "tracking_options.hpp"
@@ -188,8 +168,8 @@ int predict(options o, const CLI::App& cmd, const cli::tracking_texts& tracking)
 
 }  // namespace
 
-// The command line (examples/common/cli.hpp; the options of eval, train, predict and extract in
-// learning_options.hpp, demo's in gesture_demo.hpp): every value is checked before any work.
+// The command line (examples/common/cli.hpp; the subcommands in gesture_commands.hpp, their
+// options in learning_options.hpp and gesture_demo.hpp): every value is checked before any work.
 int main(int argc, char** argv) {
   kintraj::io::remove_temporaries_on_signals();
   CLI::App app{"Bag-of-kinematic-words gesture recognition (docs/learning.md).", "kintraj_gesture"};
@@ -203,59 +183,14 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   options o;
   option_texts t;
-
-  CLI::App* eval_cmd = app.add_subcommand("eval", "Cross-validate on a dataset manifest and print (and write) the report");
-  cli::set_example(*eval_cmd, "kintraj_gesture eval --dataset manifest.csv --protocol train:3 --report report/ --cache cache/");
-  auto* eval_dataset = eval_cmd->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->check(cli::existing_file());
-  eval_cmd->add_option("--extracted", o.extracted, "Extraction folder (kintraj_gesture extract) instead of --dataset: no frames read")
-      ->check(cli::existing_folder("extraction folder"))
-      ->excludes(eval_dataset);
-  eval_cmd->add_option("--protocol", o.protocol,
-                       "loso (leave one subject out), kfold:K, subjects:a+b (test on those), train:K (every K-subject training set)")
-      ->check(protocol_validator());
-  eval_cmd->add_option("--report", o.report, "Report folder (report.json, confusion.png, per_fold.csv)");
-  eval_cmd->add_option("--gestures", o.gestures, "Only these gestures of the manifest, comma-separated");
-  eval_cmd->add_option("--strict", t.strict, "Videos without descriptors are an error, not a warning")->check(cli::on_off_values());
-
-  CLI::App* train_cmd = app.add_subcommand("train", "Train on a dataset manifest and write the model");
-  cli::set_example(*train_cmd, "kintraj_gesture train --dataset manifest.csv --model model.yml");
-  auto* train_dataset = train_cmd->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->check(cli::existing_file());
-  train_cmd->add_option("--extracted", o.extracted, "Extraction folder (kintraj_gesture extract) instead of --dataset: no frames read")
-      ->check(cli::existing_folder("extraction folder"))
-      ->excludes(train_dataset);
-  train_cmd->add_option("--model", o.model, "Model to write (YAML)")->required();
-  train_cmd->add_option("--gestures", o.gestures, "Only these gestures of the manifest, comma-separated");
-  train_cmd->add_option("--strict", t.strict, "Videos without descriptors, or failed, are an error (no model written), not a warning")
-      ->check(cli::on_off_values());
-
-  CLI::App* predict_cmd = app.add_subcommand("predict", "Classify one video (tracks CSV or RGB-D sequence) with a model");
-  cli::set_example(*predict_cmd, "kintraj_gesture predict --model model.yml --sequence recording/");
-  predict_cmd->add_option("--model", o.model, "Model (kintraj_gesture train)")->required()->check(cli::existing_file("model file"));
-  auto* tracks = predict_cmd->add_option("--tracks", o.tracks, "Trajectories CSV (kintraj_track)")->check(cli::existing_file());
-  auto* sequence = predict_cmd->add_option("--sequence", o.sequence, "RGB-D sequence folder")
-                       ->check(cli::existing_folder("sequence folder"))
-                       ->excludes(tracks);
-  predict_cmd->add_option("--extracted", o.extracted, "Every video of an extraction folder (kintraj_gesture extract): video,gesture,predicted")
-      ->check(cli::existing_folder("extraction folder"))
-      ->excludes(tracks)
-      ->excludes(sequence);
+  CLI::App* eval_cmd = add_eval_command(app, o, t);
+  CLI::App* train_cmd = add_train_command(app, o, t);
+  CLI::App* predict_cmd = add_predict_command(app, o);
   for (CLI::App* c : {eval_cmd, train_cmd, predict_cmd}) add_learning_options(*c, o, t);
-
-  CLI::App* extract_cmd = app.add_subcommand("extract", "Compute every video's trajectories and descriptors into a folder (one shard of it)");
-  cli::set_example(*extract_cmd, "kintraj_gesture extract --dataset manifest.csv --out features/ --shard 0/4 --jobs 2");
-  extract_cmd->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->required()->check(cli::existing_file());
-  extract_cmd->add_option("--out", o.out, "Extraction folder (created; shared by all shards)")->required();
-  std::string shard_text = "0/1";
-  extract_cmd->add_option("--shard", shard_text, "This process's part I/N of the manifest (entries i with i % N == I)")
-      ->check(cli::parsed_by([](const std::string& v) { (void)pipeline::shard_spec::parse(v); }, "I/N"));
-  add_learning_options(*extract_cmd, o, t, /*with_classifier=*/false);
-
+  CLI::App* extract_cmd = add_extract_command(app, o, t);
   demo_options d;
-  d.learning.command = "eval";
   demo_texts dt;
-  CLI::App* demo_cmd = app.add_subcommand("demo", "Render the synthetic RGB-D gesture dataset and run the whole pipeline on it");
-  cli::set_example(*demo_cmd, "kintraj_gesture demo --report kintraj-demo --subjects 4 --protocol train:3");
-  add_demo_options(*demo_cmd, d, dt);
+  CLI::App* demo_cmd = add_demo_command(app, d, dt);
 
   const std::vector<cli::alias> aliases = {{"--preset", "--feature-preset"},
                                            {"--window", "--window-frames"},
@@ -274,7 +209,7 @@ int main(int argc, char** argv) {
     finish_learning_options(*parsed, o, t);
     if (extract_cmd->parsed()) {
       o.command = "extract";
-      o.shard = pipeline::shard_spec::parse(shard_text);
+      o.shard = pipeline::shard_spec::parse(t.shard);
       return extract(o);
     }
     if ((eval_cmd->parsed() || train_cmd->parsed()) && o.dataset.empty() == o.extracted.empty())

@@ -96,6 +96,7 @@ struct option_texts {
   std::string strict = "off", normalise = "off";
   std::string window = "0:5";  ///< --window-frames L[:STRIDE]
   std::string feature_preset = "dense";
+  std::string shard = "0/1";  ///< extract's --shard I/N (pipeline::shard_spec::parse)
 };
 
 /// --window-frames L[:STRIDE]: per-window descriptors of L frames every STRIDE frames (0: whole
