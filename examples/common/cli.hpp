@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <functional>
 #include <initializer_list>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -115,6 +116,25 @@ inline CLI::Validator on_off_values() { return one_of({"on", "off"}); }
 /// The switch a text checked by `on_off_values` holds: true for "on", false for "off".
 inline bool on_off(std::string_view text) { return text == "on"; }
 
+/// The finite number the whole of `s` spells (std::strtod: "2.5", "-1e3"); nullopt for an
+/// empty text, trailing characters, NaN and infinities (an overflowing "1e999" among them).
+inline std::optional<double> finite_number(const std::string& s) {
+  char* end = nullptr;
+  const double x = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !std::isfinite(x)) return std::nullopt;
+  return x;
+}
+
+/// The decimal integer the whole of `s` spells (std::strtoll, base 10); nullopt for "2.5",
+/// "1e3", "0x10", an empty text and values beyond long long.
+inline std::optional<long long> decimal_integer(const std::string& s) {
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(s.c_str(), &end, 10);
+  if (s.empty() || *end != '\0' || errno == ERANGE) return std::nullopt;
+  return v;
+}
+
 /// A finite number in [lo, hi] (NaN and infinities refused; CLI::Range lets NaN through).
 inline CLI::Validator in_range(double lo, double hi, std::string what = "") {
   if (what.empty()) {
@@ -124,10 +144,9 @@ inline CLI::Validator in_range(double lo, double hi, std::string what = "") {
   }
   return CLI::Validator(
       [lo, hi, what](std::string& s) -> std::string {
-        char* end = nullptr;
-        const double x = std::strtod(s.c_str(), &end);
-        if (s.empty() || *end != '\0' || !std::isfinite(x)) return "'" + s + "' is not a finite number";
-        if (x < lo || x > hi) return "'" + s + "' is not " + what;
+        const auto x = finite_number(s);
+        if (!x) return "'" + s + "' is not a finite number";
+        if (*x < lo || *x > hi) return "'" + s + "' is not " + what;
         return {};
       },
       "");
@@ -137,11 +156,9 @@ inline CLI::Validator in_range(double lo, double hi, std::string what = "") {
 inline CLI::Validator integer(long long lo, long long hi) {
   return CLI::Validator(
       [lo, hi](std::string& s) -> std::string {
-        char* end = nullptr;
-        errno = 0;
-        const long long v = std::strtoll(s.c_str(), &end, 10);
-        if (s.empty() || *end != '\0' || errno == ERANGE) return "'" + s + "' is not an integer";
-        if (v < lo || v > hi) return "'" + s + "' is not in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+        const auto v = decimal_integer(s);
+        if (!v) return "'" + s + "' is not an integer";
+        if (*v < lo || *v > hi) return "'" + s + "' is not in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
         return {};
       },
       "");
@@ -151,10 +168,9 @@ inline CLI::Validator integer(long long lo, long long hi) {
 inline CLI::Validator positive() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
-        char* end = nullptr;
-        const double x = std::strtod(s.c_str(), &end);
-        if (s.empty() || *end != '\0' || !std::isfinite(x)) return "'" + s + "' is not a finite number";
-        if (!(x > 0)) return "must be positive, got '" + s + "'";
+        const auto x = finite_number(s);
+        if (!x) return "'" + s + "' is not a finite number";
+        if (!(*x > 0)) return "must be positive, got '" + s + "'";
         return {};
       },
       "");

@@ -9,7 +9,6 @@
 /// work, so a bad value fails at once (exit 2) whatever the data size (README.md, "Options").
 
 #include <algorithm>
-#include <cmath>
 #include <cstddef>
 #include <sstream>
 #include <string>
@@ -37,23 +36,21 @@ inline std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-/// The finite number `v` (std::stod, the whole text); else `invalid_argument` naming `flag`.
+/// The finite number `v` (`cli::finite_number`, the whole text); else `invalid_argument`
+/// naming `flag`.
 inline double number(const std::string& flag, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const double x = std::stod(v, &used);
-    if (used == v.size() && std::isfinite(x)) return x;
-  } catch (...) {
-  }
+  if (const auto x = cli::finite_number(v)) return *x;
   throw invalid_argument(flag + ": '" + v + "' is not a finite number");
 }
 
-/// An integer option in [lo, hi] (checked before any cast, so huge values cannot overflow).
+/// A decimal integer option in [lo, hi], as `cli::integer` takes them ("2.5", "1e1" and "0x10"
+/// are refused, not rounded); else `invalid_argument` naming `flag`.
 inline long long integer(const std::string& flag, const std::string& v, long long lo, long long hi) {
-  const double x = number(flag, v);
-  if (x != std::floor(x) || x < static_cast<double>(lo) || x > static_cast<double>(hi))
+  const auto x = cli::decimal_integer(v);
+  if (!x) (void)number(flag, v);  // not a number at all: said so
+  if (!x || *x < lo || *x > hi)
     throw invalid_argument(flag + ": '" + v + "' is not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return static_cast<long long>(x);
+  return *x;
 }
 
 /// Every setting of a kintraj_gesture run but the demo's, parsed and applied.

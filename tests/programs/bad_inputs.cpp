@@ -480,6 +480,7 @@ std::vector<bad_case> kintraj_gesture_cases(const inputs& in, const fs::path& ou
       {"codebook too large", with(eval, {"--codebook", "1e10"}), "--codebook", {}, 1, dataset()},
       {"seed negative", with(eval, {"--seed", "-1"}), "--seed", {}, 1, dataset()},
       {"window not finite", with(eval, {"--window-frames", "inf"}), "--window-frames", {}, 1, dataset()},
+      {"window in exponent form", with(eval, {"--window-frames", "1e1"}), "--window-frames: L: '1e1' is not an integer", {}, 1, dataset()},
       {"fps NaN", with(eval, {"--fps", "nan"}), "--fps", {}, 1, dataset()},
       {"step Inf", with(eval, {"--step", "inf"}), "--step", {}, 1, dataset()},
       {"model missing", {"predict", "--model", (out / "none.yml").string(), "--tracks", first}, "none\\.yml: ", {}, 1, dataset()},

@@ -42,6 +42,19 @@ kintraj_cli_tests(kintraj_gesture SUBCOMMAND extract
   MISSING_REGEX "--dataset: .*no_such_manifest.csv: file not found"
   FAST_SECONDS 1)
 
+# The integers inside text options (--window-frames L:STRIDE, demo's --size WxH) are checked as
+# the integer options are (cli::decimal_integer): the exponent form is refused, not read as 10.
+add_test(NAME programs.kintraj_gesture.cli.window_exponent
+  COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_gesture> "-DARGS=eval|--dataset|${_kg_manifest}|--window-frames|30:1e1"
+          -DEXPECT_RC=2 "-DSTDERR_REGEX=^kintraj_gesture: --window-frames: STRIDE: '1e1' is not an integer in \\[1, 1000000\\]"
+          -P "${CMAKE_CURRENT_LIST_DIR}/scripts/run_expect.cmake")
+add_test(NAME programs.kintraj_gesture.cli.demo_size_exponent
+  COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:kintraj_gesture> "-DARGS=demo|--size|1e1x30" -DEXPECT_RC=2
+          "-DSTDERR_REGEX=^kintraj_gesture: --size: W: '1e1' is not an integer in \\[1, 100000\\]"
+          -P "${CMAKE_CURRENT_LIST_DIR}/scripts/run_expect.cmake")
+set_tests_properties(programs.kintraj_gesture.cli.window_exponent programs.kintraj_gesture.cli.demo_size_exponent
+                     PROPERTIES TIMEOUT 30 LABELS programs)
+
 # Extraction as its own step: one process, three concurrent shards, GNU parallel, the Slurm
 # array script, a SIGKILL and resume (all byte for byte), eval/train on the folder, bad input,
 # and the numpy loader of docs/formats.md.
