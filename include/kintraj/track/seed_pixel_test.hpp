@@ -163,10 +163,11 @@ class seed_pixel_register {
   }
 
   /// Whether `t` (an enrolled track, observed over all its frames) is static; false for a
-  /// track that is not enrolled or has no pixels (nothing was looked at).
+  /// track that is not enrolled (nothing was looked at), as a track without pixels never is.
+  /// Precondition: `t` is the track enrolled under `t.id` (the same track, grown since).
   bool is_static(const trajectory& t) const {
     const auto it = entries_.find(t.id);
-    if (it == entries_.end() || t.pixels.empty()) return false;
+    if (it == entries_.end()) return false;
     return it->second.first_change >= t.end_frame();
   }
 
