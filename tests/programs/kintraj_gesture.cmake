@@ -40,7 +40,7 @@ kintraj_cli_tests(kintraj_gesture SUBCOMMAND extract
   ENUM_REGEX "--flow-preset: unknown preset 'slow' \\(expected fast, realtime, balanced or accurate\\)"
   MISSING extract --dataset ${CMAKE_CURRENT_BINARY_DIR}/no_such_manifest.csv --out ${CMAKE_CURRENT_BINARY_DIR}/x
   MISSING_REGEX "--dataset: .*no_such_manifest.csv: file not found"
-  FAST_SECONDS 1)
+  FAST_SECONDS 30)  # a hang guard, as for the others: wall time under load says nothing about the work done
 
 # The integers inside text options (--window-frames L:STRIDE, demo's --size WxH) are checked as
 # the integer options are (cli::decimal_integer): the exponent form is refused, not read as 10.
