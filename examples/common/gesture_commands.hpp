@@ -23,15 +23,20 @@
 
 namespace kintraj::cli::gesture {
 
+/// --dataset manifest.csv or (excluding it) --extracted DIR: the input of eval and train.
+inline void add_dataset_or_extracted(CLI::App& c, options& o) {
+  auto* dataset = c.add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->check(cli::existing_file());
+  c.add_option("--extracted", o.extracted, "Extraction folder (kintraj_gesture extract) instead of --dataset: no frames read")
+      ->check(cli::existing_folder("extraction folder"))
+      ->excludes(dataset);
+}
+
 /// eval: --dataset or --extracted, --protocol, --report, --gestures, --strict (the learning
 /// options: `add_learning_options`, once eval, train and predict are all added).
 inline CLI::App* add_eval_command(CLI::App& app, options& o, option_texts& t) {
   CLI::App* c = app.add_subcommand("eval", "Cross-validate on a dataset manifest and print (and write) the report");
   cli::set_example(*c, "kintraj_gesture eval --dataset manifest.csv --protocol train:3 --report report/ --cache cache/");
-  auto* dataset = c->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->check(cli::existing_file());
-  c->add_option("--extracted", o.extracted, "Extraction folder (kintraj_gesture extract) instead of --dataset: no frames read")
-      ->check(cli::existing_folder("extraction folder"))
-      ->excludes(dataset);
+  add_dataset_or_extracted(*c, o);
   c->add_option("--protocol", o.protocol,
                 "loso (leave one subject out), kfold:K, subjects:a+b (test on those), train:K (every K-subject training set)")
       ->check(protocol_validator());
@@ -46,10 +51,7 @@ inline CLI::App* add_eval_command(CLI::App& app, options& o, option_texts& t) {
 inline CLI::App* add_train_command(CLI::App& app, options& o, option_texts& t) {
   CLI::App* c = app.add_subcommand("train", "Train on a dataset manifest and write the model");
   cli::set_example(*c, "kintraj_gesture train --dataset manifest.csv --model model.yml");
-  auto* dataset = c->add_option("--dataset", o.dataset, "Dataset manifest (docs/formats.md)")->check(cli::existing_file());
-  c->add_option("--extracted", o.extracted, "Extraction folder (kintraj_gesture extract) instead of --dataset: no frames read")
-      ->check(cli::existing_folder("extraction folder"))
-      ->excludes(dataset);
+  add_dataset_or_extracted(*c, o);
   c->add_option("--model", o.model, "Model to write (YAML)")->required();
   c->add_option("--gestures", o.gestures, "Only these gestures of the manifest, comma-separated");
   c->add_option("--strict", t.strict, "Videos without descriptors, or failed, are an error (no model written), not a warning")
