@@ -57,7 +57,7 @@ inline std::optional<file_storage_format> detect_file_storage_format(std::string
   return std::nullopt;
 }
 
-/// A problem found in FileStorage text (YAML or XML): 1-based line and what is wrong.
+/// A problem found in FileStorage text (YAML, XML or JSON): 1-based line and what is wrong.
 struct text_problem {
   long line = 0;
   std::string what;
