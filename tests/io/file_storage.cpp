@@ -1,6 +1,8 @@
 #include "kintraj/io/file_storage.hpp"
 
 #include <fstream>
+#include <functional>
+#include <string>
 
 #include <catch2/catch.hpp>
 
@@ -12,6 +14,23 @@ using kintraj::io::check_yaml_top_level_map;
 using kintraj::io::detect_file_storage_format;
 using kintraj::io::file_storage_format;
 using kintraj::testing_support::temp_dir;
+
+namespace {
+
+/// The text cv::FileStorage writes to a file named `w<ext>` (the format by the extension)
+/// when `fill` writes the keys.
+std::string written_by_opencv(const std::string& ext, const std::function<void(cv::FileStorage&)>& fill) {
+  temp_dir tmp;
+  const auto path = tmp / ("w" + ext);
+  {
+    cv::FileStorage fs(path.string(), cv::FileStorage::WRITE);
+    fill(fs);
+  }
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
 
 TEST_CASE("the FileStorage format is told from the first bytes, as OpenCV does", "[io]") {
   CHECK(detect_file_storage_format("%YAML:1.0\n---\na: 1\n") == file_storage_format::yaml);
@@ -36,13 +55,9 @@ TEST_CASE("the YAML top-level check accepts what OpenCV writes", "[io]") {
   CHECK_FALSE(check_yaml_top_level_map("a: 1\r\nb: [ 1, 2 ]\r\n---\nc: 3\n").has_value());
   CHECK_FALSE(check_yaml_top_level_map("").has_value());
   // What a file written by OpenCV itself looks like passes too.
-  temp_dir tmp;
-  {
-    cv::FileStorage fs((tmp / "w.yml").string(), cv::FileStorage::WRITE);
+  const std::string text = written_by_opencv(".yml", [](cv::FileStorage& fs) {
     fs << "k" << 1 << "seq" << "[" << 1 << 2 << "]" << "map" << "{" << "list" << "[" << "{" << "x" << 1 << "}" << "]" << "}";
-  }
-  std::ifstream in(tmp / "w.yml");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  });
   CHECK_FALSE(check_yaml_top_level_map(text).has_value());
 }
 
@@ -73,14 +88,10 @@ TEST_CASE("the XML tag check accepts what OpenCV writes", "[io]") {
   CHECK_FALSE(check_xml_tags("").has_value());
   CHECK_FALSE(check_xml_tags("\r\n\t<a\r\n b\t=\n\"1\"\n></a>").has_value());
   // A file written by OpenCV itself (a matrix with its type_id attribute, a sequence, a map).
-  temp_dir tmp;
-  {
-    cv::FileStorage fs((tmp / "w.xml").string(), cv::FileStorage::WRITE);
+  const std::string text = written_by_opencv(".xml", [](cv::FileStorage& fs) {
     fs.writeComment("a comment");
     fs << "k" << 1 << "m" << cv::Mat::eye(2, 2, CV_64F) << "seq" << "[" << 1 << "two" << "]" << "map" << "{" << "x" << 1.5 << "}";
-  }
-  std::ifstream in(tmp / "w.xml");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  });
   REQUIRE(text.find("type_id=\"opencv-matrix\"") != std::string::npos);
   CHECK_FALSE(check_xml_tags(text).has_value());
 }

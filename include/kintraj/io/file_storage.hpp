@@ -72,18 +72,25 @@ inline constexpr int max_file_storage_depth = 256;
 /// costs time quadratic in the depth (5,000 levels: 10 s); OpenCV writes 3 columns a level.
 inline constexpr std::size_t max_yaml_indent = 1024;
 
+/// The 1-based line of byte `at` of `text`: lines end at `\n`, `\r\n` or a lone `\r`.
+/// Computed only for a problem found, so one pass over the text at most.
+inline long line_of(std::string_view text, std::size_t at) {
+  long line = 1;
+  for (std::size_t i = 0; i < at && i < text.size(); ++i)
+    if (text[i] == '\n' || (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))) ++line;
+  return line;
+}
+
 /// Checks that the `[`/`{` nesting of YAML or JSON text stays within `max_file_storage_depth`
 /// (brackets counted wherever they are, quoted or not: a bound, not a parser).  Returns the
 /// line of the first bracket too deep, or nullopt.
 inline std::optional<text_problem> check_flow_depth(std::string_view text) {
   int depth = 0;
-  long line = 1;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
-    if (c == '\n' || (c == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))) ++line;
     if (c == '[' || c == '{') {
       if (++depth > max_file_storage_depth)
-        return text_problem{line, "nested deeper than " + std::to_string(max_file_storage_depth) + " levels of [ or {"};
+        return text_problem{line_of(text, i), "nested deeper than " + std::to_string(max_file_storage_depth) + " levels of [ or {"};
     } else if ((c == ']' || c == '}') && depth > 0) {
       --depth;
     }
@@ -159,13 +166,7 @@ inline std::optional<text_problem> check_xml_tags(std::string_view text) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
            c == ':' || c == '.';
   };
-  auto line_at = [&](std::size_t at) {
-    // Lines end at '\n', '\r\n' or a lone '\r'.
-    long line = 1;
-    for (std::size_t i = 0; i < at && i < text.size(); ++i)
-      if (text[i] == '\n' || (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))) ++line;
-    return line;
-  };
+  auto line_at = [&](std::size_t at) { return line_of(text, at); };
   std::size_t pos = 0;
   int depth = 0;  // open elements
   while ((pos = text.find('<', pos)) != std::string_view::npos) {
@@ -246,10 +247,8 @@ inline cv::FileStorage open_file_storage(const std::filesystem::path& path, cons
   if (!format) throw file_error(path, "not an OpenCV FileStorage file: it must begin with %YAML, <?xml or {");
   if (*format == file_storage_format::yaml)
     if (const auto p = check_yaml_top_level_map(text)) throw file_error(path, p->line, p->what);
-  if (*format == file_storage_format::xml)
-    if (const auto p = check_xml_tags(text)) throw file_error(path, p->line, p->what);
-  if (*format != file_storage_format::xml)
-    if (const auto p = check_flow_depth(text)) throw file_error(path, p->line, p->what);
+  const auto problem = *format == file_storage_format::xml ? check_xml_tags(text) : check_flow_depth(text);
+  if (problem) throw file_error(path, problem->line, problem->what);
   const int flags = cv::FileStorage::READ | cv::FileStorage::MEMORY;
   cv::FileStorage fs;
   try {
