@@ -76,6 +76,7 @@ TEST_CASE("the YAML top-level check finds what is not one map of keys, with its 
   CHECK(problem("  a: 1\n -\n").what.find("less than the first key (line 1)") != std::string::npos);
   CHECK(problem("  a: 1\nb: 2\n").line == 2);
   CHECK(problem("a: 1\r- b\r").line == 2);  // a lone CR ends a line as well
+  CHECK(problem("a: 1\r\nb: 2\r\n- c\r\n").line == 3);  // and CRLF is one line end, not two
   CHECK(problem("a: 1\n\"b\": 2\n").line == 2);
   CHECK(problem("- 1\n- 2\n").line == 1);  // a sequence root
   CHECK(problem("[ 1, 2 ]\n").line == 1);

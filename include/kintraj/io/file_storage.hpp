@@ -105,7 +105,7 @@ inline std::optional<text_problem> check_flow_depth(std::string_view text) {
 ///  - the first other line starts with a key (a letter or `_`) and sets the root indentation;
 ///  - no later line is indented less than that, and each line indented exactly that much
 ///    starts with a key.
-/// Lines end at `\n` or `\r`, as OpenCV reads them.  Returns the first offending line, or
+/// Lines end at `\n`, `\r\n` or `\r`, as OpenCV reads them.  Returns the first offending line, or
 /// nullopt.  A precondition, not a parser: OpenCV still reports every other error.
 /// Why: after the root collection, OpenCV 4.6's top-level loop skips three characters and
 /// never moves past a `-` that follows (e.g. "%YAML:1.0\n---f: .\ny: -\n" or
@@ -121,7 +121,9 @@ inline std::optional<text_problem> check_yaml_top_level_map(std::string_view tex
     const std::size_t end = std::min(text.find_first_of("\r\n", pos), text.size());
     const std::string_view l = text.substr(pos, end - pos);
     ++line;
-    pos = end + 1;
+    // "\r\n" ends one line (the empty text between the two would be blank anyway): numbered
+    // as `line_of` numbers them.
+    pos = end + (end + 1 < text.size() && text[end] == '\r' && text[end + 1] == '\n' ? 2 : 1);
     const std::size_t indent = l.find_first_not_of(' ');
     if (indent == std::string_view::npos) continue;  // blank
     const std::string_view body = l.substr(indent);
