@@ -125,10 +125,23 @@ struct surface_counts {
   std::size_t total = 0, on_static = 0, moving = 0;
 };
 
-surface_counts count_surfaces(const kintraj::synth::video& v, int first, int last, const kintraj::pipeline::video_tracking_params& p) {
+// `flows`: the scene flows of frames [first, last) (flows[i] into frame first + i; flows[0]
+// unused).  When empty, they are solved with `p` and stored there; when given, the tracker
+// reads them instead of solving them again (the settings compared below differ in their
+// static tests only, so they share one flow per frame: a third of the solver's work).
+surface_counts count_surfaces(const kintraj::synth::video& v, int first, int last, const kintraj::pipeline::video_tracking_params& p,
+                              std::vector<kintraj::scene_flow_field>& flows) {
   using kintraj::synth::video;
   rendered_frames src{&v, first, last};
-  const auto tracks = kintraj::pipeline::track_video(src, p);
+  std::vector<kintraj::trajectory> tracks;
+  if (flows.empty()) {
+    tracks = kintraj::pipeline::track_video(src, p, [&](const kintraj::pipeline::video_step& s) {
+      flows.push_back(s.flow ? *s.flow : kintraj::scene_flow_field{});
+    });
+  } else {
+    REQUIRE(flows.size() == static_cast<std::size_t>(last - first));
+    tracks = kintraj::pipeline::track_video(src, kintraj::pipeline::flow_reader([&](std::size_t i) { return flows.at(i); }), p);
+  }
   surface_counts c;
   c.total = tracks.size();
   // One clean render per start frame, not per track: at x2 noise the absolute test keeps
@@ -190,8 +203,9 @@ TEST_CASE("track_video with the noise-aware and seed-pixel tests keeps static su
       aware.noise_aware = kintraj::track::noise_static_test{};
       kintraj::pipeline::video_tracking_params seed = aware;
       seed.seed_test = kintraj::track::seed_pixel_test{};
-      const auto before = count_surfaces(v, first, last, absolute), after = count_surfaces(v, first, last, aware),
-                 both = count_surfaces(v, first, last, seed);
+      std::vector<kintraj::scene_flow_field> flows;
+      const auto before = count_surfaces(v, first, last, absolute, flows), after = count_surfaces(v, first, last, aware, flows),
+                 both = count_surfaces(v, first, last, seed, flows);
       INFO("wall " << wall << " m, noise x" << scale << ": absolute 1 cm " << before.total << " tracks, " << before.on_static
                    << " static, " << before.moving << " moving; noise-aware " << after.total << ", " << after.on_static << ", "
                    << after.moving << "; with the seed test " << both.total << ", " << both.on_static << ", " << both.moving);
