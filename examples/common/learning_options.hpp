@@ -139,7 +139,7 @@ inline void add_learning_options(CLI::App& c, options& o, option_texts& t, bool 
                "skeleton: 30-frame windows, joint groups, body frame")
       ->check(cli::one_of({"dense", "paper", "skeleton"}));
   cli::add_tracking_options(c, o.tracking, t.tracking);
-  cli::add_sequence_options(c, o.seq, /*with_fps=*/false);  // --fps: the descriptors'
+  cli::add_sequence_options(c, o.seq, /*with_fps=*/false);  // --fps: below, with the descriptors'
   c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(cli::on_off_values());
   c.add_option("--channels", o.desc.channels, "all, or track-id groups 0-3/4-7/...")
       ->check(cli::parsed_by(
@@ -158,7 +158,11 @@ inline void add_learning_options(CLI::App& c, options& o, option_texts& t, bool 
       ->check(cli::non_negative());
   c.add_option("--pyramid", o.desc.pyramid, "Temporal pyramid levels (channels per joint group: 2^LEVELS - 1)")
       ->check(cli::integer(1, 4));
-  c.add_option("--fps", o.desc.kin.fps, "Frame rate of the data, frames per second")->check(cli::positive());
+  c.add_option("--fps", o.desc.kin.fps,
+               "Frame rate of the data, frames per second: overrides every sequence folder's own (as in kintraj_track and "
+               "kintraj_online), and the descriptors are computed at it (predict: at the model's, which the data must match); "
+               "without it, a folder stating another rate than 30 is refused")
+      ->check(cli::positive());
   c.add_option("--window-frames", t.window, "Descriptor windows: L frames every STRIDE frames (0: whole tracks)")
       ->check(window_validator());
   c.add_option("--jobs", o.jobs, "Videos processed at a time (each on one thread)")->check(cli::integer(1, 4096));
@@ -199,6 +203,9 @@ inline void finish_learning_options(const CLI::App& c, options& o, const option_
     if (!given("--features")) o.desc.features = preset.features;
     if (!given("--depth-sigma")) o.desc.depth_sigma_frames = preset.depth_sigma_frames;
     o.preset = t.feature_preset;
+    // --fps means what it means in every program, the data's frame rate: the folders are read
+    // at it whatever they state (docs/formats.md, "Frame rate").
+    if (given("--fps")) o.seq.fps = o.desc.kin.fps;
     if (given("--window-frames")) parse_window(t.window, o.desc.window, o.desc.stride);
     // predict checks the tracker options merged with the model's tracking section (predict()).
     if (c.get_name() != "predict") cli::apply_tracking_options(t.tracking, o.tracking);

@@ -38,8 +38,8 @@ struct sequence_texts {
 };
 
 /// Adds --camera, --sensor, --sensor-fps and --fps (unless `with_fps` is false:
-/// kintraj_gesture's --fps is the descriptors' frame rate, which a sequence recorded at another
-/// rate is refused against).
+/// kintraj_gesture adds its own --fps, with the same meaning, which also sets the descriptors'
+/// frame rate).
 inline void add_sequence_options(CLI::App& app, sequence_texts& t, bool with_fps = true) {
   app.add_option("--camera", t.camera,
                  "camera.yaml to use, its fps included (default: the nearest one in the sequence folder or above it)")

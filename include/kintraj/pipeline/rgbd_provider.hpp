@@ -41,9 +41,10 @@ inline std::string rgbd_sequence_key(const io::rgbd_sequence& seq, const video_t
 inline void check_sequence_fps(const io::rgbd_sequence& seq, double expected_fps) {
   if (seq.fps_source().rfind("assumed", 0) == 0) return;
   if (std::abs(seq.fps() - expected_fps) <= 0.01 * expected_fps) return;
-  char b[240];
+  char b[320];
   std::snprintf(b, sizeof b, "is recorded at %.6g fps (%s) but the descriptors are computed at %.6g fps; "
-                "set the descriptors' frame rate to the recording's (--fps)", seq.fps(), seq.fps_source().c_str(), expected_fps);
+                "compute them at the recording's rate, or state the data's true rate if the folder's is wrong "
+                "(kintraj_gesture --fps)", seq.fps(), seq.fps_source().c_str(), expected_fps);
   throw file_error(seq.folder(), b);
 }
 

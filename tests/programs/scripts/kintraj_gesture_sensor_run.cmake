@@ -65,15 +65,24 @@ if(ms GREATER 10000)
 endif()
 
 # --camera FILE stands for the folders' camera.yaml, frame rate included: a file stating 10 fps
-# gives one setup line naming it at 10 fps, which 10 fps descriptors accept (issue 18: the file's
-# rate was dropped, "30 fps (assumed)").
+# gives one setup line naming it at 10 fps (issue 18: the file's rate was dropped, "30 fps
+# (assumed)"), which the default 30 fps descriptors refuse, naming the rates; with --fps 10, the
+# data's rate, the folders are read at 10 fps ("given", as in kintraj_track) and accepted.
 file(READ "${WORK}/camera.yaml.away" yaml)
 string(REGEX REPLACE "\nfps: [^\n]*" "" yaml "${yaml}")
 file(WRITE "${WORK}/given-10fps.yaml" "${yaml}fps: 10.\n")
+execute_process(COMMAND "${PROG}" extract --dataset "${manifest}" --out "${WORK}/xc30" --shard 0/4 --camera "${WORK}/given-10fps.yaml"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+setup_lines(nl "${err}")
+if(NOT rc EQUAL 1 OR NOT nl EQUAL 1
+   OR NOT err MATCHES "4 sequences of 160x120; camera fx [^\n]*\\(camera\\.yaml [^\n]*given-10fps\\.yaml \\(given\\)\\); 10 fps \\(camera\\.yaml\\)"
+   OR NOT err MATCHES "is recorded at 10 fps \\(camera\\.yaml\\) but the descriptors are computed at 30 fps")
+  message(FATAL_ERROR "expected one setup line naming the given camera file at its 10 fps, refused by 30 fps descriptors (${rc}), got ${nl}:\n${err}")
+endif()
 run_err(err "${PROG}" extract --dataset "${manifest}" --out "${WORK}/xc" --shard 0/4 --camera "${WORK}/given-10fps.yaml" --fps 10)
 setup_lines(nl "${err}")
-if(NOT nl EQUAL 1 OR NOT err MATCHES "4 sequences of 160x120; camera fx [^\n]*\\(camera\\.yaml [^\n]*given-10fps\\.yaml \\(given\\)\\); 10 fps \\(camera\\.yaml\\)")
-  message(FATAL_ERROR "expected one setup line naming the given camera file at its 10 fps, got ${nl}:\n${err}")
+if(NOT nl EQUAL 1 OR NOT err MATCHES "4 sequences of 160x120; camera fx [^\n]*given-10fps\\.yaml \\(given\\)\\); 10 fps \\(given\\)")
+  message(FATAL_ERROR "expected one setup line of the given camera file at the given 10 fps, got ${nl}:\n${err}")
 endif()
 
 # --sensor names the camera: one line, the Kinect v1 intrinsics scaled to 160x120 (f = 525 / 4).
@@ -84,17 +93,19 @@ if(NOT nl EQUAL 1 OR NOT err MATCHES "4 sequences of 160x120; camera fx 131\\.25
 endif()
 
 # A dataset recorded at another rate than the sensor's nominal one: --sensor-fps states it for
-# folders without camera.yaml (the setup line says so), and the descriptors' --fps then agrees;
-# without it the recording counts as the sensor's 30 fps and the 10 fps descriptors refuse it.
-run_err(err "${PROG}" extract --dataset "${manifest}" --out "${WORK}/x10" --shard 0/4 --sensor kinect-v1 --sensor-fps 10 --fps 10)
-setup_lines(nl "${err}")
-if(NOT nl EQUAL 1 OR NOT err MATCHES "4 sequences of 160x120; camera fx 131\\.25 [^\n]*\\(sensor kinect-v1\\); 10 fps \\(sensor fps given\\)")
-  message(FATAL_ERROR "expected one setup line at the given 10 fps, got ${nl}:\n${err}")
-endif()
-execute_process(COMMAND "${PROG}" extract --dataset "${manifest}" --out "${WORK}/x30" --shard 0/4 --sensor kinect-v1 --fps 10
+# folders without camera.yaml (the setup line says so); the default 30 fps descriptors refuse
+# it, --fps 10 (the data's rate, overriding every folder's) accepts it.
+execute_process(COMMAND "${PROG}" extract --dataset "${manifest}" --out "${WORK}/x10" --shard 0/4 --sensor kinect-v1 --sensor-fps 10
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 1 OR NOT err MATCHES "is recorded at 30 fps \\(sensor kinect-v1\\) but the descriptors are computed at 10 fps")
-  message(FATAL_ERROR "expected the 30 fps sensor rate refused by 10 fps descriptors (${rc}):\n${err}")
+setup_lines(nl "${err}")
+if(NOT rc EQUAL 1 OR NOT nl EQUAL 1 OR NOT err MATCHES "4 sequences of 160x120; camera fx 131\\.25 [^\n]*\\(sensor kinect-v1\\); 10 fps \\(sensor fps given\\)"
+   OR NOT err MATCHES "is recorded at 10 fps \\(sensor fps given\\) but the descriptors are computed at 30 fps")
+  message(FATAL_ERROR "expected one setup line at the sensor fps given, refused by 30 fps descriptors (${rc}), got ${nl}:\n${err}")
+endif()
+run_err(err "${PROG}" extract --dataset "${manifest}" --out "${WORK}/x10b" --shard 0/4 --sensor kinect-v1 --fps 10)
+setup_lines(nl "${err}")
+if(NOT nl EQUAL 1 OR NOT err MATCHES "4 sequences of 160x120; camera fx 131\\.25 [^\n]*\\(sensor kinect-v1\\); 10 fps \\(given\\)")
+  message(FATAL_ERROR "expected one setup line at the given 10 fps, got ${nl}:\n${err}")
 endif()
 
 # One folder with its own camera.yaml, the others the sensor's: one line per setup (1 + 3).
