@@ -19,7 +19,7 @@ using Catch::Contains;
 using kintraj::testing_support::write_text;
 namespace {
 // A frame built from 8-bit colour and 16-bit depth, so a PNG round trip is exact.
-kintraj::rgbd_frame random_frame(int w, int h, unsigned seed, double depth_scale = 1000) {
+kintraj::rgbd_frame random_sequence_frame(int w, int h, unsigned seed, double depth_scale = 1000) {
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int> c(0, 255);
   std::uniform_real_distribution<double> z(0.5, 4.0);
@@ -37,7 +37,7 @@ kintraj::rgbd_frame random_frame(int w, int h, unsigned seed, double depth_scale
 
 std::vector<kintraj::rgbd_frame> random_frames(int n, int w, int h, double depth_scale = 1000) {
   std::vector<kintraj::rgbd_frame> fs;
-  for (int i = 0; i < n; ++i) fs.push_back(random_frame(w, h, 100 + i, depth_scale));
+  for (int i = 0; i < n; ++i) fs.push_back(random_sequence_frame(w, h, 100 + i, depth_scale));
   return fs;
 }
 
@@ -298,7 +298,7 @@ TEST_CASE("bad sequence folders fail with the file and the problem", "[io]") {
   }
   SECTION("frames of different sizes") {
     io::write_sequence(tmp / "s", frames);
-    const auto small = random_frame(6, 6, 9);
+    const auto small = random_sequence_frame(6, 6, 9);
     io::write_rgbd_frame(tmp / "s" / "rgb" / "000001.png", tmp / "s" / "depth" / "000001.png", small);
     io::rgbd_sequence s(tmp / "s");
     CHECK_NOTHROW(s.frame(0));
@@ -371,7 +371,7 @@ TEST_CASE("the sequence writer refuses to mix sequences and enforces the laws", 
   io::sequence_writer w(tmp / "s", frames[0].camera);
   w.append(frames[0]);
   CHECK_THROWS_WITH(io::sequence_writer(tmp / "s", frames[0].camera), Contains("rgb") && Contains("already holds"));
-  auto narrow = random_frame(4, 6, 3);
+  auto narrow = random_sequence_frame(4, 6, 3);
   narrow.camera = frames[0].camera;
   CHECK_THROWS_WITH(w.append(narrow), Contains("4x6"));
   auto other = frames[1];
