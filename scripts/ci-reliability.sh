@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Reliability CI (docs/reliability.md): the whole test suite under AddressSanitizer +
-# UndefinedBehaviorSanitizer, then every libFuzzer harness for a bounded time.
+# Reliability CI (docs/reliability.md): the library's test suite under AddressSanitizer +
+# UndefinedBehaviorSanitizer (`asan` workflow: every test but the programs' and the [slow]
+# statistical ones; --full: the whole suite), then every libFuzzer harness for a bounded time.
 #
-#   scripts/ci-reliability.sh [--fuzz-seconds N] [--fuzz-seed S] [--fuzz-jobs J] [--no-asan] [--no-fuzz] [--tsan]
+#   scripts/ci-reliability.sh [--full] [--fuzz-seconds N] [--fuzz-seed S] [--fuzz-jobs J] [--no-asan] [--no-fuzz] [--tsan]
 #
 #  --fuzz-seconds N  time per harness (default 60; 11 harnesses, so ~N*11 s plus the build)
 #  --fuzz-seed S     libFuzzer's -seed (default 1: CI draws nearly the same inputs every run)
@@ -14,7 +15,10 @@
 #                    corpora drift a little; docs/reliability.md): CI fuzzes no further than
 #                    that, which makes a red CI by a new input unlikely, not impossible
 #  --record-runs FILE write "harness runs" of this run to FILE (to refresh ci_runs.txt)
-#  --no-asan         skip `cmake --workflow --preset asan`
+#  --full            the `asan-full` workflow instead: the programs built with the sanitizers
+#                    too and the whole suite run, [slow] tests included (~27 min on 2 cores,
+#                    against ~9 min; before a release or after a change to a program)
+#  --no-asan         skip the sanitizer workflow
 #  --no-fuzz         skip the fuzzers
 #  --tsan            also build and run the reliability tests under ThreadSanitizer
 #                    (OMP_NUM_THREADS=1 and OpenCV on one thread: libgomp and libtbb are
@@ -22,7 +26,8 @@
 # Each fuzzer starts from a copy of tests/fuzz/corpus/<harness>/ in build/fuzz-work/, so
 # the repository's seeds are never modified; crashes are saved as
 # build/fuzz-work/artifacts/<harness>-crash-* and fail the script.  Exit 0 = all passed.
-# Budget on the 2-core CI machine: asan ~25-40 min, fuzz 60 s x 11 / 2 (two at a time) + the build.
+# Budget on the 2-core CI machine: asan ~9 min (asan-full ~27 min), fuzz 60 s x 11 / 2 (two at
+# a time) + the build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -32,6 +37,7 @@ fuzz_seed=1
 fuzz_runs_file=tests/fuzz/ci_runs.txt
 record_runs=""
 do_asan=1
+asan_workflow=asan
 do_fuzz=1
 do_tsan=0
 while [[ $# -gt 0 ]]; do
@@ -41,6 +47,7 @@ while [[ $# -gt 0 ]]; do
     --fuzz-jobs) fuzz_jobs="$2"; shift 2 ;;
     --fuzz-runs) fuzz_runs_file="$2"; shift 2 ;;
     --record-runs) record_runs="$2"; shift 2 ;;
+    --full) asan_workflow=asan-full; shift ;;
     --no-asan) do_asan=0; shift ;;
     --no-fuzz) do_fuzz=0; shift ;;
     --tsan) do_tsan=1; shift ;;
@@ -53,8 +60,8 @@ summary=()
 
 if [[ $do_asan == 1 ]]; then
   t0=$(stamp)
-  cmake --workflow --preset asan
-  summary+=("asan workflow (configure, build, ctest): $(( $(stamp) - t0 )) s")
+  cmake --workflow --preset "$asan_workflow"
+  summary+=("$asan_workflow workflow (configure, build, ctest): $(( $(stamp) - t0 )) s")
 fi
 
 if [[ $do_fuzz == 1 ]]; then

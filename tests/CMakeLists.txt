@@ -25,7 +25,23 @@ foreach(area IN LISTS KINTRAJ_TEST_AREAS)
   target_compile_definitions(kintraj_tests_${area} PRIVATE
     KINTRAJ_TEST_DATA_DIR="${KINTRAJ_DATA_DIR}"
     KINTRAJ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(kintraj_tests_${area} TEST_PREFIX "${area}." DISCOVERY_TIMEOUT 60)
+  # Test cases tagged [slow] (statistics over long renderings: the same code paths as the
+  # smaller tests, at a scale) get the ctest label "slow", which the `asan` test preset leaves
+  # out (docs/reliability.md); `dev`, `release` and `asan-full` run them.
+  set(_slow_srcs "")
+  foreach(_src IN LISTS _srcs)
+    file(STRINGS "${_src}" _slow REGEX "\\[slow\\]")
+    if(_slow)
+      list(APPEND _slow_srcs "${_src}")
+    endif()
+  endforeach()
+  if(_slow_srcs)
+    catch_discover_tests(kintraj_tests_${area} TEST_PREFIX "${area}." TEST_SPEC "~[slow]")
+    catch_discover_tests(kintraj_tests_${area} TEST_PREFIX "${area}." TEST_SPEC "[slow]"
+                         PROPERTIES LABELS slow)
+  else()
+    catch_discover_tests(kintraj_tests_${area} TEST_PREFIX "${area}.")
+  endif()
 endforeach()
 
 # Tests that run the example programs (one .cmake file per program, see programs/).
