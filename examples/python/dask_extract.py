@@ -11,7 +11,8 @@ must see: a shared file system on a real cluster).  Without --scheduler a LocalC
 --workers processes runs here; with it, the tasks go to that cluster.  The result is the same
 folder, byte for byte, as one `kintraj_gesture extract` process.  KINTRAJ_GESTURE (or
 --program) names the program.  Exit 0 when every video was extracted, 1 when some failed (the
-index names them), 2 on a usage or scheduling error.
+index names them), 2 on a usage or scheduling error.  The program runs with the environment
+of this process for the variables Dask presets in its workers (DASK_WORKER_ENVIRON below).
 """
 import argparse
 import os
@@ -19,10 +20,38 @@ import subprocess
 import sys
 
 
-def extract_shard(program, manifest, out, shard, shards, jobs):
-    """Runs one shard; returns (shard, exit code, summary line, stderr)."""
+# What a Dask nanny sets in its worker processes before they start (distributed.yaml,
+# distributed.nanny.pre-spawn-environ, Debian's 2022.12): tuned for numpy workers, not for the
+# program a task starts.  MALLOC_TRIM_THRESHOLD_=65536 makes glibc hand freed memory back at
+# once, and kintraj_gesture frees and allocates frame-sized buffers all the time: a shard of 10
+# videos took 26.6 s with it against 16.6 s without (docs/performance.md).
+DASK_WORKER_ENVIRON = ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+
+
+def submitter_environ():
+    """The submitting process's values of DASK_WORKER_ENVIRON (None = not set)."""
+    return {k: os.environ.get(k) for k in DASK_WORKER_ENVIRON}
+
+
+def program_environ(worker_environ, submitted):
+    """The environment of the program a task runs: the worker's, with each variable of
+    `submitted` (submitter_environ()) as the submitter had it, removed where it had none."""
+    env = dict(worker_environ)
+    for k, v in submitted.items():
+        if v is None:
+            env.pop(k, None)
+        else:
+            env[k] = v
+    return env
+
+
+def extract_shard(program, manifest, out, shard, shards, jobs, submitted=None):
+    """Runs one shard; returns (shard, exit code, summary line, stderr).  With `submitted`
+    (submitter_environ() of the submitting process), the program runs with those variables as
+    the submitter had them instead of as the Dask worker has them."""
+    env = program_environ(os.environ, submitted) if submitted is not None else None
     r = subprocess.run([program, "extract", "--dataset", manifest, "--out", out, "--shard", f"{shard}/{shards}",
-                        "--jobs", str(jobs)], capture_output=True, text=True)
+                        "--jobs", str(jobs)], capture_output=True, text=True, env=env)
     return shard, r.returncode, r.stdout.strip(), r.stderr.strip()
 
 
@@ -41,6 +70,8 @@ def main(argv=None):
     if not os.path.isfile(a.manifest):
         p.error(f"{a.manifest}: manifest not found")
     manifest, out = os.path.abspath(a.manifest), os.path.abspath(a.out)
+    # Taken before the LocalCluster exists: its nannies set their presets in this process too.
+    submitted = submitter_environ()
     from dask.distributed import Client, LocalCluster  # Debian: python3-distributed
 
     if a.scheduler:
@@ -52,7 +83,8 @@ def main(argv=None):
         workers = max(1, len(client.scheduler_info()["workers"]))
         shards = a.shards or 4 * workers
         futures = client.map(extract_shard, [a.program] * shards, [manifest] * shards, [out] * shards,
-                             range(shards), [shards] * shards, [a.jobs] * shards, pure=False)
+                             range(shards), [shards] * shards, [a.jobs] * shards, [submitted] * shards,
+                             pure=False)
         results = client.gather(futures)
     failed = 0
     for shard, rc, summary, err in sorted(results):

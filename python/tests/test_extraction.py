@@ -160,3 +160,44 @@ def test_sklearn_example_is_well_above_chance_as_kintraj_gesture_eval(extracted)
           f"sklearn_eval.py {100 * theirs:.1f}% ({t2 - t1:.1f} s), chance {100 * chance:.1f}%")
     assert ours >= chance + 0.3
     assert theirs >= chance + 0.3
+
+
+def _dask_extract_module():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("dask_extract", SOURCE_DIR / "examples" / "python" / "dask_extract.py")
+    m = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(m)
+    return m
+
+
+def test_dask_extract_gives_the_program_the_submitters_environment():
+    m = _dask_extract_module()
+    worker = {"PATH": "/usr/bin", "MALLOC_TRIM_THRESHOLD_": "65536", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+    env = m.program_environ(worker, {"MALLOC_TRIM_THRESHOLD_": None, "OMP_NUM_THREADS": "4", "MKL_NUM_THREADS": None,
+                                     "OPENBLAS_NUM_THREADS": None})
+    assert env == {"PATH": "/usr/bin", "OMP_NUM_THREADS": "4"}
+    assert worker["MALLOC_TRIM_THRESHOLD_"] == "65536"  # the worker's own environment is left alone
+    assert set(m.submitter_environ()) == set(m.DASK_WORKER_ENVIRON)
+
+
+def test_dask_extract_runs_the_program_without_the_dask_worker_presets(tmp_path):
+    # A LocalCluster's nannies set MALLOC_TRIM_THRESHOLD_=65536 and OMP_NUM_THREADS=1 in their
+    # workers (and in this process); the program must see this process's values from before.
+    pytest.importorskip("distributed", reason="SKIPPED: python3-distributed is not installed")
+    fake = tmp_path / "fake_gesture.sh"
+    fake.write_text('#!/bin/sh\n# extract --dataset M --out O --shard I/N --jobs J\n'
+                    'env > "$5/env_$(echo "$7" | cut -d/ -f1)"\ntouch "$5/index.csv"\necho ok\n')
+    fake.chmod(0o755)
+    manifest = tmp_path / "manifest.csv"
+    manifest.write_text("path,label,subject\n")
+    out = tmp_path / "out"
+    out.mkdir()
+    before = {k: os.environ.get(k) for k in ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")}
+    r = subprocess.run([sys.executable, str(SOURCE_DIR / "examples" / "python" / "dask_extract.py"), str(manifest),
+                        str(out), "--workers", "2", "--shards", "2", "--program", str(fake)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    for shard in (0, 1):
+        seen = dict(line.split("=", 1) for line in (out / f"env_{shard}").read_text().splitlines() if "=" in line)
+        for k, v in before.items():
+            assert seen.get(k) == v, f"shard {shard}: {k} = {seen.get(k)!r}, the submitter had {v!r}"
