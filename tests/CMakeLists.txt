@@ -27,7 +27,8 @@ foreach(area IN LISTS KINTRAJ_TEST_AREAS)
     KINTRAJ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # Test cases tagged [slow] (statistics over long renderings: the same code paths as the
   # smaller tests, at a scale) get the ctest label "slow", which the `asan` test preset leaves
-  # out (docs/reliability.md); `dev`, `release` and `asan-full` run them.
+  # out (docs/reliability.md); `dev`, `release` and `asan-full` run them.  The files are read at
+  # configure time: a tag added to an area that had none takes effect at the next configure.
   set(_slow_srcs "")
   foreach(_src IN LISTS _srcs)
     file(STRINGS "${_src}" _slow REGEX "\\[slow\\]")
