@@ -29,14 +29,15 @@ foreach(area IN LISTS KINTRAJ_TEST_AREAS)
   # smaller tests, at a scale) get the ctest label "slow", which the `asan` test preset leaves
   # out (docs/reliability.md); `dev`, `release` and `asan-full` run them.  The files are read at
   # configure time: a tag added to an area that had none takes effect at the next configure.
-  set(_slow_srcs "")
+  set(_has_slow FALSE)
   foreach(_src IN LISTS _srcs)
     file(STRINGS "${_src}" _slow REGEX "\\[slow\\]")
     if(_slow)
-      list(APPEND _slow_srcs "${_src}")
+      set(_has_slow TRUE)
+      break()
     endif()
   endforeach()
-  if(_slow_srcs)
+  if(_has_slow)
     catch_discover_tests(kintraj_tests_${area} TEST_PREFIX "${area}." TEST_SPEC "~[slow]")
     catch_discover_tests(kintraj_tests_${area} TEST_PREFIX "${area}." TEST_SPEC "[slow]"
                          PROPERTIES LABELS slow)
