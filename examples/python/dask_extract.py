@@ -45,11 +45,11 @@ def program_environ(worker_environ, submitted):
     return env
 
 
-def extract_shard(program, manifest, out, shard, shards, jobs, submitted=None):
-    """Runs one shard; returns (shard, exit code, summary line, stderr).  With `submitted`
-    (submitter_environ() of the submitting process), the program runs with those variables as
-    the submitter had them instead of as the Dask worker has them."""
-    env = program_environ(os.environ, submitted) if submitted is not None else None
+def extract_shard(program, manifest, out, shard, shards, jobs, submitted):
+    """Runs one shard; returns (shard, exit code, summary line, stderr).  The program runs with
+    the variables of `submitted` (submitter_environ() of the submitting process, taken before
+    the cluster started) as the submitter had them, not as the Dask worker has them."""
+    env = program_environ(os.environ, submitted)
     r = subprocess.run([program, "extract", "--dataset", manifest, "--out", out, "--shard", f"{shard}/{shards}",
                         "--jobs", str(jobs)], capture_output=True, text=True, env=env)
     return shard, r.returncode, r.stdout.strip(), r.stderr.strip()
@@ -95,7 +95,7 @@ def main(argv=None):
         failed += rc == 1
     # The last shards may have finished together: a re-run of one shard writes the index.
     if not os.path.exists(os.path.join(out, "index.csv")):
-        extract_shard(a.program, manifest, out, 0, shards, a.jobs)
+        extract_shard(a.program, manifest, out, 0, shards, a.jobs, submitted)
     if not os.path.exists(os.path.join(out, "index.csv")):
         print(f"dask_extract: {out}/index.csv was not written", file=sys.stderr)
         return 2
