@@ -7,6 +7,7 @@
 
 #include "kintraj/bow/concepts.hpp"
 #include "kintraj/bow/encoding.hpp"
+#include "kintraj/bow/fisher.hpp"
 #include "kintraj/bow/kmeans.hpp"
 #include "kintraj/bow/standardiser.hpp"
 #include "kintraj/core/camera.hpp"

@@ -47,6 +47,21 @@ struct kmeans_params {
   }
 };
 
+/// At most `max_rows` rows of X drawn without replacement by `rng` (a partial Fisher-Yates
+/// shuffle, in the order drawn); X itself when it has no more rows.
+inline Eigen::MatrixXd seeded_sample(const Eigen::MatrixXd& X, Eigen::Index max_rows, std::mt19937_64& rng) {
+  if (X.rows() <= max_rows) return X;
+  std::vector<Eigen::Index> idx(static_cast<std::size_t>(X.rows()));
+  std::iota(idx.begin(), idx.end(), Eigen::Index(0));
+  for (Eigen::Index i = 0; i < max_rows; ++i) {
+    std::uniform_int_distribution<Eigen::Index> pick(i, X.rows() - 1);
+    std::swap(idx[static_cast<std::size_t>(i)], idx[static_cast<std::size_t>(pick(rng))]);
+  }
+  Eigen::MatrixXd S(max_rows, X.cols());
+  for (Eigen::Index i = 0; i < max_rows; ++i) S.row(i) = X.row(idx[static_cast<std::size_t>(i)]);
+  return S;
+}
+
 /// A k-means vocabulary.  Models `MetricCodebook`.
 class kmeans_codebook {
  public:
@@ -69,19 +84,7 @@ class kmeans_codebook {
     if (X.rows() == 0) throw invalid_argument("kmeans_codebook::fit: no descriptors");
     if (!X.allFinite()) throw invalid_argument("kmeans_codebook::fit: descriptors hold NaN or Inf");
     std::mt19937_64 rng(params_.seed);
-    Eigen::MatrixXd S;
-    if (X.rows() > params_.max_samples) {
-      std::vector<Eigen::Index> idx(static_cast<std::size_t>(X.rows()));
-      std::iota(idx.begin(), idx.end(), Eigen::Index(0));
-      for (Eigen::Index i = 0; i < params_.max_samples; ++i) {  // partial Fisher-Yates
-        std::uniform_int_distribution<Eigen::Index> pick(i, X.rows() - 1);
-        std::swap(idx[static_cast<std::size_t>(i)], idx[static_cast<std::size_t>(pick(rng))]);
-      }
-      S.resize(params_.max_samples, X.cols());
-      for (Eigen::Index i = 0; i < params_.max_samples; ++i) S.row(i) = X.row(idx[static_cast<std::size_t>(i)]);
-    } else {
-      S = X;
-    }
+    const Eigen::MatrixXd S = seeded_sample(X, params_.max_samples, rng);
     const int k = static_cast<int>(std::min<Eigen::Index>(params_.k, S.rows()));
     double best = std::numeric_limits<double>::infinity();
     for (int r = 0; r < params_.restarts; ++r) {
