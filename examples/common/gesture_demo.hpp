@@ -82,10 +82,14 @@ inline int demo(const demo_options& d) {
               d.data.fps, total_frames);
   const pipeline::video_tracking_params& tp = d.tracking;
   const bool region_noise = tp.static_camera && tp.static_camera->noise;
-  std::printf("pipeline: scene flow (%s preset%s) -> dense trajectories (W = %d px, L = %d, static test %s%s) -> kinematic words (k = %d) -> %s SVM\n",
+  const learn::classifier_params cp = classifier(d.learning);
+  const std::string encoding = cp.encoding == bow::assignment::fisher
+                                   ? "Fisher vectors (" + std::to_string(cp.mixture.k) + " Gaussians)"
+                                   : "kinematic words (k = " + std::to_string(d.learning.codebook) + ", " + bow::to_string(cp.encoding) + ")";
+  std::printf("pipeline: scene flow (%s preset%s) -> dense trajectories (W = %d px, L = %d, static test %s%s) -> %s -> %s SVM\n",
               flow::to_string(tp.flow_preset), tp.static_camera ? (region_noise ? ", noise-aware static-camera motion region" : ", static-camera motion region") : "",
               tp.sampling.stride_px, tp.pruning.length, tp.noise_aware ? "noise-aware" : "absolute spread",
-              tp.uses_seed_test() ? " + seed pixel" : "", d.learning.codebook, d.learning.kernel.c_str());
+              tp.uses_seed_test() ? " + seed pixel" : "", encoding.c_str(), learn::to_string(learn::effective_kernel(cp)));
   std::fflush(stdout);
 
   std::vector<learn::video_features> videos(specs.size());
@@ -209,7 +213,9 @@ inline void add_demo_options(CLI::App& c, demo_options& d, demo_texts& t) {
   cli::add_tracking_options(c, d.tracking, t.tracking);
   c.add_option("--strict", t.strict, "Videos without descriptors are an error, not a warning")->check(cli::on_off_values());
   c.add_option("--normalise", t.normalise, "kin features: per-video scale and tempo first")->check(cli::on_off_values());
-  c.add_option("--encoding", d.learning.encoding, "Word assignment")->check(cli::one_of({"hard", "soft"}));
+  c.add_option("--encoding", d.learning.encoding, "Word assignment, or fisher: Fisher vectors of a Gaussian mixture, linear kernel")
+      ->check(cli::one_of({"hard", "soft", "fisher"}));
+  c.add_option("--components", d.learning.components, "Gaussians per channel of --encoding fisher")->check(cli::integer(1, 100000));
   c.add_option("--kernel", d.learning.kernel, "SVM kernel")->check(kernel_validator());
   c.add_option("--codebook", d.learning.codebook, "Codebook size k (words)")->check(cli::integer(1, 1000000));
   c.add_option("--step", d.learning.desc.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());

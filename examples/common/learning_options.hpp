@@ -62,6 +62,7 @@ struct options {
   int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));  ///< videos at a time
   std::string gestures, kernel = "chi2", encoding = "soft", c_grid;  // encoding: the dense preset's
   int codebook = 250;
+  int components = 16;  ///< --encoding fisher: Gaussians per channel
   unsigned seed = 1;
   bool strict = false;  ///< eval, train: videos without descriptors, or failed, are an error
   /// How tracks become descriptors (the `dense` feature preset by default; docs/learning.md).
@@ -79,6 +80,7 @@ inline learn::classifier_params classifier(const options& o) {
   p.codebook.seed = o.seed;
   p.kernel = learn::kernel_from_string(o.kernel);
   p.encoding = bow::assignment_from_string(o.encoding);
+  p.mixture.k = o.components;
   p.channel_weights = o.desc.channel_weights();  // a pyramid's cells weigh as one channel
   if (!o.c_grid.empty()) {
     p.c_grid.clear();
@@ -168,7 +170,11 @@ inline void add_learning_options(CLI::App& c, options& o, option_texts& t, bool 
   c.add_option("--jobs", o.jobs, "Videos processed at a time (each on one thread)")->check(cli::integer(1, 4096));
   if (!with_classifier) return;
   c.add_option("--kernel", o.kernel, "SVM kernel")->check(kernel_validator());
-  c.add_option("--encoding", o.encoding, "Word assignment (default: the feature preset's: soft for dense, hard for paper and skeleton)")->check(cli::one_of({"hard", "soft"}));
+  c.add_option("--encoding", o.encoding,
+               "Word assignment, or fisher: Fisher vectors of a Gaussian mixture, linear kernel (default: the feature preset's: soft "
+               "for dense, hard for paper and skeleton)")
+      ->check(cli::one_of({"hard", "soft", "fisher"}));
+  c.add_option("--components", o.components, "Gaussians per channel of --encoding fisher")->check(cli::integer(1, 100000));
   c.add_option("--C", o.c_grid, "SVM C values to cross-validate, comma-separated (default: the library's grid)")
       ->check(cli::parsed_by(
           [](const std::string& v) {

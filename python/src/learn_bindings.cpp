@@ -292,10 +292,12 @@ void bind_learn(py::module_& m) {
 
   py::class_<py_classifier>(m, "BowClassifier",
                             "The bag-of-kinematic-words classifier (learn/bow_classifier.hpp): per channel a standardiser "
-                            "and a k-means codebook of k words; per video the word histograms; a one-vs-rest SVM whose C "
+                            "and a k-means codebook of k words (encoding 'fisher': a Gaussian mixture of `components`); per video the "
+                            "word histograms (Fisher vectors); a one-vs-rest SVM whose C "
                             "is chosen by cross-validation inside the training set.")
       .def(py::init([](int k, const std::string& kernel, const std::string& encoding, double soft_sigma, std::vector<double> c_grid,
-                       int inner_folds, bool balanced, std::uint64_t seed, int restarts, int max_iterations, Eigen::Index max_samples) {
+                       int inner_folds, bool balanced, std::uint64_t seed, int restarts, int max_iterations, Eigen::Index max_samples,
+                       int components) {
              learn::classifier_params p;
              p.codebook.k = k;
              p.codebook.seed = seed;
@@ -306,6 +308,8 @@ void bind_learn(py::module_& m) {
              p.encoding = bow::assignment_from_string(encoding);
              if (!(soft_sigma > 0)) throw invalid_argument("BowClassifier: soft_sigma must be > 0");
              p.soft_sigma = soft_sigma;
+             if (components < 1) throw invalid_argument("BowClassifier: components must be >= 1");
+             p.mixture.k = components;
              if (c_grid.empty()) throw invalid_argument("BowClassifier: c_grid is empty");
              for (const double c : c_grid)
                if (!(c > 0)) throw invalid_argument("BowClassifier: every C of c_grid must be > 0");
@@ -317,7 +321,7 @@ void bind_learn(py::module_& m) {
            }),
            "k"_a = 250, "kernel"_a = "chi2", "encoding"_a = "hard", "soft_sigma"_a = 1.0,
            "c_grid"_a = std::vector<double>{0.1, 1, 10, 100, 1000}, "inner_folds"_a = 3, "balanced"_a = true, "seed"_a = 1,
-           "restarts"_a = 3, "max_iterations"_a = 100, "max_samples"_a = 100000)
+           "restarts"_a = 3, "max_iterations"_a = 100, "max_samples"_a = 100000, "components"_a = 16)
       .def("fit", [](py::object self, const py::object& videos, const py::object& labels, const py::object& names) {
              self.cast<py_classifier&>().fit(videos, labels, names);
              return self;

@@ -42,6 +42,22 @@ def test_fit_predict_separates_two_classes(tmp_path):
     np.testing.assert_array_equal(again.predict(Xt), pred)
 
 
+def test_fisher_encoding_separates_two_classes_and_round_trips(tmp_path):
+    X, y = two_classes(0, 10)
+    model = kintraj.BowClassifier(encoding="fisher", components=4, c_grid=[1.0, 10.0], seed=3).fit(X, y)
+    Xt, yt = two_classes(1, 8)
+    assert [model.class_names[i] for i in model.predict(Xt)] == yt
+    h = model.histogram(Xt[0])
+    assert h.shape == (1, 4 * (2 * 8 + 1))   # gradients for 4 Gaussians' weights, means and variances
+    assert np.linalg.norm(h) == pytest.approx(1.0)
+    model.save(tmp_path / "fisher.yml")
+    again = kintraj.BowClassifier.load(tmp_path / "fisher.yml")
+    assert again.fingerprint == model.fingerprint
+    np.testing.assert_array_equal(again.predict(Xt), model.predict(Xt))
+    with pytest.raises(ValueError, match="components must be >= 1"):
+        kintraj.BowClassifier(encoding="fisher", components=0)
+
+
 def test_fit_is_seeded():
     X, y = two_classes(0, 6)
     assert small_model().fit(X, y).fingerprint == small_model().fit(X, y).fingerprint

@@ -72,6 +72,37 @@ TEST_CASE("a saved model predicts exactly as the fitted one", "[learn]") {
   CHECK_THROWS_AS(bow_classifier::load(tmp / "missing.yml"), kintraj::file_error);
 }
 
+TEST_CASE("the fisher encoding learns new subjects, uses the linear kernel and saves its mixtures", "[learn]") {
+  const auto train = synthetic_descriptors(3, 4, 1), test = synthetic_descriptors(1, 5, 2);
+  auto p = small_params();
+  p.encoding = kintraj::bow::assignment::fisher;
+  p.mixture.k = 4;
+  bow_classifier m(p);
+  m.fit(pointers(train, 0, static_cast<int>(train.videos.size())), train.labels, train.classes);
+  // chi2 (small_params' kernel) is no kernel for signed vectors: served by the linear one, noted.
+  CHECK(m.params().kernel == kernel_type::linear);
+  REQUIRE(!m.notes().empty());
+  CHECK_THAT(m.notes().front(), Catch::Contains("linear"));
+  REQUIRE(m.mixture(0).size() == 4);
+  const Eigen::VectorXd h = m.histogram(test.videos.front());
+  CHECK(h.size() == 4 * (2 * m.mixture(0).dimension() + 1) * m.channel_count());
+  CHECK(h.norm() == Approx(std::sqrt(static_cast<double>(m.channel_count()))));  // unit per channel
+  int hits = 0;
+  for (std::size_t i = 0; i < test.videos.size(); ++i) hits += m.predict(test.videos[i]).label == test.labels[i];
+  CHECK(hits >= 16);  // of 20; chance is 5
+  temp_dir tmp;
+  m.save(tmp / "fisher.yml");
+  const auto r = bow_classifier::load(tmp / "fisher.yml");
+  CHECK(r.params().encoding == kintraj::bow::assignment::fisher);
+  CHECK(r.params().mixture.k == 4);
+  CHECK(r.fingerprint() == m.fingerprint());
+  for (const auto& v : test.videos) CHECK((r.predict(v).scores - m.predict(v).scores).cwiseAbs().maxCoeff() < 1e-5);
+  // A second fit with the same parameters is the same model (EM's generator is seeded).
+  bow_classifier again(p);
+  again.fit(pointers(train, 0, static_cast<int>(train.videos.size())), train.labels, train.classes);
+  CHECK(again.fingerprint() == m.fingerprint());
+}
+
 TEST_CASE("the classifier rejects inconsistent training sets", "[learn]") {
   const auto d = synthetic_descriptors(1, 2, 5);
   bow_classifier m(small_params());

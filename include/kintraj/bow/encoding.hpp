@@ -15,17 +15,22 @@
 
 namespace kintraj::bow {
 
-/// How descriptors vote for words.
-enum class assignment { hard, soft };
+/// How a video's descriptors become one vector: a histogram of words (hard: one vote per
+/// descriptor; soft: kernel-codebook weights) or a Fisher vector of a Gaussian mixture
+/// (bow/fisher.hpp).
+enum class assignment { hard, soft, fisher };
 
-/// The name of `a` ("hard", "soft"), as `--encoding`, reports and model files spell it.
-inline const char* to_string(assignment a) noexcept { return a == assignment::soft ? "soft" : "hard"; }
+/// The name of `a` ("hard", "soft", "fisher"), as `--encoding`, reports and model files spell it.
+inline const char* to_string(assignment a) noexcept {
+  return a == assignment::soft ? "soft" : a == assignment::fisher ? "fisher" : "hard";
+}
 
-/// The assignment named `s` ("hard", "soft"); throws `invalid_argument` on another name.
+/// The assignment named `s` ("hard", "soft", "fisher"); throws `invalid_argument` on another name.
 inline assignment assignment_from_string(const std::string& s) {
   if (s == "hard") return assignment::hard;
   if (s == "soft") return assignment::soft;
-  throw invalid_argument("unknown encoding '" + s + "' (expected hard or soft)");
+  if (s == "fisher") return assignment::fisher;
+  throw invalid_argument("unknown encoding '" + s + "' (expected hard, soft or fisher)");
 }
 
 /// h_j = #{i : encode(x_i) = j} / n over the rows x_i of X; sums to 1.  No rows:

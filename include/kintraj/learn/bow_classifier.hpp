@@ -3,9 +3,10 @@
 
 /// \file
 /// `bow_classifier`: the trainable part of the gesture pipeline.  Per channel: a
-/// standardiser and a k-means codebook over the training descriptors; per video:
-/// the concatenated per-channel histograms; then a one-vs-rest SVM with C chosen
-/// by cross-validation inside the training set.  `fit` sees training videos only.
+/// standardiser and a k-means codebook (or, for Fisher vectors, a Gaussian mixture) over the
+/// training descriptors; per video: the concatenated per-channel histograms (Fisher vectors);
+/// then a one-vs-rest SVM with C chosen by cross-validation inside the training set.  `fit`
+/// sees training videos only.
 
 #include <cstdint>
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include <opencv2/core/eigen.hpp>
 
 #include "kintraj/bow/encoding.hpp"
+#include "kintraj/bow/fisher.hpp"
 #include "kintraj/bow/kmeans.hpp"
 #include "kintraj/bow/standardiser.hpp"
 #include "kintraj/core/error.hpp"
@@ -40,6 +42,12 @@ struct classifier_params {
   bow::kmeans_params codebook{};              ///< per-channel k-means (k = 250 as the paper)
   bow::assignment encoding = bow::assignment::hard;
   double soft_sigma = 1.0;                    ///< soft assignment width (standardised units)
+  /// encoding fisher: the per-channel Gaussian mixture (k = 16 Gaussians; its seed is the
+  /// codebook's, so one seed sets both).
+  bow::gmm_params mixture{};
+  /// The SVM's kernel.  chi2 is defined on histograms: with the fisher encoding (signed
+  /// entries) a chi2 request is served by the linear kernel, the Fisher vector's own (Perronnin
+  /// et al. 2010), and `notes()` says so.
   kernel_type kernel = kernel_type::chi2;
   std::vector<double> c_grid{0.1, 1, 10, 100, 1000};  ///< C candidates (one value: no search)
   int inner_folds = 3;                        ///< stratified folds of the C search
@@ -50,6 +58,12 @@ struct classifier_params {
   /// e^-(channels): weight a group's cells to sum to 1 (`pipeline::feature_spec::channel_weights`).
   std::vector<double> channel_weights{};
 };
+
+/// The kernel a classifier with `p` trains: `p.kernel`, but linear where the fisher encoding
+/// meets a chi2 request (see `classifier_params::kernel`).
+inline kernel_type effective_kernel(const classifier_params& p) noexcept {
+  return p.encoding == bow::assignment::fisher && p.kernel == kernel_type::chi2 ? kernel_type::linear : p.kernel;
+}
 
 /// One prediction: the label index and a score per class (SVM decision values).
 struct prediction {
@@ -70,6 +84,10 @@ class bow_classifier {
     if (videos.empty() || videos.size() != labels.size()) throw invalid_argument("bow_classifier::fit: no videos or label count mismatch");
     classes_ = std::move(class_names);
     notes_.clear();
+    if (effective_kernel(params_) != params_.kernel) {
+      params_.kernel = effective_kernel(params_);
+      notes_.push_back("the fisher encoding uses the linear kernel, not chi2 (a Fisher vector is no histogram)");
+    }
     const std::size_t nc = videos.front()->channels.size();
     if (nc == 0) throw invalid_argument("bow_classifier::fit: videos have no channels");
     if (!params_.channel_weights.empty() && params_.channel_weights.size() != nc)
@@ -92,6 +110,17 @@ class bow_classifier {
           at += v->channels[c].rows();
         }
       channels_[c].norm.fit(X);
+      if (params_.encoding == bow::assignment::fisher) {
+        auto gp = params_.mixture;
+        gp.seed = params_.codebook.seed + c;
+        channels_[c].mixture = bow::gaussian_mixture(gp);
+        channels_[c].mixture.fit(channels_[c].norm.transform(X));
+        if (channels_[c].mixture.size() < gp.k)
+          notes_.push_back("channel " + std::to_string(c) + ": the mixture has " + std::to_string(channels_[c].mixture.size()) +
+                           " Gaussians, not " + std::to_string(gp.k) + ": the training videos hold only " + std::to_string(rows) +
+                           " descriptors");
+        continue;
+      }
       auto kp = params_.codebook;
       kp.seed += c;
       channels_[c].codebook = bow::kmeans_codebook(kp);
@@ -104,7 +133,7 @@ class bow_classifier {
     // kernel normalisers from the training histograms only
     std::vector<Eigen::MatrixXd> raw(nc);
     for (std::size_t c = 0; c < nc; ++c) {
-      raw[c].resize(static_cast<Eigen::Index>(videos.size()), channels_[c].codebook.size());
+      raw[c].resize(static_cast<Eigen::Index>(videos.size()), channel_size(c));
       for (std::size_t i = 0; i < videos.size(); ++i) raw[c].row(static_cast<Eigen::Index>(i)) = channel_histogram(c, *videos[i]).transpose();
       const double w = params_.channel_weights.empty() ? 1.0 : params_.channel_weights.at(c);
       channels_[c].weight = params_.kernel == kernel_type::chi2 ? w / chi2_normaliser(raw[c], params_.codebook.seed) : 1.0;
@@ -147,6 +176,8 @@ class bow_classifier {
   const std::vector<std::string>& notes() const noexcept { return notes_; }
   int channel_count() const noexcept { return static_cast<int>(channels_.size()); }
   const bow::kmeans_codebook& codebook(int c) const { return channels_.at(static_cast<std::size_t>(c)).codebook; }
+  /// Channel c's Gaussian mixture (fitted with the fisher encoding only).
+  const bow::gaussian_mixture& mixture(int c) const { return channels_.at(static_cast<std::size_t>(c)).mixture; }
   const bow::standardiser& normaliser(int c) const { return channels_.at(static_cast<std::size_t>(c)).norm; }
 
   /// FNV-1a hash of every fitted number (normalisers, words, channel weights,
@@ -158,6 +189,9 @@ class bow_classifier {
       mix(c.norm.mean().data(), sizeof(double) * static_cast<std::size_t>(c.norm.mean().size()));
       mix(c.norm.scale().data(), sizeof(double) * static_cast<std::size_t>(c.norm.scale().size()));
       mix(c.codebook.centroids().data(), sizeof(double) * static_cast<std::size_t>(c.codebook.centroids().size()));
+      mix(c.mixture.weights().data(), sizeof(double) * static_cast<std::size_t>(c.mixture.weights().size()));
+      mix(c.mixture.means().data(), sizeof(double) * static_cast<std::size_t>(c.mixture.means().size()));
+      mix(c.mixture.variances().data(), sizeof(double) * static_cast<std::size_t>(c.mixture.variances().size()));
       mix(&c.weight, sizeof c.weight);
     }
     for (const auto& sv : svm_.support_vectors())
@@ -172,14 +206,25 @@ class bow_classifier {
     for (const auto& c : classes_) fs << c;
     fs << "]";
     fs << "codebook_k" << params_.codebook.k << "encoding" << bow::to_string(params_.encoding)
-       << "soft_sigma" << params_.soft_sigma << "C" << chosen_c_ << "gamma" << gamma_;
+       << "soft_sigma" << params_.soft_sigma << "components" << params_.mixture.k << "C" << chosen_c_ << "gamma" << gamma_;
     fs << "channels" << "[";
     for (const auto& c : channels_) {
-      cv::Mat mean, scale, words;
+      cv::Mat mean, scale;
       cv::eigen2cv(Eigen::MatrixXd(c.norm.mean()), mean);
       cv::eigen2cv(Eigen::MatrixXd(c.norm.scale()), scale);
-      cv::eigen2cv(c.codebook.centroids(), words);
-      fs << "{" << "mean" << mean << "scale" << scale << "words" << words << "weight" << c.weight << "}";
+      fs << "{" << "mean" << mean << "scale" << scale;
+      if (params_.encoding == bow::assignment::fisher) {
+        cv::Mat w, m, v;
+        cv::eigen2cv(Eigen::MatrixXd(c.mixture.weights()), w);
+        cv::eigen2cv(c.mixture.means(), m);
+        cv::eigen2cv(c.mixture.variances(), v);
+        fs << "gmm_weights" << w << "gmm_means" << m << "gmm_variances" << v;
+      } else {
+        cv::Mat words;
+        cv::eigen2cv(c.codebook.centroids(), words);
+        fs << "words" << words;
+      }
+      fs << "weight" << c.weight << "}";
     }
     fs << "]";
     fs << "svm" << "{";
@@ -196,21 +241,39 @@ class bow_classifier {
     params_.encoding =
         n["encoding"].empty() ? bow::assignment::hard : bow::assignment_from_string(static_cast<std::string>(n["encoding"]));
     params_.soft_sigma = static_cast<double>(n["soft_sigma"]);
+    if (!n["components"].empty()) params_.mixture.k = static_cast<int>(n["components"]);
     chosen_c_ = static_cast<double>(n["C"]);
     gamma_ = static_cast<double>(n["gamma"]);
     channels_.clear();
     for (const auto& c : n["channels"]) {
-      cv::Mat mean, scale, words;
+      cv::Mat mean, scale;
       c["mean"] >> mean;
       c["scale"] >> scale;
-      c["words"] >> words;
-      Eigen::MatrixXd m, s, w;
+      Eigen::MatrixXd m, s;
       cv::cv2eigen(mean, m);
       cv::cv2eigen(scale, s);
-      cv::cv2eigen(words, w);
       channel ch;
       ch.norm = bow::standardiser(m.row(0), s.row(0));
-      ch.codebook = bow::kmeans_codebook::from_centroids(w, params_.codebook);
+      if (params_.encoding == bow::assignment::fisher) {
+        if (c["gmm_weights"].empty() || c["gmm_means"].empty() || c["gmm_variances"].empty())
+          throw error("model: a fisher channel without gmm_weights, gmm_means or gmm_variances");
+        cv::Mat gw, gm, gv;
+        c["gmm_weights"] >> gw;
+        c["gmm_means"] >> gm;
+        c["gmm_variances"] >> gv;
+        Eigen::MatrixXd ew, em, ev;
+        cv::cv2eigen(gw, ew);
+        cv::cv2eigen(gm, em);
+        cv::cv2eigen(gv, ev);
+        ch.mixture = bow::gaussian_mixture::from_parameters(Eigen::Map<Eigen::VectorXd>(ew.data(), ew.size()), em, ev, params_.mixture);
+        if (ch.mixture.dimension() != m.cols()) throw error("model: a channel's mixture and standardiser differ in dimension");
+      } else {
+        cv::Mat words;
+        c["words"] >> words;
+        Eigen::MatrixXd w;
+        cv::cv2eigen(words, w);
+        ch.codebook = bow::kmeans_codebook::from_centroids(w, params_.codebook);
+      }
       ch.weight = static_cast<double>(c["weight"]);
       channels_.push_back(std::move(ch));
     }
@@ -248,23 +311,34 @@ class bow_classifier {
  private:
   struct channel {
     bow::standardiser norm;
-    bow::kmeans_codebook codebook;
+    bow::kmeans_codebook codebook;   // hard and soft
+    bow::gaussian_mixture mixture;   // fisher
     double weight = 1;
   };
 
+  /// Entries of channel c's encoding: its words, or k (2 d + 1) for a Fisher vector.
+  Eigen::Index channel_size(std::size_t c) const {
+    const auto& ch = channels_[c];
+    return params_.encoding == bow::assignment::fisher ? bow::fisher_vector_size(ch.mixture) : ch.codebook.size();
+  }
+
   Eigen::Index total_words() const {
     Eigen::Index n = 0;
-    for (const auto& c : channels_) n += c.codebook.size();
+    for (std::size_t c = 0; c < channels_.size(); ++c) n += channel_size(c);
     return n;
   }
 
   Eigen::VectorXd channel_histogram(std::size_t c, const video_features& v) const {
     const auto& ch = channels_[c];
     const Eigen::MatrixXd& X = v.channels[c];
-    if (X.rows() == 0) return Eigen::VectorXd::Zero(ch.codebook.size());
+    if (X.rows() == 0) return Eigen::VectorXd::Zero(channel_size(c));
     const Eigen::MatrixXd Z = ch.norm.transform(X);
-    return params_.encoding == bow::assignment::hard ? bow::hard_histogram(ch.codebook, Z)
-                                                     : bow::soft_histogram(ch.codebook, Z, params_.soft_sigma);
+    switch (params_.encoding) {
+      case bow::assignment::hard: return bow::hard_histogram(ch.codebook, Z);
+      case bow::assignment::soft: return bow::soft_histogram(ch.codebook, Z, params_.soft_sigma);
+      case bow::assignment::fisher: return bow::fisher_vector(ch.mixture, Z);
+    }
+    return {};
   }
 
   /// C by stratified k-fold inside the training set (ties -> smaller C).  The

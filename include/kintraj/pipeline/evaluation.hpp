@@ -26,15 +26,18 @@ namespace kintraj::pipeline {
 
 /// The settings a report records (`classification_report::params`, JSON literals), in the
 /// order `kintraj_gesture` has always written them: the feature preset's name, the
-/// classifier's k, kernel and encoding, the descriptor settings of `s`, the seed (k-means and
-/// folds, `c.codebook.seed`).
+/// classifier's k, kernel (the one it trains: `learn::effective_kernel`) and encoding (with
+/// fisher, its components), the descriptor settings of `s`, the seed (k-means and folds,
+/// `c.codebook.seed`).
 inline std::vector<std::pair<std::string, std::string>> report_params(const std::string& preset, const learn::classifier_params& c,
                                                                       const feature_spec& s) {
   auto q = [](const std::string& x) { return "\"" + x + "\""; };
-  return {{"preset", q(preset)},
-          {"codebook", std::to_string(c.codebook.k)},
-          {"kernel", q(learn::to_string(c.kernel))},
-          {"encoding", q(bow::to_string(c.encoding))},
+  std::vector<std::pair<std::string, std::string>> r{{"preset", q(preset)},
+                                                     {"codebook", std::to_string(c.codebook.k)},
+                                                     {"kernel", q(learn::to_string(learn::effective_kernel(c)))},
+                                                     {"encoding", q(bow::to_string(c.encoding))}};
+  if (c.encoding == bow::assignment::fisher) r.emplace_back("components", std::to_string(c.mixture.k));
+  const std::vector<std::pair<std::string, std::string>> rest{
           {"window", std::to_string(s.window)},
           {"stride", std::to_string(s.stride)},
           {"channels", q(s.channels)},
@@ -45,6 +48,8 @@ inline std::vector<std::pair<std::string, std::string>> report_params(const std:
           {"sigma_frames", std::to_string(s.kin.smoothing_sigma_frames)},
           {"fps", std::to_string(s.kin.fps)},
           {"seed", std::to_string(c.codebook.seed)}};
+  r.insert(r.end(), rest.begin(), rest.end());
+  return r;
 }
 
 /// True when the folds are reported one by one: train:K, or any protocol whose folds test a
