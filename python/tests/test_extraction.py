@@ -140,38 +140,102 @@ def test_sklearn_example_is_well_above_chance_as_kintraj_gesture_eval(extracted)
     gesture = program("gesture")
     _, out, rows = extracted
     chance = 1 / len(GESTURES)
-    t0 = time.perf_counter()
     report = out.parent / "report"
     run(gesture, "eval", "--extracted", out, "--report", report)
     ours = json.loads((report / "report.json").read_text())["accuracy"]
-    t1 = time.perf_counter()
     env = dict(os.environ)
-    r = subprocess.run([sys.executable, str(SOURCE_DIR / "examples" / "python" / "sklearn_eval.py"), str(out)],
-                       capture_output=True, text=True, timeout=300, env=env)
-    t2 = time.perf_counter()
-    assert r.returncode == 0, r.stderr
-    m = re.search(r"leave-one-subject-out accuracy \(GroupKFold\): ([0-9.]+)%", r.stdout)
-    assert m, r.stdout
-    theirs = float(m.group(1)) / 100
-    assert f"{len(rows)} videos, {len(GESTURES)} gestures, 3 subjects" in r.stdout
-    # Different codebooks (OpenCV's k-means vs scikit-learn's MiniBatchKMeans) and SVMs: not
-    # equal, but both far from chance.
-    print(f"accuracy: kintraj_gesture eval {100 * ours:.1f}% ({t1 - t0:.1f} s), "
-          f"sklearn_eval.py {100 * theirs:.1f}% ({t2 - t1:.1f} s), chance {100 * chance:.1f}%")
     assert ours >= chance + 0.3
-    assert theirs >= chance + 0.3
+    for encoding in ("bow", "fisher"):
+        t1 = time.perf_counter()
+        r = subprocess.run([sys.executable, str(SOURCE_DIR / "examples" / "python" / "sklearn_eval.py"), str(out),
+                            "--encoding", encoding], capture_output=True, text=True, timeout=300, env=env)
+        t2 = time.perf_counter()
+        assert r.returncode == 0, r.stderr
+        m = re.search(r"leave-one-subject-out accuracy \(GroupKFold\): ([0-9.]+)%", r.stdout)
+        assert m, r.stdout
+        theirs = float(m.group(1)) / 100
+        assert f"{len(rows)} videos, {len(GESTURES)} gestures, 3 subjects" in r.stdout
+        # Different codebooks (OpenCV's k-means vs scikit-learn's MiniBatchKMeans or a GMM) and
+        # SVMs: not equal, but far from chance.  Fisher vectors of 16 Gaussians are 736 numbers
+        # learnt from 12 training videos here (measured 61.1%, 11 of 18): the end-to-end check
+        # that they learn at all (a broken encoding stays near chance), 20 points above it.
+        print(f"accuracy: kintraj_gesture eval {100 * ours:.1f}%, sklearn_eval.py --encoding {encoding} "
+              f"{100 * theirs:.1f}% ({t2 - t1:.1f} s), chance {100 * chance:.1f}%")
+        assert theirs >= chance + (0.3 if encoding == "bow" else 0.2)
 
 
-def _dask_extract_module():
+def _example_module(name):
+    """examples/python/NAME.py as a module (the examples are scripts, not a package)."""
     import importlib.util
-    spec = importlib.util.spec_from_file_location("dask_extract", SOURCE_DIR / "examples" / "python" / "dask_extract.py")
+    spec = importlib.util.spec_from_file_location(name, SOURCE_DIR / "examples" / "python" / f"{name}.py")
     m = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(m)
     return m
 
 
+def test_sklearn_example_fisher_vector_laws():
+    m = _example_module("sklearn_eval")
+    rng = np.random.default_rng(3)
+    K, d = 3, 4
+    w = np.array([0.5, 0.3, 0.2])
+    mu = rng.normal(size=(K, d)) * 3
+    var = rng.uniform(0.5, 2.0, size=(K, d))
+    Z = rng.normal(size=(40, d))
+    f = m.fisher_vector(w, mu, var, Z)
+    # 2 K d numbers, unit norm, independent of the descriptors' order; no descriptors: zero.
+    assert f.shape == (2 * K * d,)
+    assert np.linalg.norm(f) == pytest.approx(1.0)
+    np.testing.assert_allclose(m.fisher_vector(w, mu, var, Z[rng.permutation(len(Z))]), f, atol=1e-12)
+    assert not m.fisher_vector(w, mu, var, np.zeros((0, d))).any()
+    # Known answer, one Gaussian in 1-D (posteriors 1): u = mean(e), v = mean(e^2 - 1) / sqrt 2
+    # with e = (z - mu) / sigma, then sign-sqrt and L2 (alpha 1: L2 only).
+    z = np.array([[1.0], [3.0], [4.0]])
+    e = (z[:, 0] - 2.0) / 2.0
+    raw = np.array([e.mean(), (e ** 2 - 1).mean() / np.sqrt(2)])
+    np.testing.assert_allclose(m.fisher_vector(np.array([1.0]), np.array([[2.0]]), np.array([[4.0]]), z, alpha=1.0),
+                               raw / np.linalg.norm(raw), atol=1e-12)
+    # The score of the model's own samples has mean zero: for many draws from the GMM both
+    # gradients vanish (a wrong posterior or variance term does not: sigma for sigma^2 in e
+    # gives |v| near 0.5), and samples shifted by +0.5 give positive mean gradients.
+    labels = rng.choice(K, size=50000, p=w)
+    S = mu[labels] + rng.normal(size=(50000, d)) * np.sqrt(var[labels])
+    U, V = m.fisher_gradients(w, mu, var, S)
+    assert np.abs(U).max() < 0.03 and np.abs(V).max() < 0.03
+    U, _ = m.fisher_gradients(w, mu, var, S + 0.5)
+    assert (U > 0.1).all()
+
+
+def test_sklearn_example_vlad_laws():
+    m = _example_module("sklearn_eval")
+    rng = np.random.default_rng(4)
+    C = rng.normal(size=(5, 3)) * 4
+    Z = rng.normal(size=(30, 3)) * 4
+    v = m.vlad(C, Z)
+    assert v.shape == (15,)
+    assert np.linalg.norm(v) == pytest.approx(1.0)
+    np.testing.assert_allclose(m.vlad(C, Z[::-1]), v, atol=1e-12)
+    # Descriptors on their words leave no residual: the zero vector, as for no descriptors.
+    assert not m.vlad(C, np.repeat(C, 2, axis=0)).any()
+    assert not m.vlad(C, np.zeros((0, 3))).any()
+    # Intra-normalisation: every word with descriptors weighs the same, however many it has.
+    one = np.vstack([C[0] + [1.0, 0, 0]] * 50 + [C[1] + [0, 1.0, 0]])
+    blocks = np.abs(m.vlad(C, one, alpha=1.0)).reshape(5, 3).sum(axis=1)
+    assert blocks[0] == pytest.approx(blocks[1])
+
+
+def test_sklearn_example_soft_histogram_tends_to_the_hard_one():
+    m = _example_module("sklearn_eval")
+    rng = np.random.default_rng(5)
+    C = rng.normal(size=(6, 2)) * 3
+    Z = rng.normal(size=(25, 2)) * 3
+    h = m.soft_histogram(C, Z, sigma=1.0)
+    assert h.sum() == pytest.approx(1.0) and (h >= 0).all()
+    hard = np.bincount(((Z[:, None] - C[None]) ** 2).sum(axis=2).argmin(axis=1), minlength=6) / 25
+    np.testing.assert_allclose(m.soft_histogram(C, Z, sigma=1e-3), hard, atol=1e-9)
+
+
 def test_dask_extract_gives_the_program_the_submitters_environment():
-    m = _dask_extract_module()
+    m = _example_module("dask_extract")
     worker = {"PATH": "/usr/bin", "MALLOC_TRIM_THRESHOLD_": "65536", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
     env = m.program_environ(worker, {"MALLOC_TRIM_THRESHOLD_": None, "OMP_NUM_THREADS": "4", "MKL_NUM_THREADS": None,
                                      "OPENBLAS_NUM_THREADS": None})
