@@ -86,8 +86,7 @@ class gaussian_mixture {
   /// 36 s for one fit of 35000 x 23 descriptors and 16 Gaussians (this one: docs/learning.md)
   /// and draws from OpenCV's global generator.
   void fit(const Eigen::MatrixXd& X) {
-    if (X.rows() == 0) throw invalid_argument("gaussian_mixture::fit: no descriptors");
-    if (!X.allFinite()) throw invalid_argument("gaussian_mixture::fit: descriptors hold NaN or Inf");
+    require_training_rows(X, "gaussian_mixture::fit");
     std::mt19937_64 rng(params_.seed);
     const Eigen::MatrixXd S = seeded_sample(X, params_.max_samples, rng);
     kmeans_params kp;

@@ -62,6 +62,13 @@ inline Eigen::MatrixXd seeded_sample(const Eigen::MatrixXd& X, Eigen::Index max_
   return S;
 }
 
+/// Throws `invalid_argument` "WHO: no descriptors" or "... hold NaN or Inf" unless X has rows,
+/// all finite: what a fit of the codebook or the mixture needs.
+inline void require_training_rows(const Eigen::MatrixXd& X, const char* who) {
+  if (X.rows() == 0) throw invalid_argument(std::string(who) + ": no descriptors");
+  if (!X.allFinite()) throw invalid_argument(std::string(who) + ": descriptors hold NaN or Inf");
+}
+
 /// A k-means vocabulary.  Models `MetricCodebook`.
 class kmeans_codebook {
  public:
@@ -81,8 +88,7 @@ class kmeans_codebook {
   /// Learns the words from the rows of X (at least one row, finite values): min(k, rows of
   /// the sample) words, so `size() < params().k` tells a caller the data had too few rows.
   void fit(const Eigen::MatrixXd& X) {
-    if (X.rows() == 0) throw invalid_argument("kmeans_codebook::fit: no descriptors");
-    if (!X.allFinite()) throw invalid_argument("kmeans_codebook::fit: descriptors hold NaN or Inf");
+    require_training_rows(X, "kmeans_codebook::fit");
     std::mt19937_64 rng(params_.seed);
     const Eigen::MatrixXd S = seeded_sample(X, params_.max_samples, rng);
     const int k = static_cast<int>(std::min<Eigen::Index>(params_.k, S.rows()));

@@ -115,20 +115,14 @@ class bow_classifier {
         gp.seed = params_.codebook.seed + c;
         channels_[c].mixture = bow::gaussian_mixture(gp);
         channels_[c].mixture.fit(channels_[c].norm.transform(X));
-        if (channels_[c].mixture.size() < gp.k)
-          notes_.push_back("channel " + std::to_string(c) + ": the mixture has " + std::to_string(channels_[c].mixture.size()) +
-                           " Gaussians, not " + std::to_string(gp.k) + ": the training videos hold only " + std::to_string(rows) +
-                           " descriptors");
+        note_clamped(c, "the mixture", channels_[c].mixture.size(), gp.k, "Gaussians", rows);
         continue;
       }
       auto kp = params_.codebook;
       kp.seed += c;
       channels_[c].codebook = bow::kmeans_codebook(kp);
       channels_[c].codebook.fit(channels_[c].norm.transform(X));
-      if (channels_[c].codebook.size() < kp.k)
-        notes_.push_back("channel " + std::to_string(c) + ": the codebook has " + std::to_string(channels_[c].codebook.size()) +
-                         " words, not " + std::to_string(kp.k) + ": the training videos hold only " + std::to_string(rows) +
-                         " descriptors");
+      note_clamped(c, "the codebook", channels_[c].codebook.size(), kp.k, "words", rows);
     }
     // kernel normalisers from the training histograms only
     std::vector<Eigen::MatrixXd> raw(nc);
@@ -315,6 +309,13 @@ class bow_classifier {
     bow::gaussian_mixture mixture;   // fisher
     double weight = 1;
   };
+
+  // A note when channel c's model got fewer parts than asked for (too few training rows).
+  void note_clamped(std::size_t c, const char* model, int got, int wanted, const char* parts, Eigen::Index rows) {
+    if (got < wanted)
+      notes_.push_back("channel " + std::to_string(c) + ": " + model + " has " + std::to_string(got) + " " + parts + ", not " +
+                       std::to_string(wanted) + ": the training videos hold only " + std::to_string(rows) + " descriptors");
+  }
 
   /// Entries of channel c's encoding: its words, or k (2 d + 1) for a Fisher vector.
   Eigen::Index channel_size(std::size_t c) const {
