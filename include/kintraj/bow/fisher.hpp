@@ -10,7 +10,9 @@
 /// means and variances (`fisher_gradients`), power- and L2-normalised (`fisher_vector`).  Where a
 /// histogram counts which word a descriptor is near, the Fisher vector also keeps where it
 /// lies relative to that word, so few Gaussians (16 by default, against 250 words) describe a
-/// video: a few descriptors (a far or small person's tracks) still fill all of its entries.
+/// video and a few descriptors (a far or small person's tracks) fill all of its entries: the
+/// reason it was tried for sparse videos.  On the synthetic gestures it gained nothing over
+/// the soft histogram (docs/results.md), so it is an option (`--encoding fisher`).
 
 #include <algorithm>
 #include <cmath>
