@@ -82,14 +82,14 @@ inline int demo(const demo_options& d) {
               d.data.fps, total_frames);
   const pipeline::video_tracking_params& tp = d.tracking;
   const bool region_noise = tp.static_camera && tp.static_camera->noise;
-  const learn::classifier_params cp = classifier(d.learning);
-  const std::string encoding = cp.encoding == bow::assignment::fisher
-                                   ? "Fisher vectors (" + std::to_string(cp.mixture.k) + " Gaussians)"
-                                   : "kinematic words (k = " + std::to_string(d.learning.codebook) + ", " + bow::to_string(cp.encoding) + ")";
+  const learn::classifier_params c = classifier(d.learning);  // printed here, evaluated below
+  const std::string encoding = c.encoding == bow::assignment::fisher
+                                   ? "Fisher vectors (" + std::to_string(c.mixture.k) + " Gaussians)"
+                                   : "kinematic words (k = " + std::to_string(c.codebook.k) + ", " + bow::to_string(c.encoding) + ")";
   std::printf("pipeline: scene flow (%s preset%s) -> dense trajectories (W = %d px, L = %d, static test %s%s) -> %s -> %s SVM\n",
               flow::to_string(tp.flow_preset), tp.static_camera ? (region_noise ? ", noise-aware static-camera motion region" : ", static-camera motion region") : "",
               tp.sampling.stride_px, tp.pruning.length, tp.noise_aware ? "noise-aware" : "absolute spread",
-              tp.uses_seed_test() ? " + seed pixel" : "", encoding.c_str(), learn::to_string(learn::effective_kernel(cp)));
+              tp.uses_seed_test() ? " + seed pixel" : "", encoding.c_str(), learn::to_string(learn::effective_kernel(c)));
   std::fflush(stdout);
 
   std::vector<learn::video_features> videos(specs.size());
@@ -117,7 +117,6 @@ inline int demo(const demo_options& d) {
               double(all_tracks) / double(specs.size()), t_tracks, double(total_frames) / t_tracks);
   check_descriptors(videos, names, d.strict);
 
-  const auto c = classifier(d.learning);
   auto params = pipeline::report_params(d.learning.preset, c, d.learning.desc);
   params.emplace_back("flow_preset", std::string("\"") + flow::to_string(tp.flow_preset) + "\"");
   params.emplace_back("difficulty", std::to_string(d.data.difficulty));
