@@ -22,6 +22,7 @@
 #include "kintraj/flow/charbonnier.hpp"
 #include "kintraj/flow/concepts.hpp"
 #include "kintraj/flow/depth_constancy.hpp"
+#include "kintraj/flow/dominant_motion.hpp"
 #include "kintraj/flow/edge_aware_smoothness.hpp"
 #include "kintraj/flow/estimate_scene_flow.hpp"
 #include "kintraj/flow/flow_metrics.hpp"
