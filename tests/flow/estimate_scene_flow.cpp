@@ -63,11 +63,12 @@ TEST_CASE("rendered gestures: balanced and realtime beat DIS medium + depth by 4
 }
 
 #if defined(KINTRAJ_HAVE_RGBD)
-TEST_CASE("TUM pair: balanced is within 25 mm of the rigid reference and ahead of DIS medium + depth", "[flow]") {
+TEST_CASE("TUM pair: balanced is within 20 mm of the rigid reference and ahead of DIS medium + depth", "[flow]") {
   // Real Kinect v1 frames of a static scene (docs/scene_flow.md, "Real Kinect frames").
-  // Measured 2026-12-18: balanced 23.7 mm (27.4 mm before the depth-edge test, the damping and
-  // the depth weight 0.5), realtime 29.5 mm, DIS medium + depth 32.5 mm; the reference
-  // optical flow itself lifted through the measured depth, the floor of any lifting, 16.8 mm.
+  // Measured 2026-12-24: balanced 16.1 mm, RMS_OF 1.85 px, 99th pct 5.2 px with the rigid prior
+  // (23.6 mm, 5.6 px, 19.7 px without; 27.4 mm before the depth-edge test, the damping and the
+  // depth weight 0.5), realtime 29.5 mm, DIS medium + depth 32.5 mm; the reference optical flow
+  // itself lifted through the measured depth, the floor of any lifting, 16.8 mm.
   const auto p = kintraj::test_pairs::tum();
   if (!p) return;
   const auto bal = p->score(flow::estimate_scene_flow(p->a, p->b, flow::preset::balanced));
@@ -76,7 +77,9 @@ TEST_CASE("TUM pair: balanced is within 25 mm of the rigid reference and ahead o
   INFO("balanced " << bal.epe3d_mm << " mm, " << bal.rms_of_px << " px RMS, " << bal.p99_of_px << " px 99th pct; realtime "
                    << rt.epe3d_mm << " mm, " << rt.rms_of_px << " px; DIS medium + depth " << dis.epe3d_mm << " mm, "
                    << dis.rms_of_px << " px, density " << dis.density);
-  CHECK(bal.epe3d_mm <= 25.0);
+  CHECK(bal.epe3d_mm <= 20.0);
+  CHECK(bal.rms_of_px <= 3.0);
+  CHECK(bal.p99_of_px <= 10.0);
   CHECK(bal.rms_of_px < dis.rms_of_px);
   CHECK(bal.density >= 0.99);
   CHECK(rt.epe3d_mm < dis.epe3d_mm);

@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -173,6 +174,9 @@ TEST_CASE("the energy does not increase across warps", "[flow]") {
   auto params = flow::parameters_for(flow::preset::balanced);
   params.record_energy = true;
   params.median_radius = 0;  // the median filter is not a descent step
+  // Nor is the rigid prior's refit between warps (it changes the regulariser's o) or its second
+  // pass at the coarsest level; the warps' descent is the property checked here.
+  params.rigid_prior = false;
   solver_t solver(flow::make_default_energy(), params);
   solver.solve(s.t, s.t1);
   const auto& e = solver.report().energy;
@@ -369,4 +373,77 @@ TEST_CASE("the masked median uses the whole window at every radius, depth-less p
       }
   }
   CHECK_THROWS_AS(flow::detail::masked_median(src, image<float>(w, h - 1), 3, out), kintraj::invalid_argument);
+}
+
+
+TEST_CASE("the rigid prior carries a plane's untextured far part with the camera's motion", "[flow]") {
+  // A static plane slanted away from the camera (1.9 m at the top of the image, 3.6 m at the
+  // bottom), textured only up to 2.7 m; the camera turns and moves.  The flow of a static point
+  // under a turn grows with its depth, so the plain regulariser, which spreads the textured
+  // part's flow over the flat part, gets the far part wrong; the prior spreads the residual from
+  // the rigid motion fitted on the textured part, which is zero there (docs/scene_flow.md, "Rigid
+  // prior"; the far floor of the TUM pair is this case).
+  const auto C = test_scenes::camera_moves({0.02, -0.005, 0.01}, 1.0);
+  const flow::rigid_motion T = C.inverse();
+  test_scenes::plane p;
+  p.p0 = {0.f, 0.f, 2.5f};
+  p.n = Eigen::Vector3f(0.f, 0.6f, -0.8f);
+  p.tex = test_scenes::texture(5);
+  p.uniform_beyond_z = 2.7f;
+  p.R = T.R.cast<float>();
+  p.t = T.R.cast<float>() * p.p0 + T.t.cast<float>() - p.p0;
+  const auto s = test_scenes::render(160, 120, {p}, 150.0);
+  auto with = flow::parameters_for(flow::preset::balanced);
+  REQUIRE(with.rigid_prior);
+  auto without = with;
+  without.rigid_prior = false;
+  solver_t a(flow::make_default_energy(), with), b(flow::make_default_energy(), without);
+  const auto va = a.solve(s.t, s.t1);
+  const auto vb = b.solve(s.t, s.t1);
+  auto mean_epe_beyond = [&](const scene_flow_field& v, float z0) {
+    double sum = 0;
+    long n = 0;
+    for (int y = 4; y < v.height() - 4; ++y)
+      for (int x = 4; x < v.width() - 4; ++x)
+        if (v.valid(x, y) && s.truth.valid(x, y) && s.t.depth_m(x, y) > z0) {
+          sum += (v(x, y) - s.truth(x, y)).cast<double>().norm();
+          ++n;
+        }
+    return sum / static_cast<double>(n);
+  };
+  const double far_a = mean_epe_beyond(va, 2.9f), far_b = mean_epe_beyond(vb, 2.9f);
+  const double all_a = test_scenes::mean_epe(va, s.truth, 4), all_b = test_scenes::mean_epe(vb, s.truth, 4);
+  INFO("untextured part beyond 2.9 m: " << far_a * 1e3 << " mm with the prior, " << far_b * 1e3
+                                        << " mm without; whole image " << all_a * 1e3 << " / " << all_b * 1e3 << " mm");
+  CHECK(far_a < 0.5 * far_b);
+  CHECK(all_a < all_b);
+  CHECK(all_finite_where_depth(va, s.t.depth_m));
+  // The fitted dominant motion is the camera's inverse.
+  const auto& D = a.report().dominant_motion;
+  CHECK((D.t - T.t).norm() < 2e-3);
+  CHECK(Eigen::AngleAxisd(D.R.transpose() * T.R).angle() < 0.2 * 3.14159265358979 / 180.0);
+}
+
+TEST_CASE("the rigid prior changes nothing that matters under a static camera", "[flow]") {
+  // A static textured wall and a plane in front of it moving on its own: the dominant motion
+  // is the wall's (none), so the prior's flow is ~0 and the solution is the plain regulariser's.
+  test_scenes::plane back, front;
+  back.p0 = {0, 0, 2.f};
+  back.tex = test_scenes::texture(4);
+  front.p0 = {0, 0, 1.2f};
+  front.half = 0.15f;
+  front.t = {0.015f, -0.01f, 0.02f};
+  front.tex = test_scenes::texture(9);
+  const auto s = test_scenes::render(120, 90, {back, front});
+  auto with = flow::parameters_for(flow::preset::balanced);
+  auto without = with;
+  without.rigid_prior = false;
+  solver_t a(flow::make_default_energy(), with), b(flow::make_default_energy(), without);
+  const auto va = a.solve(s.t, s.t1);
+  const auto vb = b.solve(s.t, s.t1);
+  const double ea = test_scenes::mean_epe(va, s.truth, 4), eb = test_scenes::mean_epe(vb, s.truth, 4);
+  INFO("with the prior " << ea * 1e3 << " mm, without " << eb * 1e3 << " mm");
+  CHECK(ea < eb + 2e-4);
+  CHECK(a.report().dominant_motion.t.norm() < 1e-3);
+  CHECK(a.report().dominant_motion.angle_rad() < 1e-3);
 }

@@ -70,9 +70,10 @@ struct scene_flow_energy {
 
   /// The (non-linearised) energy at one pyramid level for the flow planes (vx, vy, vz)
   /// of that level's size.  Data terms count at pixels of frame t with depth; the
-  /// regulariser at every pixel (forward differences, none across the far border).
-  double evaluate(const level_data& lvl, const image<float>& vx, const image<float>& vy,
-                  const image<float>& vz) const {
+  /// regulariser at every pixel (forward differences, none across the far border), on
+  /// v - offset where `offset` is given (the solver's rigid prior: o = T(X) - X).
+  double evaluate(const level_data& lvl, const image<float>& vx, const image<float>& vy, const image<float>& vz,
+                  const std::array<image<float>, 3>* offset = nullptr) const {
     double data = 0, reg = 0;
     const auto& R = regulariser();
     const int w = lvl.width(), h = lvl.height();
@@ -90,9 +91,15 @@ struct scene_flow_energy {
             for (const auto& r : res) data += tw * term.penalty.value(r.r * r.r);
           });
         }
+        auto r = [&](int c, int xx, int yy) {
+          const image<float>& p = c == 0 ? vx : (c == 1 ? vy : vz);
+          return offset ? p(xx, yy) - (*offset)[static_cast<std::size_t>(c)](xx, yy) : p(xx, yy);
+        };
         float s = 0;
-        if (x + 1 < w) s += sq(vx(x + 1, y) - vx(x, y)) + sq(vy(x + 1, y) - vy(x, y)) + sq(vz(x + 1, y) - vz(x, y));
-        if (y + 1 < h) s += sq(vx(x, y + 1) - vx(x, y)) + sq(vy(x, y + 1) - vy(x, y)) + sq(vz(x, y + 1) - vz(x, y));
+        for (int c = 0; c < 3; ++c) {
+          if (x + 1 < w) s += sq(r(c, x + 1, y) - r(c, x, y));
+          if (y + 1 < h) s += sq(r(c, x, y + 1) - r(c, x, y));
+        }
         reg += R.weight * R.edge_weight(lvl, x, y) * R.penalty.value(s);
       }
     return data + reg;

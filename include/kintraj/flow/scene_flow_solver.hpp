@@ -27,6 +27,7 @@
 #include "kintraj/detail/bilinear.hpp"
 #include "kintraj/detail/openmp.hpp"
 #include "kintraj/flow/concepts.hpp"
+#include "kintraj/flow/dominant_motion.hpp"
 #include "kintraj/flow/linearisation.hpp"
 #include "kintraj/flow/pyramid.hpp"
 #include "kintraj/flow/scene_flow_energy.hpp"
@@ -92,6 +93,7 @@ struct solve_report {
   double pyramid_ms = 0, matching_ms = 0, solve_ms = 0, total_ms = 0;
   double init_ms = 0;  ///< the DIS initialisation (part of solve_ms)
   int levels = 0;  ///< pyramid levels built
+  rigid_motion dominant_motion{};  ///< with solver_parameters::rigid_prior: the last fit (frame t to t+1)
   std::vector<energy_record> energy;
 };
 
@@ -103,6 +105,11 @@ struct solve_report {
 /// g = weight * omega * rho'(|grad v|^2)) and `sor_iterations` red-black SOR sweeps solve
 /// the quadratic problem whose per-pixel normal equations are
 ///   (sum_k w_k J_k^T J_k + sum_n g_pn I) v_p = sum_k w_k J_k^T (J_k v0 - r0_k) + sum_n g_pn v_n.
+/// With `solver_parameters::rigid_prior` the regulariser acts on r = v - o instead of v, o the
+/// flow of the scene's dominant rigid motion (`fit_dominant_motion` on the current flow, refitted
+/// before every warp): sum_n g_pn (o_p - o_n) joins the right-hand side.  A static scene under a
+/// moving camera then has r = 0 everywhere although its flow grows with depth; a static
+/// camera's dominant motion is ~0 and changes nothing (docs/scene_flow.md, "Rigid prior").
 /// Flow is metric, so it is carried between levels by bilinear upsampling without rescaling.
 /// Pixels without depth in frame t get no data term (the regulariser fills them) and are NaN
 /// in the output.  Not thread-safe: one solver per thread (it reuses its buffers).
@@ -206,6 +213,7 @@ class scene_flow_solver {
   scene_flow_field solve_impl(const rgbd_frame& t, const rgbd_frame& t1, const scene_flow_field* initial) {
     const auto t0 = clock::now();
     report_ = {};
+    prior_fitted_ = false;
     check_inputs(t, t1);
     levels_ = build_pyramid(t, t1, params_.pyramid);
     report_.levels = static_cast<int>(levels_.size());
@@ -240,12 +248,27 @@ class scene_flow_solver {
         resize_flow(L.width(), L.height());
       }
       start_level(k, false);
-      if (params_.record_energy) report_.energy.push_back({k, 0, energy_.evaluate(L, v_[0], v_[1], v_[2])});
-      for (int w = 0; w < params_.warps; ++w) {
-        linearise(L);
-        for (int it = 0; it < params_.irls_iterations; ++it) irls_iteration_level(k);
-        if (params_.record_energy) report_.energy.push_back({k, w + 1, energy_.evaluate(L, v_[0], v_[1], v_[2])});
-        if (params_.median_radius > 0) median_filter(L);
+      // With the rigid prior from a zero start, the coarsest level is solved twice: the first
+      // pass finds the dominant motion, the second starts from its flow (v = o, so r = v - o = 0
+      // where no data term moves v: regions without texture keep the rigid motion instead of
+      // a zero motion that the regulariser, acting on r, would keep as well).
+      const bool restart = params_.rigid_prior && k == coarsest && !initial && params_.init == initialisation::zero;
+      for (int pass = 0; pass < (restart ? 2 : 1); ++pass) {
+        if (pass == 1) {
+          update_prior(L);
+          for (int c = 0; c < 3; ++c) v_[c] = clone(o_[c]);
+        }
+        // The rigid prior is refitted before every warp; the energy recorded after a warp is
+        // the one that warp minimised (regulariser on v - o with that warp's o).
+        if (params_.rigid_prior && pass == 0) update_prior(L);
+        if (params_.record_energy) report_.energy.push_back({k, 0, evaluate_energy(L)});
+        for (int w = 0; w < params_.warps; ++w) {
+          if (params_.rigid_prior && w > 0) update_prior(L);
+          linearise(L);
+          for (int it = 0; it < params_.irls_iterations; ++it) irls_iteration_level(k);
+          if (params_.record_energy) report_.energy.push_back({k, w + 1, evaluate_energy(L)});
+          if (params_.median_radius > 0) median_filter(L);
+        }
       }
     }
     scene_flow_field out;
@@ -318,6 +341,10 @@ class scene_flow_solver {
     for (int c = 0; c < 3; ++c) v_[c] = resized(v[c], L.width(), L.height(), cv::INTER_AREA);
   }
 
+  double evaluate_energy(const level_data& L) const {
+    return energy_.evaluate(L, v_[0], v_[1], v_[2], prior_on_ ? &o_ : nullptr);
+  }
+
   static image<float> zero_nan(const image<float>& a) {
     image<float> o(a.width(), a.height());
     for (int y = 0; y < a.height(); ++y)
@@ -345,6 +372,7 @@ class scene_flow_solver {
   void start_level(int k, bool keep_flow_if_sized) {
     const level_data& L = levels_[static_cast<std::size_t>(k)];
     const int w = L.width(), h = L.height();
+    prior_on_ = false;
     if (keep_flow_if_sized && !(v_[0].width() == w && v_[0].height() == h))
       for (auto& p : v_) p = image<float>(w, h, 0.f);
     energy_.for_each_data_term([&](auto& term, auto) {
@@ -371,6 +399,68 @@ class scene_flow_solver {
     KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) omega_(x, y) = R.edge_weight(L, x, y);
+  }
+
+  /// The rigid prior (solver_parameters::rigid_prior): fits the dominant rigid motion T to
+  /// the current flow of level L (X = back_project(x, Z_t(x)) to X + v, on a grid of at most
+  /// ~1,000 pixels with depth, each counted with its squared image gradient |grad I_{t+1}|^2:
+  /// texture is what measures a flow) and writes o = T(X) - X at every pixel; pixels without depth
+  /// take the median depth of the sampled ones (their flow is not scored; o only shapes what
+  /// the regulariser fills in there).
+  void update_prior(const level_data& L) {
+    const int w = L.width(), h = L.height();
+    const int step = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(w) * h / 1000.0)));
+    prior_X_.clear();
+    prior_Y_.clear();
+    prior_z_.clear();
+    prior_c_.clear();
+    const auto& cam = L.camera;
+    for (int y = 0; y < h; y += step)
+      for (int x = 0; x < w; x += step) {
+        const float z = L.Z1(x, y);
+        if (std::isnan(z)) continue;
+        const Eigen::Vector3d X = cam.back_project(static_cast<float>(x), static_cast<float>(y), z).template cast<double>();
+        const Eigen::Vector3d v(v_[0](x, y), v_[1](x, y), v_[2](x, y));
+        if (!v.allFinite()) continue;
+        prior_X_.push_back(X);
+        prior_Y_.push_back(X + v);
+        prior_z_.push_back(z);
+        prior_c_.push_back(static_cast<double>(sq(L.I2x(x, y)) + sq(L.I2y(x, y))));
+      }
+    for (auto& p : o_) p.reshape(w, h);
+    double c_total = 0;
+    for (const double c : prior_c_) c_total += c;
+    if (prior_X_.size() < 3 || !(c_total > 0)) {
+      for (auto& p : o_) p.fill(0.f);
+      prior_on_ = true;
+      return;
+    }
+    dominant_motion_parameters dp;
+    const bool warm = prior_fitted_;
+    if (warm) {
+      dp.trimmed_steps = 1;
+      dp.iterations = 2;
+    }
+    const dominant_motion_fit fit = fit_dominant_motion(prior_X_, prior_Y_, dp, warm ? &report_.dominant_motion : nullptr, prior_c_);
+    prior_fitted_ = true;
+    report_.dominant_motion = fit.motion;
+    const auto mid = prior_z_.begin() + static_cast<std::ptrdiff_t>(prior_z_.size() / 2);
+    std::nth_element(prior_z_.begin(), mid, prior_z_.end());
+    const float z_fill = *mid;
+    const Eigen::Matrix3f Rm = fit.motion.R.cast<float>() - Eigen::Matrix3f::Identity();
+    const Eigen::Vector3f tm = fit.motion.t.cast<float>();
+    KINTRAJ_OMP_PARALLEL_FOR_IF(static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light)
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        float z = L.Z1(x, y);
+        if (std::isnan(z)) z = z_fill;
+        const Eigen::Vector3f X = cam.back_project(static_cast<float>(x), static_cast<float>(y), z);
+        const Eigen::Vector3f o = Rm * X + tm;
+        o_[0](x, y) = o.x();
+        o_[1](x, y) = o.y();
+        o_[2](x, y) = o.z();
+      }
+    prior_on_ = true;
   }
 
   /// r0 and J for every data term and pixel at v0 = the current v (NaN r0 = term off).
@@ -408,14 +498,32 @@ class scene_flow_solver {
     const int w = L.width(), h = L.height();
     const auto& R = energy_.regulariser();
     const image<float>&vx = v_[0], &vy = v_[1], &vz = v_[2];
-    KINTRAJ_OMP_FOR
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        float s = 0;
-        if (x + 1 < w) s += sq(vx(x + 1, y) - vx(x, y)) + sq(vy(x + 1, y) - vy(x, y)) + sq(vz(x + 1, y) - vz(x, y));
-        if (y + 1 < h) s += sq(vx(x, y + 1) - vx(x, y)) + sq(vy(x, y + 1) - vy(x, y)) + sq(vz(x, y + 1) - vz(x, y));
-        g_(x, y) = R.weight * omega_(x, y) * static_cast<float>(R.penalty.weight(s));
-      }
+    if (prior_on_) {
+      // The rigid prior: the regulariser acts on r = v - o, o the dominant motion's flow.
+      const image<float>&ox = o_[0], &oy = o_[1], &oz = o_[2];
+      KINTRAJ_OMP_FOR
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          float s = 0;
+          const float rx = vx(x, y) - ox(x, y), ry = vy(x, y) - oy(x, y), rz = vz(x, y) - oz(x, y);
+          if (x + 1 < w)
+            s += sq(vx(x + 1, y) - ox(x + 1, y) - rx) + sq(vy(x + 1, y) - oy(x + 1, y) - ry) +
+                 sq(vz(x + 1, y) - oz(x + 1, y) - rz);
+          if (y + 1 < h)
+            s += sq(vx(x, y + 1) - ox(x, y + 1) - rx) + sq(vy(x, y + 1) - oy(x, y + 1) - ry) +
+                 sq(vz(x, y + 1) - oz(x, y + 1) - rz);
+          g_(x, y) = R.weight * omega_(x, y) * static_cast<float>(R.penalty.weight(s));
+        }
+    } else {
+      KINTRAJ_OMP_FOR
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          float s = 0;
+          if (x + 1 < w) s += sq(vx(x + 1, y) - vx(x, y)) + sq(vy(x + 1, y) - vy(x, y)) + sq(vz(x + 1, y) - vz(x, y));
+          if (y + 1 < h) s += sq(vx(x, y + 1) - vx(x, y)) + sq(vy(x, y + 1) - vy(x, y)) + sq(vz(x, y + 1) - vz(x, y));
+          g_(x, y) = R.weight * omega_(x, y) * static_cast<float>(R.penalty.weight(s));
+        }
+    }
     KINTRAJ_OMP_FOR
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
@@ -451,6 +559,19 @@ class scene_flow_solver {
         if (x > 0) sw += g_(x - 1, y);
         if (y + 1 < h) sw += g_(x, y);
         if (y > 0) sw += g_(x, y - 1);
+        if (prior_on_) {
+          // d/dv_p of sum_n g_pn |(v_p - o_p) - (v_n - o_n)|^2 = 0 moves sum_n g_pn (o_p - o_n)
+          // to the right-hand side; the SOR sweep's neighbour sums stay those of v.
+          auto add_prior = [&](float gn, int xn, int yn) {
+            b0 += gn * (o_[0](x, y) - o_[0](xn, yn));
+            b1 += gn * (o_[1](x, y) - o_[1](xn, yn));
+            b2 += gn * (o_[2](x, y) - o_[2](xn, yn));
+          };
+          if (x + 1 < w) add_prior(g_(x, y), x + 1, y);
+          if (x > 0) add_prior(g_(x - 1, y), x - 1, y);
+          if (y + 1 < h) add_prior(g_(x, y), x, y + 1);
+          if (y > 0) add_prior(g_(x, y - 1), x, y - 1);
+        }
         // Proximal damping d (v_p - v_p^current) added to the pixel's equations: zero at the
         // fixed point, so the solution is unchanged, but it bounds the condition number of the
         // 3x3 matrix the SOR step inverts in float.  Without it a pixel whose regulariser
@@ -523,6 +644,23 @@ class scene_flow_solver {
   void median_filter(const level_data& L) {
     const int r = params_.median_radius;
     for (int c = 0; c < 3; ++c) {
+      if (prior_on_) {
+        // The median of r = v - o, then v = median(r) + o: a turning camera's flow grows with
+        // depth, and the median of v itself would pull a far pixel toward nearer neighbours.
+        image<float>& v = v_[c];
+        const image<float>& o = o_[c];
+        const int w = v.width(), h = v.height();
+        const bool parallel = static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light;
+        KINTRAJ_OMP_PARALLEL_FOR_IF(parallel)
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) v(x, y) -= o(x, y);
+        if (r <= 2) median_blur(v, tmp_, 2 * r + 1);
+        else detail::masked_median(v, L.Z1, r, tmp_);
+        KINTRAJ_OMP_PARALLEL_FOR_IF(parallel)
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) v(x, y) = tmp_(x, y) + o(x, y);
+        continue;
+      }
       if (r <= 2) {
         // OpenCV's vectorised float median (3x3, 5x5) over every pixel, in bands on the OpenMP
         // threads; pixels without depth hold the regulariser's fill-in, so they are plausible
@@ -546,6 +684,12 @@ class scene_flow_solver {
   std::array<image<float>, C> r0_;
   std::array<image<float>, 3 * C> J_;
   image<float> g_, damp_, omega_, tmp_;
+  std::array<image<float>, 3> o_;  // the rigid prior's flow o = T(X) - X (rigid_prior)
+  bool prior_on_ = false;          // o_ is set for the current level
+  bool prior_fitted_ = false;      // report_.dominant_motion holds a fit of this solve
+  std::vector<Eigen::Vector3d> prior_X_, prior_Y_;
+  std::vector<float> prior_z_;
+  std::vector<double> prior_c_;
   std::vector<float> term_weight_;  // each data term's weight at the current level
   cv::Ptr<cv::DISOpticalFlow> dis_;  // created on the first DIS initialisation, then reused
 };

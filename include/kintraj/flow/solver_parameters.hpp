@@ -62,6 +62,7 @@ struct solver_parameters {
   initialisation init = initialisation::zero;  ///< the start when `solve` gets no warm start
   int dis_preset = 1;            ///< cv::DISOpticalFlow preset: 0 ultrafast, 1 fast, 2 medium
   int dis_level = 1;             ///< pyramid level whose images DIS runs on (a finer one where it is < 128 px wide)
+  bool rigid_prior = true;       ///< regularise v - o, o the flow of the scene's dominant rigid motion, refitted before each warp
 
   /// Throws `invalid_argument` naming the first bad field.
   void validate() const {
@@ -92,9 +93,11 @@ struct solver_parameters {
 ///             no damping, replicated border derivatives (pyramid_parameters::unbiased_borders);
 ///   realtime: DIS (medium preset) on the half-size images as the start at quarter size, then
 ///             1 warp x 1 IRLS x 6 SOR sweeps at quarter and at half size, 5x5 median (3 levels);
-///   balanced: 5 levels, stop at half resolution, 4 warps x 1 IRLS x 8 SOR sweeps, 5x5 median;
+///   balanced: 5 levels, stop at half resolution, 4 warps x 1 IRLS x 8 SOR sweeps, 5x5 median,
+///             the rigid prior;
 ///   accurate: as balanced but solved down to full resolution, with a 9x9 median over the
 ///             pixels with depth.
+/// `fast` and `realtime` leave the rigid prior off.
 inline solver_parameters parameters_for(preset p) {
   solver_parameters s;
   switch (p) {
@@ -103,6 +106,8 @@ inline solver_parameters parameters_for(preset p) {
       // motions and were tuned on its undamped iterates; with the damping the online test's
       // boundaries moved (within 1 s: 3 of 4 correct instead of 4 of 4).
       s.damping = 0.f;
+      // No rigid prior: a static camera's dominant motion is zero, the prior's fit is cost only.
+      s.rigid_prior = false;
       // The replicated border stencils too (docs/scene_flow.md, "Image borders"): the unbiased
       // ones took the flow's inward drift at the border away (0.31 -> 0.01 px/frame at 2x noise)
       // but moved what this preset's tuned users see: the static-surface test's wall at 4 m, x1
@@ -125,6 +130,10 @@ inline solver_parameters parameters_for(preset p) {
       s.irls_iterations = 1;
       s.sor_iterations = 6;
       s.median_radius = 2;
+      // The rigid prior measured 29.5 -> 28.5 mm on the TUM pair, Teddy and the rendered scenes
+      // unchanged, for ~5-8 % of the solve: not taken, this preset's margin over DIS's frame
+      // rate is that small (docs/scene_flow.md, "Rigid prior").
+      s.rigid_prior = false;
       break;
     case preset::accurate:
       // A 9x9 median over the pixels with depth: Teddy 1.43 -> 1.13 mm with the depth-edge test,

@@ -116,9 +116,9 @@ struct video_tracking_params {
     const flow::solver_parameters sp = flow::parameters_for(flow_preset);
     const auto energy = flow::make_default_energy(flow_preset);
     const auto& sift = energy.term<2>();
-    std::snprintf(b, sizeof b, "flow=%s:%d/%d/%d/%d/%d/%d/%.3g/%.3g|warm=%d|static=%d:%.6g:%.6g:%d:%d:%d|W=%d|eig=%.6g|L=%d|minL=%d|dz=%.6g/%.6g|fb=%.6g|spread=%.6g|step=%.6g/%.6g|crowd=%d:%.6g",
+    std::snprintf(b, sizeof b, "flow=%s:%d/%d/%d/%d/%d/%d/%d/%.3g/%.3g|warm=%d|static=%d:%.6g:%.6g:%d:%d:%d|W=%d|eig=%.6g|L=%d|minL=%d|dz=%.6g/%.6g|fb=%.6g|spread=%.6g|step=%.6g/%.6g|crowd=%d:%.6g",
                   flow::to_string(flow_preset), sp.pyramid.max_levels, sp.finest_level, sp.warps, sp.irls_iterations,
-                  sp.sor_iterations, sp.median_radius, static_cast<double>(sift.weight),
+                  sp.sor_iterations, sp.median_radius, int(sp.rigid_prior), static_cast<double>(sift.weight),
                   static_cast<double>(sift.matching.image_scale), int(warm_start), int(m.has_value()),
                   m ? m->intensity_change : 0.f, m ? m->depth_change_m : 0.f, m ? m->opening_radius_px : 0, m ? m->margin_px : 0,
                   m ? m->min_size_px : 0, sampling.stride_px, sampling.min_eigen_quality,
