@@ -85,10 +85,14 @@ struct thread_scope {
   thread_scope& operator=(const thread_scope&) = delete;
 };
 
-void scene_flow(benchmark::State& state, kf::preset p, int w, int h, int threads, int cv_threads) {
+/// `without_prior`: the preset with solver_parameters::rigid_prior off (the prior's cost is the
+/// ratio of the two rows in one run).
+void scene_flow(benchmark::State& state, kf::preset p, int w, int h, int threads, int cv_threads, bool without_prior) {
   KINTRAJ_BENCH_FRAMES(state, w, h);
   const thread_scope scope(threads, cv_threads);
-  auto solver = kf::make_solver(p);
+  auto params = kf::parameters_for(p);
+  if (without_prior) params.rigid_prior = false;
+  kf::scene_flow_solver<kf::default_energy> solver(kf::make_default_energy(p), params);
   double pyramid = 0, matching = 0, levels = 0, init = 0;
   for (auto _ : state) {
     auto v = solver.solve(data->t, data->t1);
@@ -199,19 +203,22 @@ int main(int argc, char** argv) {
   for (const auto& [w, h] : sizes) {
     const std::string res = std::to_string(w) + "x" + std::to_string(h);
     for (const auto p : {kf::preset::fast, kf::preset::realtime, kf::preset::balanced, kf::preset::accurate})
-      benchmark::RegisterBenchmark(("scene_flow/" + std::string(kf::to_string(p)) + "/" + res).c_str(), scene_flow, p, w, h, 0, 0)
+      benchmark::RegisterBenchmark(("scene_flow/" + std::string(kf::to_string(p)) + "/" + res).c_str(), scene_flow, p, w, h, 0, 0, false)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
+    benchmark::RegisterBenchmark(("scene_flow/balanced_without_prior/" + res).c_str(), scene_flow, kf::preset::balanced, w, h, 0, 0, true)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     // Thread scaling: the same solves on exactly 1 and exactly 2 threads (OpenMP's threads
     // run everything, OpenCV's pool off), and on 2 OpenMP threads with OpenCV's pool of 2 on
     // top (the defaults: its workers then compete with the solver's threads for the cores).
     for (const auto p : {kf::preset::realtime, kf::preset::balanced}) {
       const std::string name = "threads/" + std::string(kf::to_string(p)) + "/" + res + "/threads:";
       for (const int threads : {1, 2})
-        benchmark::RegisterBenchmark((name + std::to_string(threads)).c_str(), scene_flow, p, w, h, threads, 1)
+        benchmark::RegisterBenchmark((name + std::to_string(threads)).c_str(), scene_flow, p, w, h, threads, 1, false)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
-      benchmark::RegisterBenchmark((name + "2/opencv:2").c_str(), scene_flow, p, w, h, 2, 2)
+      benchmark::RegisterBenchmark((name + "2/opencv:2").c_str(), scene_flow, p, w, h, 2, 2, false)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
     }

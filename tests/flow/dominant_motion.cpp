@@ -1,5 +1,6 @@
 #include "kintraj/flow/dominant_motion.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -100,6 +101,41 @@ TEST_CASE("fit_dominant_motion follows the majority where least squares is pulle
   CHECK(c.scale_m == Approx(1.4826 * 1.538 * 0.004).epsilon(0.08));
   CHECK((c.motion.t - T.t).norm() < 0.001);
   CHECK(c.inliers > X.size() * 95 / 100);
+}
+
+TEST_CASE("the weighted median equals the sorted cumulative-weight definition", "[flow]") {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> small(0, 9);  // ties
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<std::pair<double, double>> work;
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::size_t n = 1 + static_cast<std::size_t>(trial % 37);
+    std::vector<double> e(n), c(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      e[i] = trial % 2 ? small(rng) : U(rng);
+      c[i] = i % 4 == 3 ? 0.0 : U(rng);  // some zero weights
+    }
+    c[0] += 0.1;  // never all zero
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return e[a] < e[b]; });
+    double total = 0, acc = 0, expected = 0;
+    for (const double ci : c) total += ci;
+    for (const std::size_t i : order) {
+      acc += c[i];
+      if (acc >= 0.5 * total) {
+        expected = e[i];
+        break;
+      }
+    }
+    INFO("trial " << trial << ", " << n << " values");
+    CHECK(flow::detail::weighted_median(e, c, work) == expected);
+  }
+  // Equal weights: the lower median.
+  CHECK(flow::detail::weighted_median({4, 1, 3, 2}, {1, 1, 1, 1}, work) == 2);
+  CHECK(flow::detail::weighted_median({5, 1, 3}, {1, 1, 1}, work) == 3);
+  // One heavy value wins.
+  CHECK(flow::detail::weighted_median({5, 1, 3}, {10, 1, 1}, work) == 5);
 }
 
 TEST_CASE("fit_dominant_motion of a zero flow is the identity; bad input is rejected", "[flow]") {

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <iterator>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -67,19 +69,36 @@ inline rigid_motion weighted_rigid_fit(const std::vector<Eigen::Vector3d>& X, co
 
 namespace detail {
 /// The weighted median of `e` (weights `c` >= 0, not all zero): the smallest e_i at which the
-/// weights of the values <= e_i reach half the total.  `order` is scratch space.
-inline double weighted_median(const std::vector<double>& e, const std::vector<double>& c, std::vector<std::size_t>& order) {
-  order.resize(e.size());
-  for (std::size_t i = 0; i < e.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return e[a] < e[b]; });
+/// weights of the values <= e_i reach half the total.  Weighted quickselect (std::nth_element on
+/// the part that holds the answer), O(n) on average; `work` is scratch space.
+inline double weighted_median(const std::vector<double>& e, const std::vector<double>& c,
+                              std::vector<std::pair<double, double>>& work) {
+  work.resize(e.size());
   double total = 0;
-  for (const double ci : c) total += ci;
-  double acc = 0;
-  for (const std::size_t i : order) {
-    acc += c[i];
-    if (acc >= 0.5 * total) return e[i];
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    work[i] = {e[i], c[i]};
+    total += c[i];
   }
-  return e[order.back()];
+  const double target = 0.5 * total;
+  auto lo = work.begin(), hi = work.end();
+  double below = 0;  // weight of the values already known to lie below [lo, hi)
+  const auto by_value = [](const std::pair<double, double>& a, const std::pair<double, double>& b) { return a.first < b.first; };
+  while (hi - lo > 1) {
+    const auto mid = lo + (hi - lo) / 2;
+    std::nth_element(lo, mid, hi, by_value);
+    double left = 0;
+    for (auto it = lo; it != mid; ++it) left += it->second;
+    if (below + left >= target) {
+      hi = mid;
+    } else if (below + left + mid->second >= target) {
+      return mid->first;
+    } else {
+      below += left + mid->second;
+      lo = mid + 1;
+    }
+  }
+  // One value left, or none when rounding left the target beyond the last value: that value.
+  return lo < hi ? lo->first : std::prev(lo)->first;
 }
 }  // namespace detail
 
@@ -118,13 +137,13 @@ inline dominant_motion_fit fit_dominant_motion(const std::vector<Eigen::Vector3d
   }
   if (!(total > 0)) throw invalid_argument("fit_dominant_motion: the confidences sum to zero");
   std::vector<double> w = c, e(X.size());
-  std::vector<std::size_t> order;
+  std::vector<std::pair<double, double>> work;
   dominant_motion_fit fit;
   fit.motion = start ? *start : weighted_rigid_fit(X, Y, w);
   // Residuals of the current fit; returns their confidence-weighted median.
   auto residuals = [&] {
     for (std::size_t i = 0; i < X.size(); ++i) e[i] = (fit.motion(X[i]) - Y[i]).norm();
-    return detail::weighted_median(e, c, order);
+    return detail::weighted_median(e, c, work);
   };
   for (int it = 0; it < p.trimmed_steps; ++it) {
     const double med = residuals();
