@@ -83,10 +83,10 @@ TEST_CASE("fit_dominant_motion follows the majority where least squares is pulle
   flow::dominant_motion_parameters reweighted_only;
   reweighted_only.trimmed_steps = 0;
   reweighted_only.iterations = 10;
-  const auto cauchy = flow::fit_dominant_motion(X, Y, reweighted_only);
+  const auto reweighted = flow::fit_dominant_motion(X, Y, reweighted_only);
   const auto robust = flow::fit_dominant_motion(X, Y);
   CHECK((plain.motion.t - T.t).norm() > 0.05);   // least squares is pulled by the minority
-  CHECK((cauchy.motion.t - T.t).norm() > 0.02);  // so is reweighting alone from its start
+  CHECK((reweighted.motion.t - T.t).norm() > 0.02);  // so is reweighting alone from its start
   // The trimmed steps are not, and the biweight gives the minority no weight at all.
   CHECK((robust.motion.t - T.t).norm() < 5e-4);
   CHECK(rotation_error_rad(robust.motion.R, T.R) < 2e-3);
@@ -101,6 +101,32 @@ TEST_CASE("fit_dominant_motion follows the majority where least squares is pulle
   CHECK(c.scale_m == Approx(1.4826 * 1.538 * 0.004).epsilon(0.08));
   CHECK((c.motion.t - T.t).norm() < 0.001);
   CHECK(c.inliers > X.size() * 95 / 100);
+}
+
+TEST_CASE("fit_dominant_motion counts each point with its confidence", "[flow]") {
+  // 70 % of the points stay still but carry no confidence (a wall without texture, whose flow
+  // the solver's regulariser only guesses); the 30 % with confidence move rigidly: their
+  // motion wins.  With equal confidence the still majority would.
+  const auto T = some_motion();
+  const auto X = cloud(1000, 6);
+  std::vector<Eigen::Vector3d> Y;
+  std::vector<double> conf;
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    const bool textured = i % 10 < 3;
+    Y.push_back(textured ? T(X[i]) : X[i]);
+    conf.push_back(textured ? 1.0 : 0.0);
+  }
+  const auto weighted = flow::fit_dominant_motion(X, Y, {}, nullptr, conf);
+  CHECK((weighted.motion.t - T.t).norm() < 1e-6);
+  CHECK(rotation_error_rad(weighted.motion.R, T.R) < 1e-6);
+  CHECK(weighted.inliers == 300);
+  const auto equal = flow::fit_dominant_motion(X, Y);
+  CHECK(equal.motion.t.norm() < 1e-6);
+  CHECK(equal.motion.angle_rad() < 1e-6);
+  CHECK_THROWS_AS(flow::fit_dominant_motion(X, Y, {}, nullptr, std::vector<double>(X.size(), 0.0)), invalid_argument);
+  CHECK_THROWS_AS(flow::fit_dominant_motion(X, Y, {}, nullptr, std::vector<double>(5, 1.0)), invalid_argument);
+  conf[0] = -1;
+  CHECK_THROWS_AS(flow::fit_dominant_motion(X, Y, {}, nullptr, conf), invalid_argument);
 }
 
 TEST_CASE("the weighted median equals the sorted cumulative-weight definition", "[flow]") {

@@ -4,8 +4,9 @@
 /// \file
 /// The dominant rigid motion of a scene flow: the one rigid motion that most of the points
 /// follow, fitted robustly (weighted Kabsch / Umeyama without scale; least-trimmed-squares
-/// concentration steps, then Tukey-biweight reweighting on a MAD scale).  The scene-flow solver's rigid prior regularises the
-/// flow relative to it (`solver_parameters::rigid_prior`, docs/scene_flow.md, "Rigid prior").
+/// concentration steps, then Tukey-biweight reweighting on a MAD scale).  The scene-flow
+/// solver's rigid prior regularises the flow relative to it (`solver_parameters::rigid_prior`,
+/// docs/scene_flow.md, "Rigid prior").
 
 #include <algorithm>
 #include <cmath>

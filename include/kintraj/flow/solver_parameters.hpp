@@ -130,9 +130,10 @@ inline solver_parameters parameters_for(preset p) {
       s.irls_iterations = 1;
       s.sor_iterations = 6;
       s.median_radius = 2;
-      // The rigid prior measured 29.5 -> 28.5 mm on the TUM pair, Teddy and the rendered scenes
-      // unchanged, for ~5-8 % of the solve: not taken, this preset's margin over DIS's frame
-      // rate is that small (docs/scene_flow.md, "Rigid prior").
+      // The rigid prior (an earlier, unweighted version of its fit) measured 29.5 -> 28.5 mm on
+      // the TUM pair, Teddy and the rendered scenes unchanged, for ~5-8 % of the solve: not
+      // taken, this preset's margin over DIS's frame rate is that small (docs/scene_flow.md,
+      // "Rigid prior").
       s.rigid_prior = false;
       break;
     case preset::accurate:
