@@ -174,8 +174,8 @@ TEST_CASE("the energy does not increase across warps", "[flow]") {
   auto params = flow::parameters_for(flow::preset::balanced);
   params.record_energy = true;
   params.median_radius = 0;  // the median filter is not a descent step
-  // Nor is the rigid prior's refit between warps (it changes the regulariser's o) or its second
-  // pass at the coarsest level; the warps' descent is the property checked here.
+  // Nor is the rigid prior's refit between warps (it changes the regulariser's o); the warps'
+  // descent is the property checked here.
   params.rigid_prior = false;
   solver_t solver(flow::make_default_energy(), params);
   solver.solve(s.t, s.t1);
@@ -376,13 +376,14 @@ TEST_CASE("the masked median uses the whole window at every radius, depth-less p
 }
 
 
-TEST_CASE("the rigid prior carries a plane's untextured far part with the camera's motion", "[flow]") {
+TEST_CASE("the rigid prior carries a plane's faint far part with the camera's motion", "[flow]") {
   // A static plane slanted away from the camera (1.9 m at the top of the image, 3.6 m at the
-  // bottom), textured only up to 2.7 m; the camera turns and moves.  The flow of a static point
-  // under a turn grows with its depth, so the plain regulariser, which spreads the textured
-  // part's flow over the flat part, gets the far part wrong; the prior spreads the residual from
-  // the rigid motion fitted on the textured part, which is zero there (docs/scene_flow.md, "Rigid
-  // prior"; the far floor of the TUM pair is this case).
+  // bottom), its texture at 30 % contrast beyond 2.7 m; the camera turns and moves.  The flow of
+  // a static point under a turn grows with its depth, so the plain regulariser, which spreads
+  // the textured part's flow over the faint part, gets the far part wrong; the prior spreads the
+  // residual from the rigid motion fitted on the textured part, zero there (docs/scene_flow.md,
+  // "Rigid prior"; the far floor of the TUM pair is this case).  Measured: 9.8 -> 6.9 mm on the
+  // faint part, 3.2 -> 2.3 mm over the image.
   const auto C = test_scenes::camera_moves({0.02, -0.005, 0.01}, 1.0);
   const flow::rigid_motion T = C.inverse();
   test_scenes::plane p;
@@ -390,6 +391,7 @@ TEST_CASE("the rigid prior carries a plane's untextured far part with the camera
   p.n = Eigen::Vector3f(0.f, 0.6f, -0.8f);
   p.tex = test_scenes::texture(5);
   p.uniform_beyond_z = 2.7f;
+  p.far_contrast = 0.3f;
   p.R = T.R.cast<float>();
   p.t = T.R.cast<float>() * p.p0 + T.t.cast<float>() - p.p0;
   const auto s = test_scenes::render(160, 120, {p}, 150.0);
@@ -413,15 +415,56 @@ TEST_CASE("the rigid prior carries a plane's untextured far part with the camera
   };
   const double far_a = mean_epe_beyond(va, 2.9f), far_b = mean_epe_beyond(vb, 2.9f);
   const double all_a = test_scenes::mean_epe(va, s.truth, 4), all_b = test_scenes::mean_epe(vb, s.truth, 4);
-  INFO("untextured part beyond 2.9 m: " << far_a * 1e3 << " mm with the prior, " << far_b * 1e3
-                                        << " mm without; whole image " << all_a * 1e3 << " / " << all_b * 1e3 << " mm");
-  CHECK(far_a < 0.5 * far_b);
-  CHECK(all_a < all_b);
+  INFO("faint part beyond 2.9 m: " << far_a * 1e3 << " mm with the prior, " << far_b * 1e3
+                                   << " mm without; whole image " << all_a * 1e3 << " / " << all_b * 1e3 << " mm");
+  CHECK(far_a < 0.8 * far_b);
+  CHECK(all_a < 0.8 * all_b);
   CHECK(all_finite_where_depth(va, s.t.depth_m));
   // The fitted dominant motion is the camera's inverse.
   const auto& D = a.report().dominant_motion;
   CHECK((D.t - T.t).norm() < 2e-3);
   CHECK(Eigen::AngleAxisd(D.R.transpose() * T.R).angle() < 0.2 * 3.14159265358979 / 180.0);
+}
+
+TEST_CASE("the rigid prior does not carry a faint static background with a textured object", "[flow]") {
+  // The prior's failure mode: under a static camera a textured plane (a third of the image)
+  // moves in front of a static wall at 10 % contrast, so the texture-weighted fit finds the
+  // object's motion.  The wall must keep (nearly) its own, zero, flow: measured 0.77 mm without
+  // the prior, 1.19 mm with it; 57 mm with the coarsest level re-solved from the prior's flow,
+  // which is why the solver does not do that.
+  test_scenes::plane back, front;
+  back.p0 = {0, 0, 2.5f};
+  back.tex = test_scenes::texture(4);
+  for (auto& amp : back.tex.amp) amp *= 0.1f;
+  front.p0 = {0, 0, 1.2f};
+  front.half = 0.3f;
+  front.t = {0.02f, -0.01f, 0.015f};
+  front.R = Eigen::AngleAxisf(0.03f, Eigen::Vector3f::UnitY()).toRotationMatrix();
+  front.tex = test_scenes::texture(9);
+  const auto s = test_scenes::render(160, 120, {back, front}, 150.0);
+  auto with = flow::parameters_for(flow::preset::balanced);
+  auto without = with;
+  without.rigid_prior = false;
+  solver_t a(flow::make_default_energy(), with), b(flow::make_default_energy(), without);
+  const auto va = a.solve(s.t, s.t1);
+  const auto vb = b.solve(s.t, s.t1);
+  auto wall_epe = [&](const scene_flow_field& v) {
+    double sum = 0;
+    long n = 0;
+    for (int y = 4; y < v.height() - 4; ++y)
+      for (int x = 4; x < v.width() - 4; ++x)
+        if (v.valid(x, y) && s.truth.valid(x, y) && s.t.depth_m(x, y) > 2.0f) {
+          sum += (v(x, y) - s.truth(x, y)).cast<double>().norm();
+          ++n;
+        }
+    return sum / static_cast<double>(n);
+  };
+  const double wa = wall_epe(va), wb = wall_epe(vb);
+  INFO("wall: " << wa * 1e3 << " mm with the prior, " << wb * 1e3 << " mm without; fitted |t| "
+                << a.report().dominant_motion.t.norm() * 1e3 << " mm");
+  CHECK(a.report().dominant_motion.t.norm() > 0.01);  // the fit did find the object's motion
+  CHECK(wa < 2.0 * wb);
+  CHECK(wa < 2e-3);
 }
 
 TEST_CASE("the rigid prior changes nothing that matters under a static camera", "[flow]") {

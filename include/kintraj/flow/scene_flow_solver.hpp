@@ -248,27 +248,19 @@ class scene_flow_solver {
         resize_flow(L.width(), L.height());
       }
       start_level(k, false);
-      // With the rigid prior from a zero start, the coarsest level is solved twice: the first
-      // pass finds the dominant motion, the second starts from its flow (v = o, so r = v - o = 0
-      // where no data term moves v: regions without texture keep the rigid motion instead of
-      // a zero motion that the regulariser, acting on r, would keep as well).
-      const bool restart = params_.rigid_prior && k == coarsest && !initial && params_.init == initialisation::zero;
-      for (int pass = 0; pass < (restart ? 2 : 1); ++pass) {
-        if (pass == 1) {
-          update_prior(L);
-          for (int c = 0; c < 3; ++c) v_[c] = clone(o_[c]);
-        }
-        // The rigid prior is refitted before every warp; the energy recorded after a warp is
-        // the one that warp minimised (regulariser on v - o with that warp's o).
-        if (params_.rigid_prior && pass == 0) update_prior(L);
-        if (params_.record_energy) report_.energy.push_back({k, 0, evaluate_energy(L)});
-        for (int w = 0; w < params_.warps; ++w) {
-          if (params_.rigid_prior && w > 0) update_prior(L);
-          linearise(L);
-          for (int it = 0; it < params_.irls_iterations; ++it) irls_iteration_level(k);
-          if (params_.record_energy) report_.energy.push_back({k, w + 1, evaluate_energy(L)});
-          if (params_.median_radius > 0) median_filter(L);
-        }
+      // The rigid prior is refitted before every warp; the energy recorded after a warp is the
+      // one that warp minimised (regulariser on v - o with that warp's o).  No second pass from
+      // v = o at the coarsest level: it gave the TUM pair 16.1 instead of 16.9 mm, but where a
+      // textured object moves in front of a weakly textured static background it carried the
+      // background with the object (0.8 -> 57 mm; docs/scene_flow.md, "Rigid prior").
+      if (params_.rigid_prior) update_prior(L);
+      if (params_.record_energy) report_.energy.push_back({k, 0, evaluate_energy(L)});
+      for (int w = 0; w < params_.warps; ++w) {
+        if (params_.rigid_prior && w > 0) update_prior(L);
+        linearise(L);
+        for (int it = 0; it < params_.irls_iterations; ++it) irls_iteration_level(k);
+        if (params_.record_energy) report_.energy.push_back({k, w + 1, evaluate_energy(L)});
+        if (params_.median_radius > 0) median_filter(L);
       }
     }
     scene_flow_field out;
