@@ -376,6 +376,22 @@ TEST_CASE("the masked median uses the whole window at every radius, depth-less p
 }
 
 
+namespace {
+/// Mean |v - truth| over the pixels at least 4 px inside the image whose depth in frame t is
+/// beyond `z0` metres.
+double mean_epe_beyond(const scene_flow_field& v, const test_scenes::scene& s, float z0) {
+  double sum = 0;
+  long n = 0;
+  for (int y = 4; y < v.height() - 4; ++y)
+    for (int x = 4; x < v.width() - 4; ++x)
+      if (v.valid(x, y) && s.truth.valid(x, y) && s.t.depth_m(x, y) > z0) {
+        sum += (v(x, y) - s.truth(x, y)).cast<double>().norm();
+        ++n;
+      }
+  return sum / static_cast<double>(n);
+}
+}  // namespace
+
 TEST_CASE("the rigid prior carries a plane's faint far part with the camera's motion", "[flow]") {
   // A static plane slanted away from the camera (1.9 m at the top of the image, 3.6 m at the
   // bottom), its texture at 30 % contrast beyond 2.7 m; the camera turns and moves.  The flow of
@@ -402,18 +418,7 @@ TEST_CASE("the rigid prior carries a plane's faint far part with the camera's mo
   solver_t a(flow::make_default_energy(), with), b(flow::make_default_energy(), without);
   const auto va = a.solve(s.t, s.t1);
   const auto vb = b.solve(s.t, s.t1);
-  auto mean_epe_beyond = [&](const scene_flow_field& v, float z0) {
-    double sum = 0;
-    long n = 0;
-    for (int y = 4; y < v.height() - 4; ++y)
-      for (int x = 4; x < v.width() - 4; ++x)
-        if (v.valid(x, y) && s.truth.valid(x, y) && s.t.depth_m(x, y) > z0) {
-          sum += (v(x, y) - s.truth(x, y)).cast<double>().norm();
-          ++n;
-        }
-    return sum / static_cast<double>(n);
-  };
-  const double far_a = mean_epe_beyond(va, 2.9f), far_b = mean_epe_beyond(vb, 2.9f);
+  const double far_a = mean_epe_beyond(va, s, 2.9f), far_b = mean_epe_beyond(vb, s, 2.9f);
   const double all_a = test_scenes::mean_epe(va, s.truth, 4), all_b = test_scenes::mean_epe(vb, s.truth, 4);
   INFO("faint part beyond 2.9 m: " << far_a * 1e3 << " mm with the prior, " << far_b * 1e3
                                    << " mm without; whole image " << all_a * 1e3 << " / " << all_b * 1e3 << " mm");
@@ -448,18 +453,7 @@ TEST_CASE("the rigid prior does not carry a faint static background with a textu
   solver_t a(flow::make_default_energy(), with), b(flow::make_default_energy(), without);
   const auto va = a.solve(s.t, s.t1);
   const auto vb = b.solve(s.t, s.t1);
-  auto wall_epe = [&](const scene_flow_field& v) {
-    double sum = 0;
-    long n = 0;
-    for (int y = 4; y < v.height() - 4; ++y)
-      for (int x = 4; x < v.width() - 4; ++x)
-        if (v.valid(x, y) && s.truth.valid(x, y) && s.t.depth_m(x, y) > 2.0f) {
-          sum += (v(x, y) - s.truth(x, y)).cast<double>().norm();
-          ++n;
-        }
-    return sum / static_cast<double>(n);
-  };
-  const double wa = wall_epe(va), wb = wall_epe(vb);
+  const double wa = mean_epe_beyond(va, s, 2.0f), wb = mean_epe_beyond(vb, s, 2.0f);
   INFO("wall: " << wa * 1e3 << " mm with the prior, " << wb * 1e3 << " mm without; fitted |t| "
                 << a.report().dominant_motion.t.norm() * 1e3 << " mm");
   CHECK(a.report().dominant_motion.t.norm() > 0.01);  // the fit did find the object's motion
