@@ -390,6 +390,24 @@ double mean_epe_beyond(const scene_flow_field& v, const test_scenes::scene& s, f
       }
   return sum / static_cast<double>(n);
 }
+
+/// `balanced` on `s` with its rigid prior (`with`, and the fitted motion) and without it.
+struct prior_comparison {
+  scene_flow_field with, without;
+  flow::rigid_motion dominant;
+};
+prior_comparison solve_with_and_without_prior(const test_scenes::scene& s) {
+  auto on = flow::parameters_for(flow::preset::balanced);
+  REQUIRE(on.rigid_prior);
+  auto off = on;
+  off.rigid_prior = false;
+  solver_t a(flow::make_default_energy(), on), b(flow::make_default_energy(), off);
+  prior_comparison r;
+  r.with = a.solve(s.t, s.t1);
+  r.without = b.solve(s.t, s.t1);
+  r.dominant = a.report().dominant_motion;
+  return r;
+}
 }  // namespace
 
 TEST_CASE("the rigid prior carries a plane's faint far part with the camera's motion", "[flow]") {
@@ -411,13 +429,7 @@ TEST_CASE("the rigid prior carries a plane's faint far part with the camera's mo
   p.R = T.R.cast<float>();
   p.t = T.R.cast<float>() * p.p0 + T.t.cast<float>() - p.p0;
   const auto s = test_scenes::render(160, 120, {p}, 150.0);
-  auto with = flow::parameters_for(flow::preset::balanced);
-  REQUIRE(with.rigid_prior);
-  auto without = with;
-  without.rigid_prior = false;
-  solver_t a(flow::make_default_energy(), with), b(flow::make_default_energy(), without);
-  const auto va = a.solve(s.t, s.t1);
-  const auto vb = b.solve(s.t, s.t1);
+  const auto [va, vb, D] = solve_with_and_without_prior(s);
   const double far_a = mean_epe_beyond(va, s, 2.9f), far_b = mean_epe_beyond(vb, s, 2.9f);
   const double all_a = test_scenes::mean_epe(va, s.truth, 4), all_b = test_scenes::mean_epe(vb, s.truth, 4);
   INFO("faint part beyond 2.9 m: " << far_a * 1e3 << " mm with the prior, " << far_b * 1e3
@@ -426,7 +438,6 @@ TEST_CASE("the rigid prior carries a plane's faint far part with the camera's mo
   CHECK(all_a < 0.8 * all_b);
   CHECK(all_finite_where_depth(va, s.t.depth_m));
   // The fitted dominant motion is the camera's inverse.
-  const auto& D = a.report().dominant_motion;
   CHECK((D.t - T.t).norm() < 2e-3);
   CHECK(Eigen::AngleAxisd(D.R.transpose() * T.R).angle() < 0.2 * 3.14159265358979 / 180.0);
 }
@@ -447,16 +458,11 @@ TEST_CASE("the rigid prior does not carry a faint static background with a textu
   front.R = Eigen::AngleAxisf(0.03f, Eigen::Vector3f::UnitY()).toRotationMatrix();
   front.tex = test_scenes::texture(9);
   const auto s = test_scenes::render(160, 120, {back, front}, 150.0);
-  auto with = flow::parameters_for(flow::preset::balanced);
-  auto without = with;
-  without.rigid_prior = false;
-  solver_t a(flow::make_default_energy(), with), b(flow::make_default_energy(), without);
-  const auto va = a.solve(s.t, s.t1);
-  const auto vb = b.solve(s.t, s.t1);
+  const auto [va, vb, D] = solve_with_and_without_prior(s);
   const double wa = mean_epe_beyond(va, s, 2.0f), wb = mean_epe_beyond(vb, s, 2.0f);
-  INFO("wall: " << wa * 1e3 << " mm with the prior, " << wb * 1e3 << " mm without; fitted |t| "
-                << a.report().dominant_motion.t.norm() * 1e3 << " mm");
-  CHECK(a.report().dominant_motion.t.norm() > 0.01);  // the fit did find the object's motion
+  INFO("wall: " << wa * 1e3 << " mm with the prior, " << wb * 1e3 << " mm without; fitted |t| " << D.t.norm() * 1e3
+                << " mm");
+  CHECK(D.t.norm() > 0.01);  // the fit did find the object's motion
   CHECK(wa < 2.0 * wb);
   CHECK(wa < 2e-3);
 }
@@ -472,15 +478,10 @@ TEST_CASE("the rigid prior changes nothing that matters under a static camera", 
   front.t = {0.015f, -0.01f, 0.02f};
   front.tex = test_scenes::texture(9);
   const auto s = test_scenes::render(120, 90, {back, front});
-  auto with = flow::parameters_for(flow::preset::balanced);
-  auto without = with;
-  without.rigid_prior = false;
-  solver_t a(flow::make_default_energy(), with), b(flow::make_default_energy(), without);
-  const auto va = a.solve(s.t, s.t1);
-  const auto vb = b.solve(s.t, s.t1);
+  const auto [va, vb, D] = solve_with_and_without_prior(s);
   const double ea = test_scenes::mean_epe(va, s.truth, 4), eb = test_scenes::mean_epe(vb, s.truth, 4);
   INFO("with the prior " << ea * 1e3 << " mm, without " << eb * 1e3 << " mm");
   CHECK(ea < eb + 2e-4);
-  CHECK(a.report().dominant_motion.t.norm() < 1e-3);
-  CHECK(a.report().dominant_motion.angle_rad() < 1e-3);
+  CHECK(D.t.norm() < 1e-3);
+  CHECK(D.angle_rad() < 1e-3);
 }
