@@ -635,23 +635,16 @@ class scene_flow_solver {
   /// (frame t), applied at pixels with depth (Sun, Roth & Black 2010: median filtering between warps).
   void median_filter(const level_data& L) {
     const int r = params_.median_radius;
+    const int w = L.width(), h = L.height();
+    const bool parallel = static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light;
     for (int c = 0; c < 3; ++c) {
+      // With the rigid prior the median is of r = v - o, then v = median(r) + o: a turning
+      // camera's flow grows with depth, and the median of v itself would pull a far pixel
+      // toward nearer neighbours.
       if (prior_on_) {
-        // The median of r = v - o, then v = median(r) + o: a turning camera's flow grows with
-        // depth, and the median of v itself would pull a far pixel toward nearer neighbours.
-        image<float>& v = v_[c];
-        const image<float>& o = o_[c];
-        const int w = v.width(), h = v.height();
-        const bool parallel = static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels_light;
         KINTRAJ_OMP_PARALLEL_FOR_IF(parallel)
         for (int y = 0; y < h; ++y)
-          for (int x = 0; x < w; ++x) v(x, y) -= o(x, y);
-        if (r <= 2) median_blur(v, tmp_, 2 * r + 1);
-        else detail::masked_median(v, L.Z1, r, tmp_);
-        KINTRAJ_OMP_PARALLEL_FOR_IF(parallel)
-        for (int y = 0; y < h; ++y)
-          for (int x = 0; x < w; ++x) v(x, y) = tmp_(x, y) + o(x, y);
-        continue;
+          for (int x = 0; x < w; ++x) v_[c](x, y) -= o_[c](x, y);
       }
       if (r <= 2) {
         // OpenCV's vectorised float median (3x3, 5x5) over every pixel, in bands on the OpenMP
@@ -662,6 +655,11 @@ class scene_flow_solver {
         detail::masked_median(v_[c], L.Z1, r, tmp_);
       }
       std::swap(v_[c], tmp_);
+      if (prior_on_) {
+        KINTRAJ_OMP_PARALLEL_FOR_IF(parallel)
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) v_[c](x, y) += o_[c](x, y);
+      }
     }
   }
 
