@@ -175,20 +175,23 @@ surface_counts count_surfaces(const kintraj::synth::video& v, int first, int las
 }  // namespace
 
 TEST_CASE("track_video with the noise-aware and seed-pixel tests keeps static surfaces out under Kinect v1 noise", "[track][slow]") {
-  // A person drawing a ring in front of a wall at 2 m (person at 1.2 m) and at 4 m (person at
-  // 2.5 m), the demo's static-camera motion region, the Kinect v1 model at 1 and 2 times its
-  // noise; "moving" tracks are those on the body whose material point truly moves >= 1 cm RMS.
+  // A person drawing a ring in front of a wall at 1.5, 2 and 3 m (person at 0.6 times that)
+  // and at 4 m (person at 2.5 m), the demo's static-camera motion region, the Kinect v1 model
+  // at 1 and 2 times its noise; "moving" tracks are those on the body whose material point
+  // truly moves >= 1 cm RMS.
   // Measured (docs/trajectories.md): the noise-aware test alone keeps 1.6 % and 2.6 % of its
   // tracks on the wall and floor at x1 (the absolute 1 cm: 4.6 % and 96 %), but 20 % and 80 %
   // at x2: wall points the noisy flow drags along beside the moving arm, which no test on the
   // track's own path tells from lateral motion.  The seed-pixel test (on by default with the
-  // static camera) sees that their first pixel never changes: 0.8 % and 0 % at x1, 1.8 % and
-  // 8.7 % (2 of 23) at x2, with every moving track kept.
-  for (const double wall : {2.0, 4.0})
+  // static camera) sees that their first pixel never changes: at 2 and 4 m 0.8 % and 0 % at
+  // x1, 1.5 % and 0 % at x2, with every moving track kept (with its first bound, z 3.09 per
+  // frame instead of 3.38 per track, 1.8 % and 8.7 %, 2 of 23, at x2: false changes at the
+  // normal model's rate); at 1.5 and 3 m 1.5 % and 2.9 % at x1, 3.9 % and 1.3 % at x2.
+  for (const double wall : {1.5, 2.0, 3.0, 4.0})
     for (const double scale : {1.0, 2.0}) {
       kintraj::synth::sequence_spec s;
       s.motion.kind = kintraj::synth::gesture::ring;
-      s.stage.distance_m = wall == 2.0 ? 1.2 : 2.5;
+      s.stage.distance_m = wall == 4.0 ? 2.5 : 0.6 * wall;
       s.wall_distance_m = wall;
       s.sensor = kintraj::synth::sensor_at(s.sensor, scale);
       const kintraj::synth::video v(s);
@@ -211,16 +214,22 @@ TEST_CASE("track_video with the noise-aware and seed-pixel tests keeps static su
                    << after.moving << "; with the seed test " << both.total << ", " << both.on_static << ", " << both.moving);
       const auto share = [](const surface_counts& c) { return static_cast<double>(c.on_static) / static_cast<double>(c.total); };
       REQUIRE(both.total > 10);
-      if (scale == 1.0) {
-        CHECK(share(after) <= 0.05);
-        CHECK(after.moving >= 0.9 * static_cast<double>(before.moving));
-      } else {
-        CHECK(share(after) <= 0.95 * share(before));
-        CHECK(after.on_static * 10 <= before.on_static);
-        CHECK(after.moving >= 0.8 * static_cast<double>(before.moving));
+      // The noise-aware test alone, at the two walls it was introduced with (nearer, the
+      // absolute 1 cm is already above the noise and the two differ less: at 1.5 m and x2 they
+      // keep 223 and 396 static tracks; at 3 m and x1 the noise-aware one 7.4 %).
+      if (wall == 2.0 || wall == 4.0) {
+        if (scale == 1.0) {
+          CHECK(share(after) <= 0.05);
+          CHECK(after.moving >= 0.9 * static_cast<double>(before.moving));
+        } else {
+          CHECK(share(after) <= 0.95 * share(before));
+          CHECK(after.on_static * 10 <= before.on_static);
+          CHECK(after.moving >= 0.8 * static_cast<double>(before.moving));
+        }
       }
-      // The seed test: few static tracks at either noise, the moving ones kept.
-      CHECK(share(both) <= (wall == 4.0 && scale == 2.0 ? 0.10 : 0.05));
+      // The default with a fixed camera, the seed test on: few static tracks at every wall and
+      // either noise (the issue's <= 5 %), the moving ones kept.
+      CHECK(share(both) <= 0.05);
       CHECK(both.moving >= 0.9 * static_cast<double>(after.moving));
     }
 }

@@ -39,7 +39,13 @@ TEST_CASE("the tracking section round-trips the settings a program exposes", "[p
   params d = c;
   d.seed_test.reset();
   REQUIRE(d.key() != c.key());
-  for (const params& p : {a, b, c, d}) {
+  params e = c;  // the seed test's first bound, and two frames in a row
+  e.seed_test->z_score = 3.09;
+  REQUIRE(e.key() != c.key());
+  params f = c;
+  f.seed_test->changed_frames = 2;
+  REQUIRE(f.key() != c.key());
+  for (const params& p : {a, b, c, d, e, f}) {
     {
       cv::FileStorage fs(path.string(), cv::FileStorage::WRITE);
       kintraj::pipeline::write_tracking_section(fs, p);
@@ -68,6 +74,24 @@ TEST_CASE("the tracking section: absent is nullopt, older models read with the a
     REQUIRE(old->static_camera);
     CHECK_FALSE(old->static_camera->noise);
     CHECK_FALSE(old->seed_test);  // before the seed-pixel test
+  }
+  ts_write_yaml(path, "%YAML:1.0\n---\ntracking:\n   flow_preset: fast\n   static_camera: 1\n   stride_px: 5\n   length: 15\n"
+                      "   min_spread_m: 0.03\n   noise_aware: 1\n   region_noise: 0\n   seed_test: 1\n");
+  {
+    cv::FileStorage fs(path.string(), cv::FileStorage::READ);
+    const auto old = kintraj::pipeline::read_tracking_section(fs, path);
+    REQUIRE(old);
+    REQUIRE(old->seed_test);
+    CHECK(old->seed_test->z_score == 3.09);  // before seed_z_score: the first bound
+    CHECK(old->seed_test->changed_frames == 1);
+    CHECK(kintraj::pipeline::video_tracking_params{}.seed_test->z_score != 3.09);  // so the key says which
+  }
+  ts_write_yaml(path, "%YAML:1.0\n---\ntracking:\n   flow_preset: fast\n   static_camera: 1\n   stride_px: 5\n   length: 15\n"
+                      "   min_spread_m: 0.03\n   noise_aware: 1\n   region_noise: 0\n   seed_test: 1\n   seed_changed_frames: 0\n");
+  {
+    cv::FileStorage fs(path.string(), cv::FileStorage::READ);
+    CHECK_THROWS_WITH(kintraj::pipeline::read_tracking_section(fs, path),
+                      Catch::Contains("model.yml") && Catch::Contains("changed_frames"));
   }
   ts_write_yaml(path, "%YAML:1.0\n---\ntracking:\n   flow_preset: quick\n   static_camera: 0\n   stride_px: 5\n   length: 15\n   min_spread_m: 0.03\n");
   {

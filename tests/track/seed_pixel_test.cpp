@@ -75,9 +75,27 @@ TEST_CASE("seed pixel test: a static noisy scene gives static tracks whatever th
       fixed += s.is_static(drifting(x, y, 0, 0), [&](std::size_t k) -> const rgbd_frame& { return frames[k]; });
       drifted += s.is_static(drifting(x, y, 0.3f, -0.2f), [&](std::size_t k) -> const rgbd_frame& { return frames[k]; });
     }
-  INFO(fixed << " and " << drifted << " of " << tracks << " static");
-  // 15 frames at a 1e-3 false alarm each on the depth: about 98.5 % expected.
-  CHECK(fixed >= 0.95 * tracks);
+  // The bound per track (z 3.38: at most 1 % of static 15-point tracks called moving) against
+  // the first one per frame (z 3.09, about 3 % per track), and two frames in a row (a few in
+  // ten thousand): a larger bound or a longer run never calls more tracks moving.
+  seed_pixel_test per_frame = s, two_in_a_row = s;
+  per_frame.z_score = 3.09;
+  two_in_a_row.changed_frames = 2;
+  int fixed_per_frame = 0, fixed_two = 0;
+  for (int y = 4; y < H - 4; y += 4)
+    for (int x = 4; x < W - 8; x += 4) {
+      const auto at = [&](std::size_t k) -> const rgbd_frame& { return frames[k]; };
+      fixed_per_frame += per_frame.is_static(drifting(x, y, 0, 0), at);
+      fixed_two += two_in_a_row.is_static(drifting(x, y, 0, 0), at);
+    }
+  INFO(fixed << " and " << drifted << " of " << tracks << " static; " << fixed_per_frame << " at z 3.09, " << fixed_two
+            << " with two frames in a row");
+  CHECK(fixed >= 0.97 * tracks);
+  CHECK(fixed_per_frame >= 0.94 * tracks);
+  CHECK(fixed_per_frame < tracks);  // the normal model's rate: 221 tracks, about 6 false changes
+  CHECK(fixed_per_frame <= fixed);
+  CHECK(fixed <= fixed_two);
+  CHECK(fixed_two >= tracks - 1);
   CHECK(drifted == fixed);  // the seed pixel alone decides
 }
 
@@ -95,7 +113,7 @@ TEST_CASE("seed pixel test: a surface moving across the image or in depth gives 
     }
   INFO(moving_across << " and " << moving_toward << " of " << tracks << " moving");
   CHECK(moving_across >= 0.97 * tracks);
-  CHECK(moving_toward == tracks);  // 15 cm of motion against a bound of ~2.8 cm (3.09 sqrt(2/9) sigma_z(2.5 m) at x2)
+  CHECK(moving_toward == tracks);  // 15 cm of motion against a bound of ~3 cm (3.38 sqrt(2/9) sigma_z(2.5 m) at x2)
 }
 
 TEST_CASE("seed pixel test: depth vanishing at the seed pixel is a change, short and pixel-less tracks are decided", "[track]") {
@@ -104,9 +122,16 @@ TEST_CASE("seed pixel test: depth vanishing at the seed pixel is a change, short
   const auto at = [&](std::size_t k) -> const rgbd_frame& { return frames[k]; };
   const trajectory t = drifting(40, 30, 0, 0);
   REQUIRE(s.is_static(t, at));
+  seed_pixel_test two_in_a_row = s;
+  two_in_a_row.changed_frames = 2;
+  REQUIRE(two_in_a_row.is_static(t, at));
   for (int y = 29; y <= 31; ++y)
     for (int x = 39; x <= 41; ++x) frames[9].depth_m(x, y) = std::numeric_limits<float>::quiet_NaN();
   CHECK_FALSE(s.is_static(t, at));
+  CHECK(two_in_a_row.is_static(t, at));  // one frame: a sensor's dropout, forgiven
+  for (int y = 29; y <= 31; ++y)
+    for (int x = 39; x <= 41; ++x) frames[10].depth_m(x, y) = std::numeric_limits<float>::quiet_NaN();
+  CHECK_FALSE(two_in_a_row.is_static(t, at));  // two frames in a row: a change
 
   trajectory one = drifting(40, 30, 0, 0);
   one.points.resize(1);
@@ -124,54 +149,71 @@ TEST_CASE("seed pixel test: depth vanishing at the seed pixel is a change, short
 
 TEST_CASE("seed pixel register: streaming over the frames decides as the test does on the whole track", "[track]") {
   // A plane that stands still for frames 0..7 and then moves 1 px per frame: tracks of 3..9
-  // points starting at every frame, so some end before the motion, some span it, some start in it.
-  const auto frames = plane_video(7, [](int) { return 2.5; }, [](int k) { return k < 8 ? 0 : k - 7; });
-  const seed_pixel_test s = at_twice_the_noise();
-  std::vector<trajectory> all;
-  std::int64_t id = 0;
-  for (int start = 0; start < n_frames - 2; ++start)
-    for (int n = 3; n <= 9 && start + n <= n_frames; n += 3)
-      for (int x = 6; x < W - 8; x += 9) {
-        trajectory t = drifting(static_cast<float>(x), 10.f + static_cast<float>(n), 0.2f, 0.1f);
-        t.points.resize(static_cast<std::size_t>(n));
-        t.pixels.resize(static_cast<std::size_t>(n));
-        t.id = id++;
-        t.start_frame = start;
-        all.push_back(std::move(t));
-      }
-  // The tracker's timeline: a track is live after step k for start <= k < end_frame, and is
-  // judged in step end_frame (or at the end of the stream).
-  const auto live_after = [&](int k) {
-    std::vector<trajectory> live;
+  // points starting at every frame, so some end before the motion, some span it, some start in
+  // it.  Depth vanishes over the left half in frame 3 alone, which two frames in a row
+  // forgive and any one frame (the default) does not: the register counts runs as the
+  // whole-track test does.
+  auto frames = plane_video(7, [](int) { return 2.5; }, [](int k) { return k < 8 ? 0 : k - 7; });
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W / 2; ++x) frames[3].depth_m(x, y) = std::numeric_limits<float>::quiet_NaN();
+  std::size_t static_by_rule[3] = {0, 0, 0};
+  for (const int changed_frames : {2, 1}) {
+    seed_pixel_test s = at_twice_the_noise();
+    s.changed_frames = changed_frames;
+    std::vector<trajectory> all;
+    std::int64_t id = 0;
+    for (int start = 0; start < n_frames - 2; ++start)
+      for (int n = 3; n <= 9 && start + n <= n_frames; n += 3)
+        for (int x = 6; x < W - 8; x += 9) {
+          trajectory t = drifting(static_cast<float>(x), 10.f + static_cast<float>(n), 0.2f, 0.1f);
+          t.points.resize(static_cast<std::size_t>(n));
+          t.pixels.resize(static_cast<std::size_t>(n));
+          t.id = id++;
+          t.start_frame = start;
+          all.push_back(std::move(t));
+        }
+    // The tracker's timeline: a track is live after step k for start <= k < end_frame, and is
+    // judged in step end_frame (or at the end of the stream).
+    const auto live_after = [&](int k) {
+      std::vector<trajectory> live;
+      for (const auto& t : all)
+        if (t.start_frame <= k && k < t.end_frame()) live.push_back(t);
+      return live;
+    };
+    seed_pixel_register r(s);
+    std::size_t judged = 0, agree = 0, static_count = 0;
+    const auto judge = [&](const trajectory& t) {
+      const bool batch =
+          s.is_static(t, [&](std::size_t k) -> const rgbd_frame& { return frames[static_cast<std::size_t>(t.start_frame) + k]; });
+      ++judged;
+      agree += r.is_static(t) == batch;
+      static_count += batch;
+    };
+    r.enrol(live_after(0), frames[0]);
+    for (int k = 1; k < n_frames; ++k) {
+      r.observe(live_after(k - 1), frames[static_cast<std::size_t>(k)], k);
+      for (const auto& t : all)
+        if (t.end_frame() == k) judge(t);
+      r.enrol(live_after(k), frames[static_cast<std::size_t>(k)]);
+    }
     for (const auto& t : all)
-      if (t.start_frame <= k && k < t.end_frame()) live.push_back(t);
-    return live;
-  };
-  seed_pixel_register r(s);
-  std::size_t judged = 0, agree = 0, static_count = 0;
-  const auto judge = [&](const trajectory& t) {
-    const bool batch = s.is_static(t, [&](std::size_t k) -> const rgbd_frame& { return frames[static_cast<std::size_t>(t.start_frame) + k]; });
-    ++judged;
-    agree += r.is_static(t) == batch;
-    static_count += batch;
-  };
-  r.enrol(live_after(0), frames[0]);
-  for (int k = 1; k < n_frames; ++k) {
-    r.observe(live_after(k - 1), frames[static_cast<std::size_t>(k)], k);
-    for (const auto& t : all)
-      if (t.end_frame() == k) judge(t);
-    r.enrol(live_after(k), frames[static_cast<std::size_t>(k)]);
+      if (t.end_frame() == n_frames) judge(t);
+    INFO("changed_frames " << changed_frames << ": " << judged << " tracks judged, " << static_count << " static, " << agree
+                           << " agree");
+    REQUIRE(judged == all.size());
+    CHECK(agree == judged);
+    CHECK(static_count > judged / 4);  // both kinds occur, so agreement means something
+    CHECK(static_count < judged * 3 / 4);
+    CHECK(r.size() == live_after(n_frames - 1).size());
+    r.enrol(std::vector<trajectory>{}, frames[0]);
+    CHECK(r.size() == 0);  // finished tracks are forgotten
+    static_by_rule[changed_frames] = static_count;
   }
-  for (const auto& t : all)
-    if (t.end_frame() == n_frames) judge(t);
-  INFO(judged << " tracks judged, " << static_count << " static, " << agree << " agree");
-  REQUIRE(judged == all.size());
-  CHECK(agree == judged);
-  CHECK(static_count > judged / 4);  // both kinds occur, so agreement means something
-  CHECK(static_count < judged * 3 / 4);
-  CHECK(r.size() == live_after(n_frames - 1).size());
-  r.enrol(std::vector<trajectory>{}, frames[0]);
-  CHECK(r.size() == 0);  // finished tracks are forgotten
+  CHECK(static_by_rule[2] > static_by_rule[1]);  // the one-frame dropout decided some tracks
+  const seed_pixel_test s = at_twice_the_noise();
+  seed_pixel_register r(s);
+  const auto all = std::vector<trajectory>{drifting(10, 10, 0, 0)};
+  r.enrol(all, frames[0]);
 
   trajectory stranger = all.front();
   stranger.id = 1'000'000;
@@ -182,6 +224,9 @@ TEST_CASE("seed pixel register: streaming over the frames decides as the test do
   CHECK_THROWS_AS(r.observe(std::vector<trajectory>{}, small, 1), invalid_argument);
   seed_pixel_test bad;
   bad.radius_px = -1;
+  CHECK_THROWS_AS(seed_pixel_register(bad), invalid_argument);
+  bad = s;
+  bad.changed_frames = 0;
   CHECK_THROWS_AS(seed_pixel_register(bad), invalid_argument);
 }
 

@@ -139,8 +139,8 @@ struct video_tracking_params {
     }
     if (uses_seed_test()) {
       const auto& q = *seed_test;
-      std::snprintf(b, sizeof b, "|seed=%.6g/%.6g/%.6g/%.6g:%.6g:%.6g:%d", q.noise.sigma_0_m, q.noise.sigma_2_per_m, q.noise.z0_m,
-                    q.noise.scale, q.z_score, static_cast<double>(q.intensity_change), q.radius_px);
+      std::snprintf(b, sizeof b, "|seed=%.6g/%.6g/%.6g/%.6g:%.6g:%.6g:%d:%d", q.noise.sigma_0_m, q.noise.sigma_2_per_m, q.noise.z0_m,
+                    q.noise.scale, q.z_score, static_cast<double>(q.intensity_change), q.radius_px, q.changed_frames);
       k += b;
     }
     return k;

@@ -28,32 +28,42 @@ namespace kintraj::track {
 /// however far noisy flow lets the track's own pixel path drift; when the point moves, the seed
 /// pixel soon sees something else (another part of the surface, the background behind it).
 /// So, with m_k the means over the (2r+1) x (2r+1) patch around the seed pixel x_0 (clamped
-/// to the image; NaN depths left out) in the track's k-th frame: the track is static when for
-/// every k = 1..n-1
-///   |m_k(I) - m_0(I)| <= intensity_change, and
-///   |m_k(Z) - m_0(Z)| <= z_score * sqrt(1/N_0 + 1/N_k) * sigma_z(m_0(Z))
+/// to the image; NaN depths left out) in the track's k-th frame, frame k *differs* from the
+/// seed frame when
+///   |m_k(I) - m_0(I)| > intensity_change, or
+///   |m_k(Z) - m_0(Z)| > z_score * sqrt(1/N_0 + 1/N_k) * sigma_z(m_0(Z))
 /// (N the patch's pixels with depth; the difference of two means of N independent readings),
-/// and depth neither appears nor vanishes in the patch.  Static points fail the depth bound with
-/// probability about 1 - Phi(z_score) per frame (1e-3 at 3.09); `intensity_change` 0.03 is half
-/// the motion region's per-pixel 0.06 (`flow::motion_region_params`), the patch mean being three
-/// times steadier than a pixel.  Measured (docs/results.md, "Robust recognition"): on the
-/// renderer's wall at 2x Kinect v1 noise it tells 155 of 164 drifting static tracks from 231 of
-/// 231 moving ones.  Only for a fixed camera: a moving camera changes every pixel.
+/// or depth appears or vanishes in the patch; the track is static unless `changed_frames`
+/// frames in a row (among k = 1..n-1) differ.  The error to bound is the track's, not the
+/// frame's: a static track of the tracker's 15 points makes 14 comparisons, each two-sided, so
+/// z_score = Phi^-1(1 - 0.01 / 28) = 3.38 calls at most 1 % of static tracks moving
+/// (Bonferroni; 3.09, the first value, bounded each frame at 1e-3 one-sided, about 3 % per
+/// track).  `changed_frames` 2 forgives a real sensor's one-frame outliers (a point that moves
+/// leaves its seed pixel for good), but a slowly moving body point's patch also differs in
+/// single frames only, and recognition lost those tracks (docs/results.md): 1 by default.
+/// `intensity_change` 0.03 is half the motion region's per-pixel 0.06
+/// (`flow::motion_region_params`), the patch mean being three times steadier than a pixel.
+/// Measured (docs/trajectories.md): on the renderer's wall at 2x Kinect v1 noise it tells
+/// drifting static tracks from every moving one.  Only for a fixed camera: a moving camera
+/// changes every pixel.
 /// Laws (tests/track/seed_pixel_test.cpp): a static noisy scene gives static tracks whatever
-/// their pixel paths; a textured surface translating across the image, or one moving in depth,
-/// gives moving ones; depth vanishing at the seed pixel is a change; a track of fewer than two
-/// points is static; a track without pixels is never called static (nothing to look at).
+/// their pixel paths, false changes at the normal model's rate (fewer with two frames in a
+/// row); a textured surface translating across the image, or one moving in depth, gives moving
+/// ones; depth vanishing at the seed pixel is a change (for one frame, not with
+/// `changed_frames` 2); a track of fewer than two points is static; a track without pixels is
+/// never called static (nothing to look at).
 struct seed_pixel_test {
   sensor_noise noise{};          ///< axial depth noise (Kinect v1; `scale` as calibrated per video)
-  double z_score = 3.09;         ///< one-sided normal quantile of the depth bound
+  double z_score = 3.38;         ///< normal quantile of the depth bound (1 % of static 15-point tracks called moving)
   float intensity_change = 0.03f;  ///< largest change of the patch's mean intensity (intensity in [0, 1])
   int radius_px = 1;             ///< patch half-size r: (2r+1)^2 pixels
+  int changed_frames = 1;        ///< frames in a row that must differ for a track to move (1: any one frame)
 
   /// Throws `invalid_argument` on a bad noise model or a negative / NaN parameter.
   void validate() const {
     noise.validate();
-    if (!(z_score > 0) || !(intensity_change > 0) || radius_px < 0)
-      throw invalid_argument("seed_pixel_test: z_score and intensity_change must be > 0, radius_px >= 0");
+    if (!(z_score > 0) || !(intensity_change > 0) || radius_px < 0 || changed_frames < 1)
+      throw invalid_argument("seed_pixel_test: z_score and intensity_change must be > 0, radius_px >= 0, changed_frames >= 1");
   }
 
   /// The means over the patch around a seed pixel in one frame: what `unchanged` compares.
@@ -89,11 +99,13 @@ struct seed_pixel_test {
     if (t.points.size() < 2) return true;
     const rgbd_frame& f0 = frame(std::size_t{0});
     const patch_mean a = patch_at(f0, t.pixels.front());
+    int run = 0;  // frames in a row that differ, up to k
     for (std::size_t k = 1; k < t.points.size(); ++k) {
       const rgbd_frame& fk = frame(k);
       if (fk.width() != f0.width() || fk.height() != f0.height())
         throw invalid_argument("seed_pixel_test: the track's frames differ in size");
-      if (!unchanged(a, patch_at(fk, t.pixels.front()))) return false;
+      run = unchanged(a, patch_at(fk, t.pixels.front())) ? 0 : run + 1;
+      if (run >= changed_frames) return false;
     }
     return true;
   }
@@ -134,15 +146,21 @@ class seed_pixel_register {
   const seed_pixel_test& test() const noexcept { return test_; }
 
   /// Compares frame `k` at the seed pixel of every enrolled track of `live` that has not
-  /// changed yet; records `k` as the first change where it differs.  Throws
-  /// `invalid_argument` when `f`'s size is not the size of the frames enrolled so far.
+  /// changed yet; records `k` as the first change where it is the `changed_frames`-th frame
+  /// in a row to differ (frames are observed one after another: a frame other than the one
+  /// after the last observed starts the count again).  Throws `invalid_argument` when `f`'s
+  /// size is not the size of the frames enrolled so far.
   template <class Tracks>
   void observe(const Tracks& live, const rgbd_frame& f, int k) {
     check_size(f);
     for (const trajectory& t : live) {
       const auto it = entries_.find(t.id);
       if (it == entries_.end() || it->second.first_change <= k || t.pixels.empty()) continue;
-      if (!test_.unchanged(it->second.seed, test_.patch_at(f, t.pixels.front()))) it->second.first_change = k;
+      entry& e = it->second;
+      const bool differs = !test_.unchanged(e.seed, test_.patch_at(f, t.pixels.front()));
+      e.run = differs ? (e.last_observed == k - 1 ? e.run : 0) + 1 : 0;
+      e.last_observed = k;
+      if (e.run >= test_.changed_frames) e.first_change = k;
     }
   }
 
@@ -178,6 +196,8 @@ class seed_pixel_register {
   struct entry {
     seed_pixel_test::patch_mean seed{};
     int first_change = std::numeric_limits<int>::max();
+    int run = 0;                                           ///< frames in a row that differed, up to last_observed
+    int last_observed = std::numeric_limits<int>::min();  ///< the last frame compared
     std::uint64_t generation = 0;
   };
 
