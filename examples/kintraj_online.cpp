@@ -3,6 +3,7 @@
 //                  [--window-s S] [--min-parts N] [--min-score X] [--min-part-spread METRES]
 //                  [--track-stride PX] [--smooth R] [--flow-preset fast|realtime|balanced|accurate]
 //                  [--track-length L] [--min-spread M] [--static-test noise|spread] [--static-camera on|off]
+//                  [--live]
 // The tracker is the one the model's videos were tracked with (its `tracking` section, written
 // by kintraj_gesture train); a tracker option given on the command line overrides it, and the
 // line "tracking: from model M; --opt given: V" says so.  A model without that section tracks
@@ -12,7 +13,13 @@
 // (--help lists every option with its default.)
 // Plays the sequence frame by frame through the online recogniser (the same code as
 // kintraj_capture --model) and prints one line per decision, then the labelled segments
-// (mode-filtered over 2R + 1 decisions, --smooth R, default 2) and the time per frame.  docs/capture.md.
+// (mode-filtered over 2R + 1 decisions, --smooth R, default 2) and the time per frame.
+// --live plays the folder as a live source at its frame rate would deliver it: frame i arrives
+// at i / fps on a simulated clock that advances by each frame's processing time (reading the
+// files is not counted, as a device delivers decoded frames), and a frame that arrives while
+// the one before it is still being processed is dropped (a one-frame buffer that the device
+// overwrites); it reports the frames dropped and the decision latency (the arrival of a
+// window's last frame to its decision).  docs/capture.md.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -37,8 +44,14 @@ struct options {
   pipeline::online_params online{};  ///< online.tracking: the library's one tracker default
   kintraj::cli::tracking_texts tracking;
   int smooth = 2;
+  bool live = false;
   kintraj::cli::sequence_texts seq;  ///< --camera, --sensor, --sensor-fps, --fps
 };
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
 
 /// `tracking` says where o.online.tracking came from (one line, printed before the setup).
 int run(const options& o, const pipeline::online_model& model, const std::string& tracking) {
@@ -60,7 +73,12 @@ int run(const options& o, const pipeline::online_model& model, const std::string
                r.params().tracking.describe().c_str());
   const auto& names = r.class_names();
   std::vector<pipeline::online_decision> decisions;
-  std::vector<double> ms;
+  std::vector<double> ms, latency_ms;
+  // --live: the simulated clock (ms): frame i arrives at i * period; busy until the push of
+  // the last frame taken ends.
+  const double period_ms = 1000.0 / model.descriptors.kin.fps;
+  double busy_until_ms = 0;
+  std::size_t arrived = 0, dropped = 0;
   using clock = std::chrono::steady_clock;
   // Progress as every program shows it (detail/progress.hpp): a bar on a terminal, plain
   // periodic lines in a log or under a scheduler (KINTRAJ_PROGRESS=off|bar|lines).
@@ -68,11 +86,19 @@ int run(const options& o, const pipeline::online_model& model, const std::string
   while (true) {
     std::optional<rgbd_frame> f = seq.next();
     if (!f) break;
+    const double arrival_ms = static_cast<double>(arrived++) * period_ms;
+    if (o.live && arrival_ms < busy_until_ms) {
+      ++dropped;
+      progress.update(arrived);
+      continue;
+    }
     const auto t0 = clock::now();
     const auto d = r.push(std::move(*f));
     ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - t0).count());
-    progress.update(ms.size());
+    busy_until_ms = arrival_ms + ms.back();
+    progress.update(arrived);
     if (!d) continue;
+    latency_ms.push_back(ms.back());
     decisions.push_back(*d);
     std::fprintf(human, "frame %6d  t %8.3f s  %-12s %8.4f  (%zu parts, %s)\n", d->frame, d->time_s, d->name(names).c_str(), d->score,
                 d->parts, pipeline::to_string(d->kind));
@@ -85,6 +111,10 @@ int run(const options& o, const pipeline::online_model& model, const std::string
   std::sort(sorted.begin(), sorted.end());
   std::fprintf(human, "decisions: %zu over %zu frames; time per frame: median %.1f ms, max %.1f ms\n", decisions.size(), ms.size(),
               sorted[sorted.size() / 2], sorted.back());
+  if (o.live)
+    std::fprintf(human, "live at %.6g fps: %zu of %zu frames dropped; decision latency median %.1f ms, max %.1f ms\n",
+                 model.descriptors.kin.fps, dropped, arrived, latency_ms.empty() ? 0.0 : median_of(latency_ms),
+                 latency_ms.empty() ? 0.0 : *std::max_element(latency_ms.begin(), latency_ms.end()));
   if (!o.out.empty()) {
     std::ostringstream out;
     out << "frame,first_frame,time_s,label,score,parts,kind\n";
@@ -123,6 +153,9 @@ int main(int argc, char** argv) {
       ->check(cli::non_negative());
   cli::add_tracking_options(app, o.online.tracking, o.tracking);
   app.add_option("--smooth", o.smooth, "Segments: mode filter over 2R + 1 decisions")->check(cli::integer(0, 1000));
+  app.add_flag("--live", o.live,
+               "Play the folder as a live source at the model's frame rate would deliver it (a frame arriving while the one before "
+               "is processed is dropped); report dropped frames and decision latency");
   return cli::run(app, argc, argv,
                   {{"--preset", "--flow-preset"}, {"--stride", "--track-stride"}, {"--spread", "--min-part-spread"},
                    {"--window", "--window-s"}},
