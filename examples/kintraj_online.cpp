@@ -17,8 +17,8 @@
 // --live plays the folder as a live source at its frame rate would deliver it: frame i arrives
 // at i / fps on a simulated clock that advances by each frame's processing time (reading the
 // files is not counted, as a device delivers decoded frames), and a frame that arrives while
-// the one before it is still being processed is dropped (a one-frame buffer that the device
-// overwrites); it reports the frames dropped and the decision latency (the arrival of a
+// the one before it is still being processed is dropped (a device that hands frames only to an
+// idle consumer, without a buffer: latency is then the processing time alone); it reports the frames dropped and the decision latency (the arrival of a
 // window's last frame to its decision).  docs/capture.md.
 #include <algorithm>
 #include <chrono>
