@@ -8,14 +8,19 @@ if(NOT rc EQUAL 0)
 endif()
 file(GLOB _frames "${WORK}/sequence/rgb/*.png")
 list(LENGTH _frames n)
-execute_process(COMMAND "${PROG}" --model "${WORK}/model.yml" --sequence "${WORK}/sequence" --every ${EVERY}
-                        --track-stride 3 --min-parts 4 --min-part-spread 0.015
-                        --out "${WORK}/decisions.csv"
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 240)
-message(STATUS "exit ${rc}\n${out}${err}")
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "kintraj_online failed")
-endif()
+# Runs PROG on the sequence with the model's settings and the extra arguments ARGN; `out` is
+# its standard output; a non-zero exit fails the test.
+function(run_online)
+  execute_process(COMMAND "${PROG}" --model "${WORK}/model.yml" --sequence "${WORK}/sequence" --every ${EVERY}
+                          --track-stride 3 --min-parts 4 --min-part-spread 0.015 ${ARGN}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE err TIMEOUT 240)
+  message(STATUS "exit ${rc}\n${o}${err}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "kintraj_online ${ARGN} failed")
+  endif()
+  set(out "${o}" PARENT_SCOPE)
+endfunction()
+run_online(--out "${WORK}/decisions.csv")
 if(NOT out MATCHES "time per frame: median")
   message(FATAL_ERROR "no timing line")
 endif()
@@ -50,13 +55,7 @@ endif()
 
 # --live: every frame of the folder arrives (dropped + processed = all of them), the decisions
 # are those of the frames processed, and the report names the dropped frames and the latency.
-execute_process(COMMAND "${PROG}" --model "${WORK}/model.yml" --sequence "${WORK}/sequence" --every ${EVERY}
-                        --track-stride 3 --min-parts 4 --min-part-spread 0.015 --live
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 240)
-message(STATUS "exit ${rc}\n${out}${err}")
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "kintraj_online --live failed")
-endif()
+run_online(--live)
 if(NOT out MATCHES "decisions: ([0-9]+) over ([0-9]+) frames")
   message(FATAL_ERROR "no decisions line with --live")
 endif()
