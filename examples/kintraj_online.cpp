@@ -48,9 +48,14 @@ struct options {
   kintraj::cli::sequence_texts seq;  ///< --camera, --sensor, --sensor-fps, --fps
 };
 
-double median_of(std::vector<double> v) {
+/// The median and the largest of `v` (both 0 when it is empty): the per-frame times and latencies.
+struct median_max {
+  double median = 0, max = 0;
+};
+median_max median_and_max(std::vector<double> v) {
+  if (v.empty()) return {};
   std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
+  return {v[v.size() / 2], v.back()};
 }
 
 /// `tracking` says where o.online.tracking came from (one line, printed before the setup).
@@ -107,14 +112,14 @@ int run(const options& o, const pipeline::online_model& model, const std::string
   std::fprintf(human, "segments:\n");
   for (const auto& s : pipeline::decision_segments(pipeline::smooth_decisions(decisions, o.smooth), o.online.every_frames))
     std::fprintf(human, "  frames %6d - %6d  %s\n", s.first_frame, s.last_frame, names[static_cast<std::size_t>(s.label)].c_str());
-  std::vector<double> sorted = ms;
-  std::sort(sorted.begin(), sorted.end());
+  const median_max per_frame = median_and_max(ms);
   std::fprintf(human, "decisions: %zu over %zu frames; time per frame: median %.1f ms, max %.1f ms\n", decisions.size(), ms.size(),
-              sorted[sorted.size() / 2], sorted.back());
-  if (o.live)
+              per_frame.median, per_frame.max);
+  if (o.live) {
+    const median_max latency = median_and_max(latency_ms);
     std::fprintf(human, "live at %.6g fps: %zu of %zu frames dropped; decision latency median %.1f ms, max %.1f ms\n",
-                 model.descriptors.kin.fps, dropped, arrived, latency_ms.empty() ? 0.0 : median_of(latency_ms),
-                 latency_ms.empty() ? 0.0 : *std::max_element(latency_ms.begin(), latency_ms.end()));
+                 model.descriptors.kin.fps, dropped, arrived, latency.median, latency.max);
+  }
   if (!o.out.empty()) {
     std::ostringstream out;
     out << "frame,first_frame,time_s,label,score,parts,kind\n";
