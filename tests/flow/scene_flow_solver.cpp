@@ -424,7 +424,7 @@ TEST_CASE("the rigid prior carries a plane's faint far part with the camera's mo
   p.p0 = {0.f, 0.f, 2.5f};
   p.n = Eigen::Vector3f(0.f, 0.6f, -0.8f);
   p.tex = test_scenes::texture(5);
-  p.uniform_beyond_z = 2.7f;
+  p.faint_beyond_z = 2.7f;
   p.far_contrast = 0.3f;
   p.R = T.R.cast<float>();
   p.t = T.R.cast<float>() * p.p0 + T.t.cast<float>() - p.p0;

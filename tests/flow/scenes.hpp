@@ -45,8 +45,8 @@ struct plane {
   Eigen::Vector3f p0{0, 0, 1.5f};
   Eigen::Vector3f n{0, 0, 1};
   float half = 1e9f;  // metres; a large value means unbounded
-  float uniform_beyond_z = std::numeric_limits<float>::infinity();  // rest-pose depth beyond which the texture fades
-  float far_contrast = 0.f;  // the texture's contrast beyond uniform_beyond_z (0: flat 0.5)
+  float faint_beyond_z = std::numeric_limits<float>::infinity();  // rest-pose depth beyond which the texture fades
+  float far_contrast = 0.f;  // the texture's contrast beyond faint_beyond_z (0: flat 0.5)
   Eigen::Matrix3f R = Eigen::Matrix3f::Identity();
   Eigen::Vector3f t = Eigen::Vector3f::Zero();
   texture tex{1};
@@ -110,7 +110,7 @@ inline scene render(int w, int h, const std::vector<plane>& planes, double f = 1
         if (!pb) continue;
         rgbd_frame& f = moved ? s.t1 : s.t;
         const float tex = std::clamp(pb->tex(rest_best), 0.f, 1.f);
-        f.intensity(x, y) = rest_best.z() > pb->uniform_beyond_z ? 0.5f + pb->far_contrast * (tex - 0.5f) : tex;
+        f.intensity(x, y) = rest_best.z() > pb->faint_beyond_z ? 0.5f + pb->far_contrast * (tex - 0.5f) : tex;
         f.depth_m(x, y) = best;
         if (!moved) s.truth.set(x, y, pb->move(rest_best) - rest_best);
       }
