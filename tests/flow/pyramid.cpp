@@ -134,3 +134,82 @@ TEST_CASE("the derivative stencils never weigh their own pixel, at the border ne
       CHECK(zy(x, y) == Approx(by ? 0.f : -0.5f).margin(1e-6));
     }
 }
+
+TEST_CASE("limited_size shrinks by the smallest integer factor that fits max_width", "[flow]") {
+  CHECK(flow::limited_size(640, 480, 320) == flow::frame_size{320, 240});
+  CHECK(flow::limited_size(1280, 960, 320) == flow::frame_size{320, 240});  // factor 4
+  CHECK(flow::limited_size(700, 525, 320) == flow::frame_size{233, 175});   // factor 3, rounded
+  CHECK(flow::limited_size(641, 480, 320) == flow::frame_size{214, 160});   // 641 / 2 > 320: factor 3
+  CHECK(flow::limited_size(320, 240, 320) == flow::frame_size{320, 240});   // no wider: kept
+  CHECK(flow::limited_size(640, 480, 0) == flow::frame_size{640, 480});     // 0: no limit
+  for (int w = 33; w < 2000; w += 37) {
+    const auto s = flow::limited_size(w, 3 * w / 4 + 1, 100);
+    CAPTURE(w);
+    CHECK(s.width <= 100);
+    int k = 1;  // the smallest integer factor with w / k <= 100, by search
+    while (double(w) / k > 100) ++k;
+    CHECK(s.width == std::lround(double(w) / k));
+    CHECK(s.height == std::lround(double(3 * w / 4 + 1) / k));
+  }
+  CHECK_THROWS_AS(flow::limited_size(640, 480, -1), invalid_argument);
+  CHECK_THROWS_AS(flow::limited_size(0, 480, 320), invalid_argument);
+}
+
+TEST_CASE("downscale of a frame: block means, NaN-aware depth, the camera of the new pixels", "[flow]") {
+  auto s = test_scenes::textured_plane(40, 30, 1.3f, {0.f, 0.f, 0.f}, 0.f, 7);
+  rgbd_frame f = s.t;
+  f.timestamp_s = 2.5;
+  f.colour = image<rgb8>(40, 30);
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) f.colour(x, y) = {std::uint8_t(4 * x), std::uint8_t(6 * y), std::uint8_t(100)};
+  constexpr float nan = std::numeric_limits<float>::quiet_NaN();
+  f.depth_m(0, 0) = f.depth_m(1, 0) = f.depth_m(0, 1) = nan;  // block (0, 0): 1 of 4 measured
+  f.depth_m(2, 0) = nan;                                      // block (1, 0): 3 of 4 measured
+  const rgbd_frame d = flow::downscale(f, {20, 15});
+  REQUIRE(d.width() == 20);
+  REQUIRE(d.height() == 15);
+  CHECK_NOTHROW(d.validate());
+  CHECK(d.timestamp_s == 2.5);
+  for (int y = 0; y < 15; ++y)
+    for (int x = 0; x < 20; ++x) {
+      const float m = (f.intensity(2 * x, 2 * y) + f.intensity(2 * x + 1, 2 * y) + f.intensity(2 * x, 2 * y + 1) +
+                       f.intensity(2 * x + 1, 2 * y + 1)) / 4;
+      CHECK(d.intensity(x, y) == Approx(m).margin(1e-6));
+    }
+  CHECK(std::isnan(d.depth_m(0, 0)));
+  CHECK(d.depth_m(1, 0) == Approx((f.depth_m(3, 0) + f.depth_m(2, 1) + f.depth_m(3, 1)) / 3));
+  CHECK(int(d.colour(3, 2).r) == Approx(4 * 6.5).margin(1));
+  CHECK(int(d.colour(3, 2).g) == Approx(6 * 4.5).margin(1));
+  // A 3-D point lands on the same place of the scene in both images: the new camera's pixel
+  // is the old one's through the pixel-centre map u' = (u + 0.5) / 2 - 0.5.
+  const Eigen::Vector3d X(0.07, -0.04, 1.3);
+  const Eigen::Vector2d u = f.camera.project(X), v = d.camera.project(X);
+  CHECK(v.x() == Approx((u.x() + 0.5) / 2 - 0.5));
+  CHECK(v.y() == Approx((u.y() + 0.5) / 2 - 0.5));
+  CHECK(d.camera.depth_scale == f.camera.depth_scale);
+  CHECK_THROWS_AS(flow::downscale(rgbd_frame{}, {20, 15}), invalid_argument);
+  CHECK_THROWS_AS(flow::downscale(f, {0, 15}), invalid_argument);
+}
+
+TEST_CASE("downscale of a scene flow keeps a uniform motion and its missing blocks", "[flow]") {
+  scene_flow_field v(8, 6);
+  v.vx.fill(0.01f);
+  v.vy.fill(-0.02f);
+  v.vz.fill(0.005f);
+  constexpr float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 2; ++x) v.set(x, y, {nan, nan, nan});  // block (0, 0): no estimate
+  v.set(2, 0, {nan, nan, nan});                                // block (1, 0): 3 of 4
+  const scene_flow_field d = flow::downscale(v, {4, 3});
+  REQUIRE(d.width() == 4);
+  REQUIRE(d.height() == 3);
+  CHECK_FALSE(d.valid(0, 0));
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 4; ++x) {
+      if (x == 0 && y == 0) continue;
+      CHECK(d.vx(x, y) == Approx(0.01f));  // metres per frame: no rescaling
+      CHECK(d.vy(x, y) == Approx(-0.02f));
+      CHECK(d.vz(x, y) == Approx(0.005f));
+    }
+  CHECK_THROWS_AS(flow::downscale(scene_flow_field{}, {4, 3}), invalid_argument);
+}

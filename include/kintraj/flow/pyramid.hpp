@@ -3,11 +3,14 @@
 
 /// \file
 /// Image and depth pyramids for the coarse-to-fine solver; depth downsampling keeps
-/// NaN = missing (a coarse pixel has depth only where enough fine pixels have).
+/// NaN = missing (a coarse pixel has depth only where enough fine pixels have).  The same
+/// resampling shrinks a whole frame (`downscale`, `limited_size`) for callers that work below
+/// the sensor's resolution (pipeline::video_tracking_params::max_width).
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -17,6 +20,7 @@
 #include "kintraj/core/error.hpp"
 #include "kintraj/core/image.hpp"
 #include "kintraj/core/rgbd_frame.hpp"
+#include "kintraj/core/scene_flow_field.hpp"
 #include "kintraj/detail/openmp.hpp"
 #include "kintraj/opencv/convert.hpp"
 
@@ -245,6 +249,61 @@ inline std::vector<level_data> build_pyramid(const rgbd_frame& t, const rgbd_fra
   // Longest jobs first; a thread that finishes early takes the next one.
   kintraj::detail::parallel_jobs(4, static_cast<long>(W) * H >= kintraj::detail::omp_min_pixels_light, job);
   return levels;
+}
+
+/// A frame size: width and height in pixels.
+struct frame_size {
+  int width = 0;
+  int height = 0;
+  bool operator==(const frame_size&) const = default;
+};
+
+/// The size a `width x height` image is worked at when no wider than `max_width` may be
+/// used: the image shrunk by the smallest integer factor f with width / f <= max_width,
+/// (round(width / f), round(height / f)); the image's own size when `max_width` is 0 or
+/// the image is no wider.  An integer factor makes every working pixel the mean of whole
+/// f x f blocks (one noise reduction everywhere).  Throws `invalid_argument` on a negative
+/// `max_width` or a size below 1.
+inline frame_size limited_size(int width, int height, int max_width) {
+  if (width < 1 || height < 1) throw invalid_argument("limited_size: the size must be at least 1x1");
+  if (max_width < 0) throw invalid_argument("limited_size: max_width must be >= 0 (0 = no limit), got " + std::to_string(max_width));
+  if (max_width == 0 || width <= max_width) return {width, height};
+  const int f = (width + max_width - 1) / max_width;
+  return {std::max(1, static_cast<int>(std::lround(double(width) / f))), std::max(1, static_cast<int>(std::lround(double(height) / f)))};
+}
+
+/// `f` area-resampled to `size`: intensity and colour by their mean (cv::INTER_AREA), depth by
+/// the mean of its measured pixels (NaN where fewer than half are measured, as a pyramid level
+/// has it), the camera of the new pixels (pixel centres kept: c' = (c + 0.5) s - 0.5 per axis),
+/// the timestamp kept.  Meant for shrinking; throws `invalid_argument` on an empty frame or size.
+inline rgbd_frame downscale(const rgbd_frame& f, frame_size size) {
+  if (f.intensity.empty() || size.width < 1 || size.height < 1) throw invalid_argument("downscale: empty frame or size");
+  if (!f.depth_m.same_size(f.intensity)) throw invalid_argument("downscale: the frame's intensity and depth differ in size");
+  rgbd_frame out;
+  out.intensity = detail::downsample_intensity(f.intensity, size.width, size.height);
+  out.depth_m = detail::downsample_depth(f.depth_m, size.width, size.height);
+  if (!f.colour.empty()) {
+    out.colour = image<rgb8>(size.width, size.height);
+    cv::Mat dst = as_mat(out.colour);
+    cv::resize(as_mat(f.colour), dst, cv::Size(size.width, size.height), 0, 0, cv::INTER_AREA);
+  }
+  const double sx = double(size.width) / f.width(), sy = double(size.height) / f.height();
+  const auto& c = f.camera;
+  out.camera = {c.fx * sx, c.fy * sy, (c.cx + 0.5) * sx - 0.5, (c.cy + 0.5) * sy - 0.5, c.depth_scale};
+  out.timestamp_s = f.timestamp_s;
+  return out;
+}
+
+/// `v` resampled to `size` for frames shrunk by `downscale`: each component the mean of the
+/// estimates under a working pixel (metres per frame, so no rescaling), NaN where fewer than
+/// half of them have one.  Throws `invalid_argument` on an empty field or size.
+inline scene_flow_field downscale(const scene_flow_field& v, frame_size size) {
+  if (v.empty() || size.width < 1 || size.height < 1) throw invalid_argument("downscale: empty flow or size");
+  scene_flow_field out;
+  out.vx = detail::downsample_depth(v.vx, size.width, size.height);  // the NaN-aware mean of depth
+  out.vy = detail::downsample_depth(v.vy, size.width, size.height);
+  out.vz = detail::downsample_depth(v.vz, size.width, size.height);
+  return out;
 }
 
 }  // namespace kintraj::flow
