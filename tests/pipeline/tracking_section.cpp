@@ -45,7 +45,13 @@ TEST_CASE("the tracking section round-trips the settings a program exposes", "[p
   params f = c;
   f.seed_test->changed_frames = 2;
   REQUIRE(f.key() != c.key());
-  for (const params& p : {a, b, c, d, e, f}) {
+  params g = b;  // at the input's size, and shrunk to another width
+  g.max_width = 0;
+  REQUIRE(g.key() != b.key());
+  params h = b;
+  h.max_width = 160;
+  REQUIRE(h.key() != b.key());
+  for (const params& p : {a, b, c, d, e, f, g, h}) {
     {
       cv::FileStorage fs(path.string(), cv::FileStorage::WRITE);
       kintraj::pipeline::write_tracking_section(fs, p);
@@ -74,6 +80,8 @@ TEST_CASE("the tracking section: absent is nullopt, older models read with the a
     REQUIRE(old->static_camera);
     CHECK_FALSE(old->static_camera->noise);
     CHECK_FALSE(old->seed_test);  // before the seed-pixel test
+    CHECK(old->max_width == 0);     // before max_width: tracked at the frames' own size
+    CHECK(kintraj::pipeline::video_tracking_params{}.max_width != 0);
   }
   ts_write_yaml(path, "%YAML:1.0\n---\ntracking:\n   flow_preset: fast\n   static_camera: 1\n   stride_px: 5\n   length: 15\n"
                       "   min_spread_m: 0.03\n   noise_aware: 1\n   region_noise: 0\n   seed_test: 1\n");
@@ -103,5 +111,11 @@ TEST_CASE("the tracking section: absent is nullopt, older models read with the a
   {
     cv::FileStorage fs(path.string(), cv::FileStorage::READ);
     CHECK_THROWS_WITH(kintraj::pipeline::read_tracking_section(fs, path), Catch::Contains("model.yml") && Catch::Contains("stride_px"));
+  }
+  ts_write_yaml(path, "%YAML:1.0\n---\ntracking:\n   flow_preset: fast\n   static_camera: 0\n   stride_px: 5\n   length: 15\n   min_spread_m: 0.03\n"
+                      "   max_width: 8\n");
+  {
+    cv::FileStorage fs(path.string(), cv::FileStorage::READ);
+    CHECK_THROWS_WITH(kintraj::pipeline::read_tracking_section(fs, path), Catch::Contains("model.yml") && Catch::Contains("max_width"));
   }
 }

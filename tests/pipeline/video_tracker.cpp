@@ -1,5 +1,6 @@
 #include "kintraj/pipeline/video_tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -186,6 +187,75 @@ TEST_CASE("video_tracker follows given flows exactly and refuses a flow of anoth
   CHECK_THROWS_WITH(tracker.push(frames[1], kintraj::scene_flow_field(48, 36), ignore), Catch::Contains("48x36"));
 }
 
+TEST_CASE("video_tracker with max_width tracks the shrunk frames and gives the input's pixels", "[pipeline]") {
+  // The law: tracking W x H frames with max_width is tracking flow::downscale of them at their
+  // own size, with each track pixel mapped back by u = (u' + 0.5) W / W' - 0.5.
+  const Eigen::Vector3d t(0.012, -0.006, 0.0);
+  const auto frames = translating_plane(6, t, 192, 144);
+  kintraj::pipeline::video_tracking_params p;
+  p.flow_preset = kintraj::flow::preset::realtime;
+  p.noise_aware.reset();
+  p.pruning.min_spread_m = 0.01;
+  p.pruning.length = 4;
+  p.sampling.stride_px = 4;
+  p.max_width = 100;  // 192 / 2 = 96 <= 100: factor 2
+  kintraj::pipeline::video_tracking_params at_size = p;
+  at_size.max_width = 0;
+
+  std::vector<kintraj::trajectory> big, small;
+  kintraj::pipeline::video_tracker<> shrinking(p), reference(at_size);
+  auto to_big = [&](kintraj::trajectory&& x) { big.push_back(std::move(x)); };
+  auto to_small = [&](kintraj::trajectory&& x) { small.push_back(std::move(x)); };
+  for (const auto& f : frames) {
+    const kintraj::scene_flow_field* v = shrinking.push(f, to_big);
+    reference.push(kintraj::flow::downscale(f, {96, 72}), to_small);
+    CHECK(shrinking.last_frame().width() == 96);
+    if (v) CHECK(v->width() == 96);
+  }
+  shrinking.finish(to_big);
+  reference.finish(to_small);
+  CHECK(shrinking.input_size() == kintraj::flow::frame_size{192, 144});
+  CHECK(shrinking.working_size() == kintraj::flow::frame_size{96, 72});
+  CHECK(reference.working_size() == reference.input_size());
+  REQUIRE(small.size() > 20);
+  REQUIRE(big.size() == small.size());
+  double worst = 0;  // the input camera projects each point onto its reported pixel
+  for (std::size_t k = 0; k < big.size(); ++k) {
+    REQUIRE(big[k].points == small[k].points);
+    REQUIRE(big[k].pixels.size() == small[k].pixels.size());
+    for (std::size_t i = 0; i < big[k].pixels.size(); ++i) {
+      CHECK(big[k].pixels[i].x() == Approx((small[k].pixels[i].x() + 0.5f) * 2.f - 0.5f));
+      CHECK(big[k].pixels[i].y() == Approx((small[k].pixels[i].y() + 0.5f) * 2.f - 0.5f));
+      const Eigen::Vector2d u = frames[0].camera.project(big[k].points[i]);
+      worst = std::max(worst, (u - big[k].pixels[i].cast<double>()).norm());
+    }
+  }
+  CHECK(worst < 0.05);
+  // A live track in the input's pixels, as a finished one.
+  kintraj::pipeline::video_tracker<> live(p);
+  for (int i = 0; i < 3; ++i) live.push(frames[i], to_big);
+  REQUIRE_FALSE(live.live().empty());
+  const kintraj::trajectory& l = live.live().front();
+  CHECK(live.in_input_pixels(l).pixels.back().x() == Approx((l.pixels.back().x() + 0.5f) * 2.f - 0.5f));
+  // A frame of another size is named by the input's sizes; a flow at the input's size is shrunk.
+  CHECK_THROWS_WITH(live.push(kintraj::flow::downscale(frames[3], {96, 72}), to_big),
+                    Catch::Contains("96x72") && Catch::Contains("192x144"));
+  // A bad input frame is refused before it is shrunk, naming its own pixel (a zero depth that
+  // the block mean would hide).
+  auto zero_depth = frames[4];
+  zero_depth.depth_m(101, 37) = 0.f;
+  CHECK_THROWS_WITH(live.push(zero_depth, to_big), Catch::Contains("(101, 37)"));
+  kintraj::scene_flow_field truth(192, 144);
+  truth.vx.fill(static_cast<float>(t.x()));
+  truth.vy.fill(static_cast<float>(t.y()));
+  truth.vz.fill(0.f);
+  kintraj::io::vector_frame_source src(frames);
+  const auto followed = kintraj::pipeline::track_video(src, [&](std::size_t) { return truth; }, p);
+  REQUIRE(followed.size() > 20);
+  for (const auto& tr : followed)
+    for (std::size_t i = 1; i < tr.size(); ++i) CHECK((tr.points[i] - tr.points[i - 1] - t).norm() < 1e-6);
+}
+
 TEST_CASE("video_tracker refuses bad settings and a one-frame video", "[pipeline]") {
   kintraj::pipeline::video_tracking_params bad;
   bad.sampling.stride_px = 0;
@@ -193,6 +263,9 @@ TEST_CASE("video_tracker refuses bad settings and a one-frame video", "[pipeline
   bad = {};
   bad.pruning.length = -1;
   CHECK_THROWS_AS(kintraj::pipeline::video_tracker<>(bad), kintraj::invalid_argument);
+  bad = {};
+  bad.max_width = 16;
+  CHECK_THROWS_WITH(kintraj::pipeline::video_tracker<>(bad), Catch::Contains("max_width"));
   kintraj::pipeline::video_tracker<> one;
   auto ignore = [](kintraj::trajectory&&) {};
   one.push(translating_plane(1, {0, 0, 0})[0], ignore);
@@ -250,16 +323,17 @@ TEST_CASE("video_tracking_params::describe names every setting the programs expo
   kintraj::pipeline::video_tracking_params p;
   CHECK(p.describe() ==
         "flow preset fast, track stride 5 px, track length 15 frames, static test noise (Kinect v1 noise model, calibrated on "
-        "frames 0 and 1), static camera off");
+        "frames 0 and 1), static camera off, max width 320 px");
   p.flow_preset = kintraj::flow::preset::realtime;
   p.sampling.stride_px = 4;
   p.pruning.length = 10;
   p.pruning.min_spread_m = 0.02;
   p.noise_aware.reset();
   p.static_camera = kintraj::flow::motion_region_params{};
+  p.max_width = 0;
   CHECK(p.describe() ==
         "flow preset realtime, track stride 4 px, track length 10 frames, static test spread (min spread 0.02 m), static camera on "
-        "(seed test on)");
+        "(seed test on), max width off");
   p.static_camera->noise = kintraj::sensor_noise{};
   CHECK(p.describe().find("static camera on (region noise on, seed test on)") != std::string::npos);
   p.seed_test.reset();

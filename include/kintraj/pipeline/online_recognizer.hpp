@@ -288,7 +288,8 @@ class online_recognizer {
 
   /// The track parts of the current window (for drawing).
   std::vector<trajectory> window_tracks() const { return parts(frames_ - 1); }
-  /// Live tracks of the tracker (oldest first).
+  /// Live tracks of the tracker (oldest first), in the pixels of its working size
+  /// (video_tracker::working_size; `window_tracks` gives the input's).
   const std::vector<trajectory>& live() const noexcept { return tracker_.live(); }
   int frames() const noexcept { return frames_; }
   int window_frames() const noexcept { return window_; }
@@ -299,7 +300,7 @@ class online_recognizer {
  private:
   std::vector<trajectory> parts(int t) const {
     std::vector<trajectory> all(finished_.begin(), finished_.end());
-    all.insert(all.end(), tracker_.live().begin(), tracker_.live().end());
+    for (const trajectory& l : tracker_.live()) all.push_back(tracker_.in_input_pixels(l));  // the input's pixels, as finished ones
     return window_parts(all, t - window_ + 1, t, params_.min_part_points, params_.min_spread_m);
   }
 

@@ -27,13 +27,16 @@
 namespace kintraj::pipeline {
 
 /// One frame of `track_video`, as its observer sees it (every reference is valid during the
-/// call only).
+/// call only).  `frame`, `flow` and `live` are at the tracker's working size (the input shrunk
+/// to `video_tracking_params::max_width`); the trajectories `track_video` returns are in the
+/// pixels of `input_size`.
 struct video_step {
   std::size_t index;                       ///< frame index in the video, from 0
-  const rgbd_frame& frame;                 ///< the frame
+  const rgbd_frame& frame;                 ///< the frame, at the working size
   const scene_flow_field* flow;            ///< the flow into it (nullptr for the first frame)
   const std::vector<trajectory>& live;     ///< the tracks alive after it (empty after frame 0)
   const track::tracker_statistics& statistics;  ///< the tracker's counts so far
+  flow::frame_size input_size;             ///< the size of the frames as the source gives them
 };
 
 /// Observer of the pipeline: called after each frame.  Used for progress, figures and videos.
@@ -59,7 +62,7 @@ std::vector<trajectory> run_video(Tracker& tracker, Source& source, const pipeli
     const scene_flow_field* v = flows && i > 0 ? tracker.push(std::move(*frame), (*flows)(i), sink) : tracker.push(std::move(*frame), sink);
     if (observe) {
       const track::tracker_statistics st = tracker.statistics();
-      observe(pipeline::video_step{i, tracker.last_frame(), v, tracker.live(), st});
+      observe(pipeline::video_step{i, tracker.last_frame(), v, tracker.live(), st, tracker.input_size()});
     }
   }
   tracker.finish(sink);

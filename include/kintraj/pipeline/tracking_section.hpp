@@ -23,7 +23,7 @@
 namespace kintraj::pipeline {
 
 /// Writes the `tracking` map at top level of `fs`: flow_preset, static_camera, stride_px,
-/// length, min_spread_m, noise_aware, region_noise, seed_test, and with the seed test its
+/// length, min_spread_m, noise_aware, region_noise, seed_test, max_width, and with the seed test its
 /// seed_z_score and seed_changed_frames (the settings a program exposes, and the seed test's
 /// rule, whose default changed; the others are the library's defaults, see
 /// `read_tracking_section`).
@@ -31,7 +31,7 @@ inline void write_tracking_section(cv::FileStorage& fs, const video_tracking_par
   fs << "tracking" << "{" << "flow_preset" << flow::to_string(p.flow_preset) << "static_camera" << int(p.static_camera.has_value())
      << "stride_px" << p.sampling.stride_px << "length" << p.pruning.length << "min_spread_m" << p.pruning.min_spread_m
      << "noise_aware" << int(p.noise_aware.has_value()) << "region_noise" << int(p.static_camera && p.static_camera->noise)
-     << "seed_test" << int(p.seed_test.has_value());
+     << "seed_test" << int(p.seed_test.has_value()) << "max_width" << p.max_width;
   if (p.seed_test) fs << "seed_z_score" << p.seed_test->z_score << "seed_changed_frames" << p.seed_test->changed_frames;
   fs << "}";
 }
@@ -40,7 +40,8 @@ inline void write_tracking_section(cv::FileStorage& fs, const video_tracking_par
 /// file has none.  Models older than `noise_aware`, `region_noise` and `seed_test` used the
 /// absolute static test, no noise-aware region and no seed-pixel test, and read so; models with
 /// the seed test but without `seed_z_score` / `seed_changed_frames` used its first rule
-/// (z_score 3.09, any one frame that differs) and read so.  Throws `file_error` naming `file` on a bad
+/// (z_score 3.09, any one frame that differs) and read so; models without `max_width` tracked
+/// frames at their own size and read as 0.  Throws `file_error` naming `file` on a bad
 /// preset name or values the tracker refuses.
 inline std::optional<video_tracking_params> read_tracking_section(const cv::FileStorage& fs, const std::filesystem::path& file) {
   const cv::FileNode t = fs["tracking"];
@@ -55,6 +56,7 @@ inline std::optional<video_tracking_params> read_tracking_section(const cv::File
     p.sampling.stride_px = static_cast<int>(t["stride_px"]);
     p.pruning.length = static_cast<int>(t["length"]);
     p.pruning.min_spread_m = static_cast<double>(t["min_spread_m"]);
+    p.max_width = t["max_width"].empty() ? 0 : static_cast<int>(t["max_width"]);
     if (t["noise_aware"].empty() || static_cast<int>(t["noise_aware"]) == 0) p.noise_aware.reset();
     if (t["seed_test"].empty() || static_cast<int>(t["seed_test"]) == 0) p.seed_test.reset();
     else {

@@ -24,6 +24,7 @@
 #include "kintraj/core/trajectory.hpp"
 #include "kintraj/flow/estimate_scene_flow.hpp"
 #include "kintraj/flow/motion_region.hpp"
+#include "kintraj/flow/pyramid.hpp"
 #include "kintraj/flow/scene_flow_solver.hpp"
 #include "kintraj/flow/solver_parameters.hpp"
 #include "kintraj/track/concepts.hpp"
@@ -40,7 +41,8 @@ namespace kintraj::pipeline {
 /// flow (a fixed camera sees small inter-frame motions; docs/capture.md has the costs), a
 /// 5-pixel grid, 15-step tracks, and the noise-aware static test (Kinect v1 noise calibrated
 /// on the first two frames; docs/trajectories.md, docs/results.md), with 3 cm as the absolute
-/// threshold of the spread test (`noise_aware = nullopt`).
+/// threshold of the spread test (`noise_aware = nullopt`), and frames wider than 320 pixels
+/// tracked at a shrunk size (`max_width`).
 struct video_tracking_params {
   flow::preset flow_preset = flow::preset::fast;  ///< the scene-flow solver's preset
   /// Start each solve from the previous pair's flow (sequences move smoothly); off by
@@ -66,6 +68,15 @@ struct video_tracking_params {
   /// motion.  Its noise model is calibrated with the others.  On by default; nullopt = off.
   std::optional<track::seed_pixel_test> seed_test = track::seed_pixel_test{};
   track::dense_tracker_options tracker{};
+  /// Frames wider than this are tracked shrunk by the smallest integer factor that brings them
+  /// within it (flow::limited_size, flow::downscale: area means, NaN-aware depth, the camera
+  /// scaled), 0 = at the input's size.  Every pixel setting (`sampling`, the static camera's
+  /// region, the seed test's patch, the solver's pyramid) then applies to the shrunk frames;
+  /// the trajectories' points are metric and their pixels are given in the input's pixels.
+  /// 320: the size the pixel settings were chosen and measured at (the renderer's 320x240),
+  /// so a 640x480 stream is tracked as a 320x240 one, at a quarter of the cost (online use at
+  /// 30 fps; docs/capture.md).
+  int max_width = 320;
 
   /// Whether the seed-pixel test is in use (`seed_test` with `static_camera`).
   bool uses_seed_test() const noexcept { return seed_test.has_value() && static_camera.has_value(); }
@@ -80,6 +91,8 @@ struct video_tracking_params {
   /// Throws `invalid_argument` on a bad grid stride, pruning or noise test.
   void validate() const {
     if (sampling.stride_px < 1) throw invalid_argument("video_tracking_params: sampling.stride_px must be >= 1");
+    if (max_width != 0 && max_width < 32)
+      throw invalid_argument("video_tracking_params: max_width must be 0 (no limit) or at least 32 pixels, got " + std::to_string(max_width));
     pruning.validate();
     if (noise_aware) noise_aware->validate();
     if (static_camera && static_camera->noise) static_camera->noise->validate();
@@ -88,7 +101,8 @@ struct video_tracking_params {
 
   /// One line of the settings the programs expose (their tracker options, README "Options"),
   /// for a setup line: "flow preset fast, track stride 5 px, track length 15 frames, static
-  /// test noise (Kinect v1 noise model), static camera off".  The spread test names its
+  /// test noise (Kinect v1 noise model), static camera off, max width 320 px" ("max width
+  /// off" for 0).  The spread test names its
   /// threshold (`min spread 0.03 m`); the static camera its region-noise and seed-test settings
   /// ("static camera on (region noise on, seed test on)").
   std::string describe() const {
@@ -102,9 +116,9 @@ struct video_tracking_params {
       if (static_camera->noise) camera += "region noise on, ";
       camera += seed_test ? "seed test on)" : "seed test off)";
     }
-    std::snprintf(b, sizeof b, "flow preset %s, track stride %d px, track length %d frames, static test %s, static camera %s",
+    std::snprintf(b, sizeof b, "flow preset %s, track stride %d px, track length %d frames, static test %s, static camera %s, max width ",
                   flow::to_string(flow_preset), sampling.stride_px, pruning.length, test, camera.c_str());
-    return b;
+    return b + (max_width > 0 ? std::to_string(max_width) + " px" : std::string("off"));
   }
 
   /// A compact, stable text of the parameters (part of cache keys).  The preset enters with
@@ -126,6 +140,7 @@ struct video_tracking_params {
                   pruning.max_fb_error_m, pruning.min_spread_m, pruning.max_step_m, pruning.max_step_fraction,
                   int(tracker.rule), tracker.min_separation_px);
     std::string k = b;
+    if (max_width > 0) k += "|maxw=" + std::to_string(max_width);
     if (m && m->noise) {
       std::snprintf(b, sizeof b, "|region_noise=%.6g/%.6g/%.6g/%.6g:%.6g", m->noise->sigma_0_m, m->noise->sigma_2_per_m,
                     m->noise->z0_m, m->noise->scale, static_cast<double>(m->noise_z_score));
@@ -170,6 +185,15 @@ struct video_pruning {
 };
 static_assert(track::PruningPolicy<video_pruning>);
 
+/// Maps the pixels of `t` from an image of size `from` to the same scene in an image of size
+/// `to` (one shrunk or grown from the other, flow::downscale): u' = (u + 0.5) W' / W - 0.5,
+/// likewise v, pixel centres kept.
+inline void map_pixels(trajectory& t, flow::frame_size from, flow::frame_size to) {
+  if (from == to) return;
+  const float sx = float(to.width) / float(from.width), sy = float(to.height) / float(from.height);
+  for (auto& u : t.pixels) u = {(u.x() + 0.5f) * sx - 0.5f, (u.y() + 0.5f) * sy - 0.5f};
+}
+
 /// The tracker type of the pipeline.
 using video_dense_tracker = track::dense_tracker<track::grid_sampling, track::median_flow_motion, video_pruning>;
 
@@ -187,6 +211,12 @@ using video_dense_tracker = track::dense_tracker<track::grid_sampling, track::me
 /// A frame with no depth at any pixel ends nothing: the step from it has no flow (NaN), the
 /// tracks stop there and new ones start after it.  Frames must keep one size (else
 /// `invalid_argument` naming the frame).  Not thread-safe.
+///
+/// Frames wider than `max_width` are shrunk on arrival (flow::downscale to
+/// `working_size()`); everything after works on the shrunk frames, and what the tracker shows
+/// of its work is in their pixels: the flow `push` returns, `last_frame()`, `live()`.  The
+/// trajectories given to the sink have their pixels in the input's pixels,
+/// u = (u' + 0.5) W / W' - 0.5 (likewise v), W and W' the input and working widths.
 template <class Energy = flow::default_energy>
 class video_tracker {
  public:
@@ -210,26 +240,32 @@ class video_tracker {
   const scene_flow_field* push(rgbd_frame frame, Sink&& sink) {
     if (!previous_) return start(std::move(frame));
     check_size(frame);
-    begin(frame, sink);
+    frame = shrunk(std::move(frame));
+    auto out = to_input(sink);
+    begin(frame, out);
     const bool depthless = previous_->valid_depth_count() == 0;
     flow_ = depthless                             ? scene_flow_field(frame.width(), frame.height())
             : region_                             ? flow::solve_in_motion_region(solver_, *previous_, frame, *region_)
             : params_.warm_start && has_last_flow_ ? solver_.solve(*previous_, frame, flow_)
                                                    : solver_.solve(*previous_, frame);
     has_last_flow_ = !depthless;
-    return advance(std::move(frame), sink);
+    return advance(std::move(frame), out);
   }
 
   /// Pushes the next frame with `flow`, the scene flow from the previous frame to it (on the
-  /// previous frame's pixels; ignored for the first frame), instead of solving it.
+  /// previous frame's pixels: the input's, shrunk here as the frames are, or those of
+  /// `working_size()`; ignored for the first frame), instead of solving it.
   template <std::invocable<trajectory&&> Sink>
   const scene_flow_field* push(rgbd_frame frame, scene_flow_field flow, Sink&& sink) {
     if (!previous_) return start(std::move(frame));
     check_size(frame);
-    begin(frame, sink);
-    flow_ = std::move(flow);
+    frame = shrunk(std::move(frame));
+    auto out = to_input(sink);
+    begin(frame, out);
+    const bool input_sized = flow.width() == input_.width && flow.height() == input_.height;
+    flow_ = working_ != input_ && input_sized ? flow::downscale(flow, working_) : std::move(flow);
     has_last_flow_ = true;
-    return advance(std::move(frame), sink);
+    return advance(std::move(frame), out);
   }
 
   /// Ends every live track, sending the accepted ones to `sink`.  Throws `invalid_argument`
@@ -237,15 +273,26 @@ class video_tracker {
   template <std::invocable<trajectory&&> Sink>
   void finish(Sink&& sink) {
     if (frames_ < 2) throw invalid_argument("video_tracker: a one-frame video has no motion to track");
-    tracker_->finish(sink);
+    tracker_->finish(to_input(sink));
   }
 
   /// The live tracks, oldest first (empty before the second frame).
   const std::vector<trajectory>& live() const noexcept { return tracker_ ? tracker_->live() : no_tracks_; }
   /// What happened to the tracks so far (all zero before the second frame).
   track::tracker_statistics statistics() const { return tracker_ ? tracker_->statistics() : track::tracker_statistics{}; }
-  /// The last frame pushed.  Precondition: frames() > 0.
+  /// The last frame pushed, at `working_size()`.  Precondition: frames() > 0.
   const rgbd_frame& last_frame() const noexcept { return *previous_; }
+  /// The size of the frames pushed (0 x 0 before the first).
+  flow::frame_size input_size() const noexcept { return input_; }
+  /// The size the frames are tracked at: `input_size()` shrunk to `max_width`
+  /// (flow::limited_size; 0 x 0 before the first frame).
+  flow::frame_size working_size() const noexcept { return working_; }
+  /// `t` (e.g. a track of `live()`) with its pixels mapped from the working size to the
+  /// input's, as the sink receives finished tracks; unchanged when the two sizes agree.
+  trajectory in_input_pixels(trajectory t) const {
+    map_pixels(t, working_, input_);
+    return t;
+  }
   /// Frames pushed.
   std::size_t frames() const noexcept { return frames_; }
   /// The settings, as given.
@@ -255,16 +302,34 @@ class video_tracker {
 
  private:
   const scene_flow_field* start(rgbd_frame frame) {
-    previous_ = std::move(frame);
+    const flow::frame_size in{frame.width(), frame.height()};
+    if (in.width < 1 || in.height < 1) throw invalid_argument("video_tracker: frame 0 is empty");
+    input_ = in;
+    working_ = flow::limited_size(in.width, in.height, params_.max_width);
+    previous_ = shrunk(std::move(frame));
     frames_ = 1;
     return nullptr;
   }
 
   void check_size(const rgbd_frame& frame) const {
-    if (frame.width() != previous_->width() || frame.height() != previous_->height())
+    if (frame.width() != input_.width || frame.height() != input_.height)
       throw invalid_argument("video_tracker: frame " + std::to_string(frames_) + " is " + std::to_string(frame.width()) + "x" +
-                             std::to_string(frame.height()) + ", frame 0 was " + std::to_string(previous_->width()) + "x" +
-                             std::to_string(previous_->height()));
+                             std::to_string(frame.height()) + ", frame 0 was " + std::to_string(input_.width) + "x" +
+                             std::to_string(input_.height));
+  }
+
+  /// `frame` at the working size; a frame to shrink is validated first (the means would hide
+  /// a zero or negative depth, a NaN intensity spreads), so an error names the input's pixel.
+  rgbd_frame shrunk(rgbd_frame frame) const {
+    if (working_ == input_) return frame;
+    frame.validate();
+    return flow::downscale(frame, working_);
+  }
+
+  /// `sink` receiving trajectories with their pixels mapped back to the input's.
+  template <class Sink>
+  auto to_input(Sink& sink) const {
+    return [&sink, this](trajectory&& t) { sink(in_input_pixels(std::move(t))); };
   }
 
   /// At the second frame: calibrates the noise models on frames 0 and 1, then starts the
@@ -306,7 +371,8 @@ class video_tracker {
   std::optional<flow::motion_region_params> region_;
   std::shared_ptr<track::seed_pixel_register> seeds_;  // shared with the tracker's video_pruning
   std::optional<video_dense_tracker> tracker_;
-  std::optional<rgbd_frame> previous_;
+  std::optional<rgbd_frame> previous_;  // at the working size
+  flow::frame_size input_{}, working_{};
   scene_flow_field flow_;
   bool has_last_flow_ = false;
   std::size_t frames_ = 0;
