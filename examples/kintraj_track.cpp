@@ -107,7 +107,7 @@ int run(const arguments& a) {
   std::pair<double, double> video_range{1, 2};
   opencv::track_drawing_options drawing;
   cv::Mat last_colour;
-  int frame_w = 0, frame_h = 0;  // frame 0's size, seen before the first flow is read
+  int frame_w = 0, frame_h = 0;  // frame 0's size as read, seen before the first flow is read
   // The flow from frame i - 1 to frame i, read from the i-th .pfm file.
   const pipeline::flow_reader read_flow = [&](std::size_t i) {
     const scene_flow_field flow = io::read_pfm(flow_files[i - 1]);
@@ -127,13 +127,17 @@ int run(const arguments& a) {
     // Per frame: checks, the video and the figure's frame (the tracking is pipeline::track_video's).
     const pipeline::video_observer observe = [&](const pipeline::video_step& s) {
       const rgbd_frame& frame = s.frame;
-      if (s.index == 0 && (frame.width() < flow::min_frame_side || frame.height() < flow::min_frame_side))
-        throw file_error(sequence.files(0).colour, "is " + std::to_string(frame.width()) + "x" +
-                                                       std::to_string(frame.height()) + ", too small: tracking needs at least " +
+      if (s.index == 0 && (frame.width() < flow::min_frame_side || frame.height() < flow::min_frame_side)) {
+        const std::string shrunk = frame.width() == s.input_size.width
+                                       ? std::string()
+                                       : " (" + std::to_string(frame.width()) + "x" + std::to_string(frame.height()) + " at --max-width)";
+        throw file_error(sequence.files(0).colour, "is " + std::to_string(s.input_size.width) + "x" + std::to_string(s.input_size.height) +
+                                                       shrunk + ", too small: tracking needs at least " +
                                                        std::to_string(flow::min_frame_side) + " pixels each way");
+      }
       if (s.index == 0) {
-        frame_w = frame.width();
-        frame_h = frame.height();
+        frame_w = s.input_size.width;
+        frame_h = s.input_size.height;
       }
       if (frame.valid_depth_count() == 0)
         std::fprintf(stderr, "kintraj_track: warning: %s: no valid depth (every pixel is 0): no flow from this frame, tracks stop here\n",
@@ -163,6 +167,8 @@ int run(const arguments& a) {
       std::vector<trajectory> recent;
       for (const auto& t : tracks)
         if (t.end_frame() - 1 >= last - window) recent.push_back(t);
+      // Drawn over the last frame as tracked (shrunk with --max-width): the pixels mapped to it.
+      for (auto& t : recent) pipeline::map_pixels(t, {frame_w, frame_h}, {last_colour.cols, last_colour.rows});
       const cv::Mat figure = opencv::track_figure(last_colour, recent, drawing);
       io::write_image_file(a.visualize, figure);
     }

@@ -28,7 +28,7 @@ struct tracking_texts {
 };
 
 /// Adds --flow-preset, --track-stride, --track-length, --min-spread, --static-test,
-/// --static-camera, --region-noise and --seed-test to `app`; their defaults are the values `p` holds
+/// --static-camera, --region-noise, --seed-test and --max-width to `app`; their defaults are the values `p` holds
 /// (the library default, or a program's own, e.g. the demo's fixed camera).
 inline void add_tracking_options(CLI::App& app, pipeline::video_tracking_params& p, tracking_texts& t) {
   t.flow_preset = flow::to_string(p.flow_preset);
@@ -52,6 +52,10 @@ inline void add_tracking_options(CLI::App& app, pipeline::video_tracking_params&
                  "With --static-camera on: a track is also static when its first pixel sees the same surface "
                  "throughout (the sensor's noise, calibrated; no effect without the static camera)")
       ->check(on_off_values());
+  app.add_option("--max-width", p.max_width,
+                 "Track wider frames shrunk by the smallest integer factor that fits (pixels; 0: at their own size); "
+                 "the output keeps the input's pixels")
+      ->check(integer(0, 1000000));  // 1-31: refused by validate(), a usage error
 }
 
 /// Sets `p` from the texts (after parsing).  --region-noise on without the static camera is
@@ -136,6 +140,10 @@ inline pipeline::video_tracking_params tracking_over(const CLI::App& app, const 
   if (count("--seed-test")) {
     base.seed_test = on_off(t.seed_test) ? std::optional<track::seed_pixel_test>(track::seed_pixel_test{}) : std::nullopt;
     note("--seed-test", t.seed_test);
+  }
+  if (count("--max-width")) {
+    base.max_width = p.max_width;
+    note("--max-width", std::to_string(p.max_width));
   }
   try {
     base.validate();

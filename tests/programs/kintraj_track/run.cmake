@@ -71,8 +71,9 @@ if(NOT header STREQUAL "track_id,frame,x,y,z,u,v")
   message(FATAL_ERROR "bad CSV header: ${header}")
 endif()
 list(LENGTH rows n)
-if(n LESS 2001)
-  message(FATAL_ERROR "expected at least 1000 two-point tracks, got ${n} rows")
+# Teddy's 450x375 is tracked as 225x188 (--max-width 320): 1,692 cells of the 5-pixel grid.
+if(n LESS 1001)
+  message(FATAL_ERROR "expected at least 500 two-point tracks, got ${n} rows")
 endif()
 # The first 200 tracks: two rows each, one id, frames 0 then 1 (the numbers themselves are
 # checked by the unit tests of the tracker and of the CSV writer).
@@ -165,6 +166,7 @@ expect_failure("sensor for another aspect" "450x375 are not a scaled 640x480 ima
 expect_failure("unknown sensor" "--sensor: unknown sensor 'kinect'" --sequence "${seq}" --sensor kinect --out "${WORK_DIR}/x.csv")
 # Real TUM frames (depth in 1/5000 m) in the folder layout: named as TUM they read at their true
 # depth (the desk at about 1-2 m), and the line that says what was used names the sensor.
+# (Tracked as 320x240 by default, --max-width: an 8-pixel grid there is 16 pixels of the input.)
 set(tum "${DATA_DIR}/tum-fr2-desk-pair")
 if(EXISTS "${tum}/rgb1.png")
   set(tseq "${WORK_DIR}/tum")
@@ -176,7 +178,7 @@ if(EXISTS "${tum}/rgb1.png")
   expect_failure("TUM frames without a camera" "no camera.yaml in this folder or any folder above it" --sequence "${tseq}"
                  --out "${WORK_DIR}/x.csv")
   execute_process(
-    COMMAND "${PROGRAM}" --sequence "${tseq}" --sensor tum --fps 30 --flow-preset fast --track-length 1 --track-stride 16
+    COMMAND "${PROGRAM}" --sequence "${tseq}" --sensor tum --fps 30 --flow-preset fast --track-length 1 --track-stride 8
             --out "${WORK_DIR}/tum.csv"
     RESULT_VARIABLE rc ERROR_VARIABLE err)
   if(NOT rc EQUAL 0 OR NOT err MATCHES "640x480; camera fx 525 fy 525 cx 319.5 cy 239.5, depth 5000 units/m \\(sensor tum\\); 30 fps \\(given\\)")
@@ -209,4 +211,41 @@ if(EXISTS "${tum}/rgb1.png")
   if(zmed LESS 0.5 OR zmed GREATER 3.5)
     message(FATAL_ERROR "median depth of the TUM tracks is ${zmed} m, expected the desk at 0.5-3.5 m")
   endif()
+  # --max-width: the 640x480 frames are tracked as 320x240 by default and at their own size with
+  # 0; the CSV's pixels are the input's either way (columns beyond 320 in both), and the grid
+  # stride applies to the tracked frames (about four times the tracks at full size).
+  function(u_max_and_tracks csv out_u out_n)
+    file(STRINGS "${csv}" rows)
+    set(umax 0)
+    set(n 0)
+    foreach(r IN LISTS rows)
+      if(r MATCHES "^[0-9]+,0,[^,]+,[^,]+,[^,]+,([0-9]+)")
+        math(EXPR n "${n} + 1")
+        if(CMAKE_MATCH_1 GREATER umax)
+          set(umax ${CMAKE_MATCH_1})
+        endif()
+      endif()
+    endforeach()
+    set(${out_u} ${umax} PARENT_SCOPE)
+    set(${out_n} ${n} PARENT_SCOPE)
+  endfunction()
+  execute_process(
+    COMMAND "${PROGRAM}" --sequence "${tseq}" --sensor tum --fps 30 --flow-preset fast --track-length 1 --track-stride 8
+            --max-width 0 --out "${WORK_DIR}/tum_full.csv"
+    RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "kintraj_track --max-width 0 (${rc}): ${err}")
+  endif()
+  u_max_and_tracks("${WORK_DIR}/tum.csv" u_shrunk n_shrunk)
+  u_max_and_tracks("${WORK_DIR}/tum_full.csv" u_full n_full)
+  message(STATUS "TUM pair: ${n_shrunk} tracks up to u ${u_shrunk} at 320x240, ${n_full} up to u ${u_full} at 640x480")
+  if(u_shrunk LESS 500 OR u_full LESS 500)
+    message(FATAL_ERROR "the tracks' pixels are not in the input's 640x480 (largest u ${u_shrunk} shrunk, ${u_full} at full size)")
+  endif()
+  math(EXPR n_expected "3 * ${n_shrunk}")
+  if(n_full LESS n_expected)
+    message(FATAL_ERROR "the stride did not apply to the tracked size: ${n_full} tracks at 640x480, ${n_shrunk} at 320x240")
+  endif()
 endif()
+expect_failure("max width too small" "max_width must be 0 \\(no limit\\) or at least 32" --sequence "${seq}" --camera "${teddy}/camera.yaml"
+               --out "${WORK_DIR}/x.csv" --max-width 8)

@@ -33,7 +33,7 @@ online(err "${WORK}/model.csv")
 if(NOT err MATCHES "kintraj_online: tracking: from model [^\n]*model\\.yml\n")
   message(FATAL_ERROR "no 'tracking: from model' line (or overrides named without options):\n${err}")
 endif()
-if(NOT err MATCHES "fps \\([^\n]*; tracking: flow preset fast, track stride 4 px, track length 15 frames, static test spread \\(min spread 0\\.02 m\\), static camera off\n")
+if(NOT err MATCHES "fps \\([^\n]*; tracking: flow preset fast, track stride 4 px, track length 15 frames, static test spread \\(min spread 0\\.02 m\\), static camera off, max width 320 px\n")
   message(FATAL_ERROR "the setup line does not show the model's tracking:\n${err}")
 endif()
 
@@ -64,19 +64,24 @@ run("${PROG_GESTURE}" train --dataset "${WORK}/data/manifest.csv" --fps 10 --cod
     --model "${WORK}/static.yml")
 set(MODEL "${WORK}/static.yml")
 online(err "${WORK}/static.csv" --region-noise on)
-if(NOT err MATCHES "tracking: from model [^\n]*static\\.yml; --region-noise given: on\n" OR NOT err MATCHES "static camera on \\(region noise on, seed test on\\)\n")
+if(NOT err MATCHES "tracking: from model [^\n]*static\\.yml; --region-noise given: on\n" OR NOT err MATCHES "static camera on \\(region noise on, seed test on\\), max width 320 px\n")
   message(FATAL_ERROR "kintraj_online --region-noise on over a static-camera model:\n${err}")
 endif()
 execute_process(COMMAND "${PROG_GESTURE}" predict --model "${WORK}/static.yml" --fps 10 --sequence "${video}" --region-noise on
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message(STATUS "predict --sequence --region-noise on over a static-camera model: exit ${rc}\n${err}")
 if(NOT rc EQUAL 0 OR NOT err MATCHES "tracking: from model [^\n]*static\\.yml; --region-noise given: on\n"
-   OR NOT err MATCHES "static camera on \\(region noise on, seed test on\\)\n")
+   OR NOT err MATCHES "static camera on \\(region noise on, seed test on\\), max width 320 px\n")
   message(FATAL_ERROR "predict --sequence --region-noise on over a static-camera model (${rc}):\n${out}\n${err}")
+endif()
+# --max-width 0 over the same model: the frames at their own size, named and shown.
+online(err "${WORK}/static_fullsize.csv" --max-width 0)
+if(NOT err MATCHES "tracking: from model [^\n]*static\\.yml; --max-width given: 0\n" OR NOT err MATCHES "seed test on\\), max width off\n")
+  message(FATAL_ERROR "kintraj_online --max-width 0 over a static-camera model:\n${err}")
 endif()
 # --seed-test off over the same model: the model's static camera without the seed-pixel test.
 online(err "${WORK}/static_noseed.csv" --seed-test off)
-if(NOT err MATCHES "tracking: from model [^\n]*static\\.yml; --seed-test given: off\n" OR NOT err MATCHES "static camera on \\(seed test off\\)\n")
+if(NOT err MATCHES "tracking: from model [^\n]*static\\.yml; --seed-test given: off\n" OR NOT err MATCHES "static camera on \\(seed test off\\), max width 320 px\n")
   message(FATAL_ERROR "kintraj_online --seed-test off over a static-camera model:\n${err}")
 endif()
 # Over a model without the static camera it is still a usage error (exit 2), in both programs.
