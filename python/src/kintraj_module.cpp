@@ -469,7 +469,7 @@ void bind_core(py::module_& m) {
   m.def("track",
         [](const py::object& source, const std::string& flow_preset, int stride_px, double min_eigen_quality, int length,
            int min_length, double min_spread_m, double max_step_m, double max_fb_error_m, bool warm_start, bool noise_aware,
-           bool calibrate_noise, bool static_camera, bool seed_test) {
+           bool calibrate_noise, bool static_camera, bool seed_test, int max_width) {
           pipeline::video_tracking_params p;
           p.flow_preset = flow::preset_from_string(flow_preset);
           p.sampling.stride_px = stride_px;
@@ -486,6 +486,8 @@ void bind_core(py::module_& m) {
           if (static_camera && warm_start) throw invalid_argument("track: static_camera and warm_start do not combine");
           if (static_camera) p.static_camera = flow::motion_region_params{};
           p.seed_test = seed_test ? std::optional<track::seed_pixel_test>(track::seed_pixel_test{}) : std::nullopt;
+          p.max_width = max_width;
+          p.validate();
           return track_source(source, p);
         },
         // The defaults are the library's one tracker default (pipeline/video_tracker.hpp).
@@ -496,12 +498,15 @@ void bind_core(py::module_& m) {
         "max_fb_error_m"_a = tracking_default.pruning.max_fb_error_m, "warm_start"_a = tracking_default.warm_start,
         "noise_aware"_a = tracking_default.noise_aware.has_value(), "calibrate_noise"_a = tracking_default.calibrate_noise,
         "static_camera"_a = tracking_default.static_camera.has_value(), "seed_test"_a = tracking_default.seed_test.has_value(),
+        "max_width"_a = tracking_default.max_width,
         "Dense 3D+t trajectories of a Sequence or an iterable of Frames (scene flow of flow_preset between "
         "consecutive frames, Wang-style dense tracker on a stride_px grid, tracks of `length` steps; "
         "docs/trajectories.md).  warm_start: start each solve from the previous flow; noise_aware: the Kinect "
         "noise-relative static test in place of min_spread_m (calibrated on frames 0 and 1 with calibrate_noise); "
         "static_camera: solve only where the frames change (a fixed camera); seed_test (with static_camera): a track is "
-        "also static when its first pixel sees the same surface throughout.  Returns a list of Trajectory.  "
+        "also static when its first pixel sees the same surface throughout; max_width: wider frames are tracked shrunk "
+        "by the smallest integer factor that fits (0: at their own size; pixel settings apply to the shrunk frames, the "
+        "trajectories keep the input's pixels).  Returns a list of Trajectory.  "
         "The defaults are every kintraj program's: flow_preset='fast', min_spread_m=0.03, noise_aware=True.");
 }
 

@@ -31,6 +31,25 @@ def test_tracks_of_a_translating_plane_move_by_the_known_amount():
     np.testing.assert_allclose([x, y, z], tr.points[0], atol=1e-6)
 
 
+def test_max_width_tracks_shrunk_frames_in_the_input_pixels():
+    # 400x300 frames with max_width 200: tracked as 200x150 (factor 2), so the 5-pixel grid is
+    # 10 input pixels and the pixels still back-project to the points through the input camera.
+    frames, cam, step_m = translating_plane(frames=8, width=400, height=300, shift_px=4)
+    # realtime solves at the tracked size (fast at half of it, where this 2-pixel texture aliases).
+    shrunk = kintraj.track(frames, flow_preset="realtime", length=5, max_width=200)
+    full = kintraj.track(frames, flow_preset="realtime", length=5, max_width=0)
+    assert len(shrunk) > 50 and len(full) > 3 * len(shrunk)
+    for tracks in (shrunk, full):
+        steps = np.concatenate([np.diff(tr.points, axis=0) for tr in tracks])
+        np.testing.assert_allclose(np.median(steps, axis=0), step_m, atol=0.0005)
+    assert max(float(tr.pixels[:, 0].max()) for tr in shrunk) > 300
+    for tr in shrunk[:20]:
+        x, y, z = cam.back_project(float(tr.pixels[0, 0]), float(tr.pixels[0, 1]), float(tr.points[0, 2]))
+        np.testing.assert_allclose([x, y, z], tr.points[0], atol=1e-4)
+    with pytest.raises(ValueError, match="max_width"):
+        kintraj.track(frames, max_width=8)
+
+
 def test_trajectory_views_share_memory_and_outlive_the_list():
     frames, _, _ = translating_plane(frames=17, shift_px=2)
     tracks = kintraj.track(frames, flow_preset="fast", length=15)
