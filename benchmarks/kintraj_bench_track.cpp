@@ -5,6 +5,9 @@
 //   peer/dis_optical_flow/<W>x<H>: OpenCV's DIS optical flow (medium preset) on the same frames;
 //   peer/estimate_scene_flow/<preset>/<W>x<H>: kintraj's scene-flow solve of the same pair, the
 //                         cost the tracker should stay well under (10 %).
+//   video_tracker/<W>x<H>/max_width:<N>: one push of the pipeline's tracker with its defaults
+//                         (the `fast` flow solved, then tracked), the frames shrunk to N pixels
+//                         wide (0: at their size): what a frame of a live stream costs (docs/capture.md).
 //
 // The scene: a textured disc turning about its own normal in front of a wall.  Its depth map
 // is the same in every frame, so pushing the same frame and flow again and again is a
@@ -25,6 +28,7 @@
 #include "kintraj/core/scene_flow_field.hpp"
 #include "kintraj/flow/estimate_scene_flow.hpp"
 #include "kintraj/opencv/convert.hpp"
+#include "kintraj/pipeline/video_tracker.hpp"
 #include "kintraj/track/dense_tracker.hpp"
 
 namespace {
@@ -110,6 +114,26 @@ void track_seed(benchmark::State& state, int w, int h) {
   state.counters["seeds"] = static_cast<double>(n);
 }
 
+void video_tracker_push(benchmark::State& state, int w, int h, int max_width) {
+  const scene s = make_scene(w, h);
+  pipeline::video_tracking_params p;
+  p.max_width = max_width;
+  pipeline::video_tracker<> tracker(p);
+  std::size_t emitted = 0;
+  auto sink = [&](trajectory&&) { ++emitted; };
+  // The disc turns forth and back: a consistent stream, tracks of every age after 20 pushes.
+  int k = 0;
+  for (; k < 20; ++k) tracker.push(k % 2 ? s.next : s.frame, sink);
+  for (auto _ : state) {
+    tracker.push(k++ % 2 ? s.next : s.frame, sink);
+    benchmark::DoNotOptimize(emitted);
+  }
+  state.counters["frames/s"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["live"] = static_cast<double>(tracker.live().size());
+  state.counters["width"] = static_cast<double>(tracker.working_size().width);
+  if (tracker.live().empty()) state.SkipWithError("the tracker has no live tracks");
+}
+
 void peer_scene_flow(benchmark::State& state, int w, int h, flow::preset p) {
   const scene s = make_scene(w, h);
   scene_flow_field out;
@@ -148,6 +172,11 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark(("peer/estimate_scene_flow/" + std::string(flow::to_string(p)) + "/" + size).c_str(),
                                    [w = w, h = h, p](benchmark::State& st) { peer_scene_flow(st, w, h, p); })
           ->Unit(benchmark::kMillisecond);
+    for (const int mw : {0, 320})
+      if (mw == 0 || w > mw)
+        benchmark::RegisterBenchmark(("video_tracker/" + size + "/max_width:" + std::to_string(mw)).c_str(),
+                                     [w = w, h = h, mw](benchmark::State& st) { video_tracker_push(st, w, h, mw); })
+            ->Unit(benchmark::kMillisecond);
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
