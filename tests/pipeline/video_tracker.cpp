@@ -32,17 +32,38 @@ bool vt_same_tracks(const std::vector<kintraj::trajectory>& a, const std::vector
   return true;
 }
 
-}  // namespace
-
-TEST_CASE("video_tracker with the absolute static test is the preset's solver feeding the plain dense tracker", "[pipeline]") {
-  const Eigen::Vector3d t(0.012, -0.006, 0.0);
-  const auto frames = translating_plane(7, t);
+// The `realtime` flow, the absolute static test at 1 cm, 4-step tracks on a 4-pixel grid.
+kintraj::pipeline::video_tracking_params vt_plain_params() {
   kintraj::pipeline::video_tracking_params p;
   p.flow_preset = kintraj::flow::preset::realtime;
   p.noise_aware.reset();
   p.pruning.min_spread_m = 0.01;
   p.pruning.length = 4;
   p.sampling.stride_px = 4;
+  return p;
+}
+
+// track_video of `frames` with the uniform scene flow `t` given for every step (at the frames'
+// size): more than 20 tracks, each moving by exactly t per frame.
+void vt_follow_uniform_flow(const std::vector<kintraj::rgbd_frame>& frames, const Eigen::Vector3d& t,
+                            const kintraj::pipeline::video_tracking_params& p) {
+  kintraj::scene_flow_field truth(frames[0].width(), frames[0].height());
+  truth.vx.fill(static_cast<float>(t.x()));
+  truth.vy.fill(static_cast<float>(t.y()));
+  truth.vz.fill(static_cast<float>(t.z()));
+  kintraj::io::vector_frame_source src(frames);
+  const auto tracks = kintraj::pipeline::track_video(src, [&](std::size_t) { return truth; }, p);
+  REQUIRE(tracks.size() > 20);
+  for (const auto& tr : tracks)
+    for (std::size_t i = 1; i < tr.size(); ++i) CHECK((tr.points[i] - tr.points[i - 1] - t).norm() < 1e-6);
+}
+
+}  // namespace
+
+TEST_CASE("video_tracker with the absolute static test is the preset's solver feeding the plain dense tracker", "[pipeline]") {
+  const Eigen::Vector3d t(0.012, -0.006, 0.0);
+  const auto frames = translating_plane(7, t);
+  kintraj::pipeline::video_tracking_params p = vt_plain_params();
 
   std::vector<kintraj::trajectory> mine, plain;
   auto to_mine = [&](kintraj::trajectory&& x) { mine.push_back(std::move(x)); };
@@ -171,15 +192,7 @@ TEST_CASE("video_tracker follows given flows exactly and refuses a flow of anoth
   p.noise_aware.reset();
   p.pruning.min_spread_m = 0.01;
   p.pruning.length = 3;
-  kintraj::scene_flow_field truth(96, 72);
-  truth.vx.fill(static_cast<float>(t.x()));
-  truth.vy.fill(0.f);
-  truth.vz.fill(0.f);
-  kintraj::io::vector_frame_source src(frames);
-  const auto tracks = kintraj::pipeline::track_video(src, [&](std::size_t) { return truth; }, p);
-  REQUIRE(tracks.size() > 20);
-  for (const auto& tr : tracks)
-    for (std::size_t i = 1; i < tr.size(); ++i) CHECK((tr.points[i] - tr.points[i - 1] - t).norm() < 1e-6);
+  vt_follow_uniform_flow(frames, t, p);
 
   kintraj::pipeline::video_tracker<> tracker(p);
   auto ignore = [](kintraj::trajectory&&) {};
@@ -192,12 +205,7 @@ TEST_CASE("video_tracker with max_width tracks the shrunk frames and gives the i
   // own size, with each track pixel mapped back by u = (u' + 0.5) W / W' - 0.5.
   const Eigen::Vector3d t(0.012, -0.006, 0.0);
   const auto frames = translating_plane(6, t, 192, 144);
-  kintraj::pipeline::video_tracking_params p;
-  p.flow_preset = kintraj::flow::preset::realtime;
-  p.noise_aware.reset();
-  p.pruning.min_spread_m = 0.01;
-  p.pruning.length = 4;
-  p.sampling.stride_px = 4;
+  kintraj::pipeline::video_tracking_params p = vt_plain_params();
   p.max_width = 100;  // 192 / 2 = 96 <= 100: factor 2
   kintraj::pipeline::video_tracking_params at_size = p;
   at_size.max_width = 0;
@@ -245,15 +253,7 @@ TEST_CASE("video_tracker with max_width tracks the shrunk frames and gives the i
   auto zero_depth = frames[4];
   zero_depth.depth_m(101, 37) = 0.f;
   CHECK_THROWS_WITH(live.push(zero_depth, to_big), Catch::Contains("(101, 37)"));
-  kintraj::scene_flow_field truth(192, 144);
-  truth.vx.fill(static_cast<float>(t.x()));
-  truth.vy.fill(static_cast<float>(t.y()));
-  truth.vz.fill(0.f);
-  kintraj::io::vector_frame_source src(frames);
-  const auto followed = kintraj::pipeline::track_video(src, [&](std::size_t) { return truth; }, p);
-  REQUIRE(followed.size() > 20);
-  for (const auto& tr : followed)
-    for (std::size_t i = 1; i < tr.size(); ++i) CHECK((tr.points[i] - tr.points[i - 1] - t).norm() < 1e-6);
+  vt_follow_uniform_flow(frames, t, p);  // given at the input's size: shrunk as the frames are
 }
 
 TEST_CASE("video_tracker refuses bad settings and a one-frame video", "[pipeline]") {
