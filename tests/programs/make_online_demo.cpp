@@ -8,9 +8,9 @@
 // 65 s at 30 fps) for `kintraj_online --live`.
 #include <algorithm>
 #include <cstdio>
-#include <string>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include <kintraj/kintraj.hpp>
 
