@@ -46,6 +46,18 @@ TEST_CASE("a scaled camera sees the same rays at the scaled pixels", "[core]") {
   CHECK(half.depth_scale == 5000);
 }
 
+TEST_CASE("a camera scaled per axis maps each pixel coordinate by its own factor", "[core]") {
+  const kintraj::pinhole_camera<double> cam{525, 520, 319.5, 239.5, 5000};
+  const double sx = 225.0 / 450.0, sy = 188.0 / 375.0;  // Teddy shrunk to 225x188: unequal factors
+  const auto small = cam.scaled(sx, sy);
+  const Eigen::Vector3d X(0.3, -0.2, 2.0);
+  const Eigen::Vector2d p = cam.project(X), q = small.project(X);
+  CHECK(q.x() == Approx((p.x() + 0.5) * sx - 0.5));
+  CHECK(q.y() == Approx((p.y() + 0.5) * sy - 0.5));
+  CHECK(cam.scaled(0.25) == cam.scaled(0.25, 0.25));
+  CHECK(small.depth_scale == 5000);
+}
+
 TEST_CASE("camera validation rejects non-positive or non-finite intrinsics", "[core]") {
   kintraj::pinhole_camera<double> cam;
   CHECK_NOTHROW(cam.validate());

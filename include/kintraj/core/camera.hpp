@@ -60,8 +60,11 @@ struct pinhole_camera {
 
   /// The camera of an image resampled by `s` (e.g. 0.5 for one pyramid level down),
   /// keeping pixel centres consistent: c' = (c + 0.5) s - 0.5.
-  pinhole_camera scaled(T s) const noexcept {
-    return {fx * s, fy * s, (cx + T(0.5)) * s - T(0.5), (cy + T(0.5)) * s - T(0.5), depth_scale};
+  pinhole_camera scaled(T s) const noexcept { return scaled(s, s); }
+  /// The same with its own factor per axis (an image resampled to W' x H' from W x H:
+  /// sx = W' / W, sy = H' / H).
+  pinhole_camera scaled(T sx, T sy) const noexcept {
+    return {fx * sx, fy * sy, (cx + T(0.5)) * sx - T(0.5), (cy + T(0.5)) * sy - T(0.5), depth_scale};
   }
 
   /// The same camera with another scalar type.

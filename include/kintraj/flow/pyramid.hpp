@@ -202,11 +202,7 @@ inline std::vector<level_data> build_pyramid(const rgbd_frame& t, const rgbd_fra
     L.level = k;
     L.scale_x = static_cast<float>(w) / static_cast<float>(W);
     L.scale_y = static_cast<float>(h) / static_cast<float>(H);
-    const auto& c = t.camera;
-    L.camera = pinhole_camera<float>{static_cast<float>(c.fx * L.scale_x), static_cast<float>(c.fy * L.scale_y),
-                                     static_cast<float>((c.cx + 0.5) * L.scale_x - 0.5),
-                                     static_cast<float>((c.cy + 0.5) * L.scale_y - 0.5),
-                                     static_cast<float>(c.depth_scale)};
+    L.camera = t.camera.scaled(L.scale_x, L.scale_y).cast<float>();
     levels.push_back(std::move(L));
     sizes.emplace_back(w, h);
   }
@@ -287,9 +283,7 @@ inline rgbd_frame downscale(const rgbd_frame& f, frame_size size) {
     cv::Mat dst = as_mat(out.colour);
     cv::resize(as_mat(f.colour), dst, cv::Size(size.width, size.height), 0, 0, cv::INTER_AREA);
   }
-  const double sx = double(size.width) / f.width(), sy = double(size.height) / f.height();
-  const auto& c = f.camera;
-  out.camera = {c.fx * sx, c.fy * sy, (c.cx + 0.5) * sx - 0.5, (c.cy + 0.5) * sy - 0.5, c.depth_scale};
+  out.camera = f.camera.scaled(double(size.width) / f.width(), double(size.height) / f.height());
   out.timestamp_s = f.timestamp_s;
   return out;
 }
