@@ -73,6 +73,7 @@
 #include "kintraj/opencv/convert.hpp"
 #include "kintraj/opencv/flow_colour.hpp"
 #include "kintraj/opencv/median_blur.hpp"
+#include "kintraj/opencv/threads.hpp"
 #include "kintraj/opencv/track_drawing.hpp"
 #include "kintraj/pipeline/dataset.hpp"
 #include "kintraj/pipeline/decision_segments.hpp"
