@@ -22,6 +22,8 @@
 
 #include <kintraj/kintraj.hpp>
 
+#include "opencv_pool.hpp"
+
 namespace fs = std::filesystem;
 namespace kf = kintraj::flow;
 using stages = kf::detail::solver_access;  // single solver stages, for the part_ benchmarks
@@ -199,6 +201,9 @@ void machine_triad(benchmark::State& state, std::size_t bytes) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const char* pool = kintraj_bench::choose_opencv_pool(argc, argv);
+  if (!pool) return 1;
+  benchmark::AddCustomContext("opencv_pool", pool);
   const std::pair<int, int> sizes[] = {{320, 240}, {640, 480}};
   for (const auto& [w, h] : sizes) {
     const std::string res = std::to_string(w) + "x" + std::to_string(h);
@@ -210,8 +215,9 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     // Thread scaling: the same solves on exactly 1 and exactly 2 threads (OpenMP's threads
-    // run everything, OpenCV's pool off), and on 2 OpenMP threads with OpenCV's pool of 2 on
-    // top (the defaults: its workers then compete with the solver's threads for the cores).
+    // run everything, OpenCV's loops on one thread), and on 2 OpenMP threads with OpenCV's
+    // loops on 2 (the defaults: on OpenMP's team with the one pool; with --opencv_pool=own
+    // OpenCV's own workers, which then compete with the solver's threads for the cores).
     for (const auto p : {kf::preset::realtime, kf::preset::balanced}) {
       const std::string name = "threads/" + std::string(kf::to_string(p)) + "/" + res + "/threads:";
       for (const int threads : {1, 2})

@@ -31,6 +31,8 @@
 #include "kintraj/pipeline/video_tracker.hpp"
 #include "kintraj/track/dense_tracker.hpp"
 
+#include "opencv_pool.hpp"
+
 namespace {
 using namespace kintraj;
 
@@ -160,6 +162,9 @@ void peer_dis(benchmark::State& state, int w, int h) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const char* pool = kintraj_bench::choose_opencv_pool(argc, argv);
+  if (!pool) return 1;
+  benchmark::AddCustomContext("opencv_pool", pool);
   for (const auto& [w, h] : {std::pair{320, 240}, std::pair{640, 480}}) {
     const std::string size = std::to_string(w) + "x" + std::to_string(h);
     const auto bind = [w = w, h = h](void (*fn)(benchmark::State&, int, int)) {

@@ -34,6 +34,7 @@
 
 #include <kintraj/core/error.hpp>
 #include <kintraj/flow/solver_parameters.hpp>
+#include <kintraj/opencv/threads.hpp>
 #include <kintraj/version.hpp>
 
 namespace kintraj::cli {
@@ -50,7 +51,10 @@ struct alias {
 
 /// Sets up `app` the kintraj way: defaults shown in the help, `--version`, the example
 /// command(s) as the footer.  `examples` holds one command per line, without indentation.
+/// Called first thing in `main`, it also puts OpenCV's parallel loops on OpenMP's threads
+/// (`run_opencv_on_openmp`: one pool for the solver and OpenCV, docs/performance.md).
 inline void setup(CLI::App& app, const std::string& examples) {
+  run_opencv_on_openmp();
   // An option given twice takes its last value, so a script can append an override.
   app.option_defaults()->always_capture_default()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.set_version_flag("--version", app.get_name() + " " + version_string, "Print the program name and version, then exit");
