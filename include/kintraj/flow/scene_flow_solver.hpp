@@ -115,9 +115,11 @@ struct solve_report {
 /// in the output.  Not thread-safe: one solver per thread (it reuses its buffers).
 /// Threads: the solve runs on OpenMP's threads, including the OpenCV calls that matter (both
 /// frames' SIFT, the pyramid's chains, the flow's resizes and median bands run as parallel
-/// jobs); OpenCV's own pool only adds workers that compete for the cores, so on a machine with
-/// few cores `cv::setNumThreads(1)` makes it faster (docs/performance.md: 1.6-2.0x on two
-/// threads against one, 1.4-1.8x with OpenCV's pool on too).
+/// jobs).  OpenCV's own pool (TBB) only adds workers that compete for the cores, and the DIS
+/// start of `initialisation::dis` is OpenCV's own parallel loop: call `run_opencv_on_openmp()`
+/// (kintraj/opencv/threads.hpp) at the start of `main` so that OpenCV's loops share OpenMP's
+/// threads, as every kintraj program does (docs/performance.md, "One thread pool"); without it,
+/// `cv::setNumThreads(1)` is the next best on a machine with few cores.
 template <class Energy>
 class scene_flow_solver {
  public:
@@ -299,33 +301,29 @@ class scene_flow_solver {
     const int w = D.width(), h = D.height();
     std::array<image<float>, 3> v{image<float>(w, h, 0.f), image<float>(w, h, 0.f), image<float>(w, h, 0.f)};
     const auto& cam = D.camera;
+    // One pass lifts the flow and scores it: the start must explain the images better than no
+    // motion does, sum |I_{t+1}(x + u) - I_t(x)| over the pixels with depth against
+    // sum |I_{t+1}(x) - I_t(x)|; otherwise (DIS locked onto an alias of a periodic texture, too
+    // little texture) the solve starts from zero.  On the OpenMP threads: DIS runs on them too
+    // (run_opencv_on_openmp), and a serial pass here left the second core waiting.
+    double e_dis = 0, e_zero = 0;
+    KINTRAJ_OMP(parallel for schedule(static) reduction(+ : e_dis, e_zero)
+                    if (static_cast<long>(w) * h >= kintraj::detail::omp_min_pixels))
     for (int y = 0; y < h; ++y) {
       const cv::Vec2f* fr = f.ptr<cv::Vec2f>(y);
       for (int x = 0; x < w; ++x) {
         const float z = D.Z1(x, y);
         if (std::isnan(z)) continue;
         const float x2 = static_cast<float>(x) + fr[x][0], y2 = static_cast<float>(y) + fr[x][1];
-        float z2 = (x2 >= 0 && y2 >= 0 && x2 <= static_cast<float>(w - 1) && y2 <= static_cast<float>(h - 1))
-                       ? kintraj::detail::bilinear(D.Z2, x2, y2)
-                       : std::numeric_limits<float>::quiet_NaN();
+        const bool inside = x2 >= 0 && y2 >= 0 && x2 <= static_cast<float>(w - 1) && y2 <= static_cast<float>(h - 1);
+        float z2 = inside ? kintraj::detail::bilinear(D.Z2, x2, y2) : std::numeric_limits<float>::quiet_NaN();
         if (std::isnan(z2)) z2 = z;
         const Eigen::Vector3f d = cam.back_project(x2, y2, z2) - cam.back_project(static_cast<float>(x), static_cast<float>(y), z);
         v[0](x, y) = d.x();
         v[1](x, y) = d.y();
         v[2](x, y) = d.z();
-      }
-    }
-    // The start must explain the images better than no motion does: sum |I_{t+1}(x + u) - I_t(x)|
-    // over the pixels with depth against sum |I_{t+1}(x) - I_t(x)|; otherwise (DIS locked onto
-    // an alias of a periodic texture, too little texture) the solve starts from zero.
-    double e_dis = 0, e_zero = 0;
-    for (int y = 0; y < h; ++y) {
-      const cv::Vec2f* fr = f.ptr<cv::Vec2f>(y);
-      for (int x = 0; x < w; ++x) {
-        if (std::isnan(D.Z1(x, y))) continue;
-        const float x2 = std::clamp(static_cast<float>(x) + fr[x][0], 0.f, static_cast<float>(w - 1));
-        const float y2 = std::clamp(static_cast<float>(y) + fr[x][1], 0.f, static_cast<float>(h - 1));
-        e_dis += std::abs(kintraj::detail::bilinear(D.I2, x2, y2) - D.I1(x, y));
+        const float xc = std::clamp(x2, 0.f, static_cast<float>(w - 1)), yc = std::clamp(y2, 0.f, static_cast<float>(h - 1));
+        e_dis += std::abs(kintraj::detail::bilinear(D.I2, xc, yc) - D.I1(x, y));
         e_zero += std::abs(D.I2(x, y) - D.I1(x, y));
       }
     }

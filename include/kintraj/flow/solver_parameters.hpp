@@ -17,8 +17,10 @@ namespace kintraj::flow {
 ///             e.g. gestures); the cheapest;
 ///   realtime: a DIS initialisation refined by one variational warp at quarter and half size,
 ///             no SIFT: more accurate than OpenCV DIS medium + depth (Teddy, TUM, rendered
-///             scenes) and faster at 320x240 and 640x480 on a lightly loaded machine (1.08-1.36x
-///             in three runs; the ratio swings both ways on a loaded one; docs/performance.md);
+///             scenes) and faster at 320x240 and 640x480 where OpenCV's loops share OpenMP's
+///             threads (`run_opencv_on_openmp`, as the programs do: median 1.40x and 1.52x its
+///             frame rate over six runs, against 1.13x and 1.19x with OpenCV's own pool;
+///             docs/performance.md, "One thread pool");
 ///   balanced: the default; accurate: solved down to full resolution, full-size SIFT.
 enum class preset { fast, realtime, balanced, accurate };
 
