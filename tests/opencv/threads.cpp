@@ -13,6 +13,7 @@
 
 #include "kintraj/flow/estimate_scene_flow.hpp"
 #include "kintraj/flow/scene_flow_solver.hpp"
+#include "kintraj/opencv/convert.hpp"
 
 // ctest runs every TEST_CASE in a process of its own, so the process-wide switch of one test
 // does not reach the others; each test measures the default pool first where it compares.
@@ -33,16 +34,14 @@ std::pair<kintraj::rgbd_frame, kintraj::rgbd_frame> textured_pair() {
   const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 2.5, 0, 1, 0);
   cv::warpAffine(tex, moved, shift, tex.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
   const kintraj::pinhole_camera cam{262.5, 262.5, 159.5, 119.5};
+  // Depth: a plane slanted along x, 1.2 m at the left edge, 1.8 m at the right.
+  cv::Mat ramp(h, w, CV_32F);
+  for (int x = 0; x < w; ++x) ramp.col(x).setTo(1.2 + 0.6 * x / w);
   auto frame = [&](const cv::Mat& intensity, float dz) {
     kintraj::rgbd_frame f;
     f.camera = cam;
-    f.intensity = kintraj::image<float>(w, h);
-    f.depth_m = kintraj::image<float>(w, h);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        f.intensity(x, y) = intensity.at<float>(y, x);
-        f.depth_m(x, y) = 1.2f + 0.6f * static_cast<float>(x) / static_cast<float>(w) - dz;
-      }
+    f.intensity = kintraj::to_image<float>(intensity);
+    f.depth_m = kintraj::to_image<float>(cv::Mat(ramp - dz));
     return f;
   };
   return {frame(tex, 0.f), frame(moved, 0.01f)};
