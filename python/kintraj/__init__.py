@@ -32,6 +32,7 @@ from ._kintraj import (  # noqa: F401  (the public API)
     read_camera,
     read_frame,
     read_image,
+    run_opencv_on_openmp,
     scene_flow,
     track,
     write_camera,
@@ -63,6 +64,6 @@ __all__ = [
     "DESCRIPTOR_COLUMNS", "FLOW_PRESETS", "BowClassifier", "Camera", "FileError", "Frame",
     "KinematicParams", "Sequence", "Trajectory", "descriptors", "extract_video", "extraction_settings",
     "pyramid_descriptors", "shape_descriptors",
-    "read_camera", "read_extracted", "read_frame", "read_image", "read_sequence", "scene_flow", "track",
+    "read_camera", "read_extracted", "read_frame", "read_image", "read_sequence", "run_opencv_on_openmp", "scene_flow", "track",
     "write_camera",
 ]

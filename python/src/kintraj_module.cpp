@@ -36,6 +36,7 @@
 #include "kintraj/io/sequence.hpp"
 #include "kintraj/io/vector_frame_source.hpp"
 #include "kintraj/opencv/convert.hpp"
+#include "kintraj/opencv/threads.hpp"
 #include "kintraj/pipeline/track_video.hpp"
 
 namespace kintraj::python {
@@ -436,6 +437,12 @@ void bind_core(py::module_& m) {
   m.def("scene_flow", &scene_flow, "frame_t"_a, "frame_t1"_a, "preset"_a = "balanced",
         "The scene flow from frame_t to frame_t1 as an (H, W, 3) float32 array of (vx, vy, vz) metres per frame in the "
         "camera frame of frame_t; NaN where there is no estimate.  preset: fast, realtime, balanced or accurate.");
+  m.def("run_opencv_on_openmp", &kintraj::run_opencv_on_openmp,
+        "Puts OpenCV's parallel loops (DIS, resize, SIFT, ...) on OpenMP's threads, the pool the solver and the tracker "
+        "run on; True if done, False in a build without OpenMP.  Process-wide: call it once, before other work and "
+        "before starting threads.  The realtime preset's DIS start then uses every core instead of waiting for the "
+        "solver's threads (docs/performance.md, \"One thread pool\"); results are unchanged.  Not with "
+        "OMP_WAIT_POLICY=passive (every OpenCV loop would wake sleeping threads).");
 
   py::class_<trajectory>(m, "Trajectory",
                          "A point followed through frames start_frame, start_frame + 1, ...: points (N, 3) metres and "

@@ -1,7 +1,11 @@
 """Scene flow: the Teddy pair against its ground truth and the C++ test's bar, the (H, W, 3)
 layout, argument errors, and the GIL released while solving."""
 
+import os
 import random
+import subprocess
+import sys
+import textwrap
 import threading
 
 import numpy as np
@@ -90,3 +94,24 @@ def test_two_threads_solve_at_once_and_agree(teddy):
     for th in threads:
         th.join()
     np.testing.assert_array_equal(out[0], out[1])
+
+
+def test_run_opencv_on_openmp_leaves_the_realtime_flow_unchanged(teddy_dir):
+    """In a process of its own (the switch is process-wide): the realtime preset (its DIS start is
+    OpenCV's parallel loop) gives the same flow, bit for bit, before and after the switch."""
+    script = textwrap.dedent(f"""
+        import numpy as np, kintraj
+        d = {str(teddy_dir)!r}
+        cam = kintraj.read_camera(d + "/camera.yaml")
+        t = kintraj.read_frame(d + "/rgb1.png", d + "/depth1.png", cam)
+        t1 = kintraj.read_frame(d + "/rgb2.png", d + "/depth2.png", cam)
+        before = kintraj.scene_flow(t, t1, preset="realtime")
+        assert kintraj.run_opencv_on_openmp() is True
+        after = kintraj.scene_flow(t, t1, preset="realtime")
+        assert np.isfinite(before).any()
+        np.testing.assert_array_equal(before, after)
+        print("same")
+    """)
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300, env=os.environ.copy())
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "same"

@@ -36,6 +36,8 @@ namespace kintraj {
 /// (its loops split the work by the same thread count), so the solver's flow is bit for bit
 /// the same.  An OpenCV call made from inside a parallel region (the solver's per-plane
 /// resizes, the median's bands) runs on its calling thread: OpenMP's nesting is off by default.
+/// Not with `OMP_WAIT_POLICY=passive`: every OpenCV loop then wakes sleeping threads, and DIS
+/// took 3x as long; keep OpenCV's own pool there.
 inline bool run_opencv_on_openmp() {
 #if defined(_OPENMP)
   cv::parallel::setParallelForBackend(std::make_shared<cv::parallel::openmp::ParallelForBackend>());
