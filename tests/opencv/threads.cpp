@@ -1,9 +1,6 @@
 #include "kintraj/opencv/threads.hpp"
 
 #include <atomic>
-#include <cstring>
-#include <random>
-#include <string>
 
 #include <catch2/catch.hpp>
 #include <opencv2/core.hpp>
@@ -14,6 +11,7 @@
 #include "kintraj/flow/estimate_scene_flow.hpp"
 #include "kintraj/flow/scene_flow_solver.hpp"
 #include "kintraj/opencv/convert.hpp"
+#include "reliability/compare.hpp"
 
 // ctest runs every TEST_CASE in a process of its own, so the process-wide switch of one test
 // does not reach the others; each test measures the default pool first where it compares.
@@ -45,11 +43,6 @@ std::pair<kintraj::rgbd_frame, kintraj::rgbd_frame> textured_pair() {
     return f;
   };
   return {frame(tex, 0.f), frame(moved, 0.01f)};
-}
-
-bool same_bits(const kintraj::image<float>& a, const kintraj::image<float>& b) {
-  return a.width() == b.width() && a.height() == b.height() &&
-         std::memcmp(a.data(), b.data(), sizeof(float) * static_cast<std::size_t>(a.width()) * a.height()) == 0;
 }
 }  // namespace
 
@@ -114,9 +107,9 @@ TEST_CASE("run_opencv_on_openmp: DIS flow and the realtime solve are bit for bit
   // The DIS start was taken (the plane moved 2.5 px: the solve recovers it), and is unchanged.
   const float u = static_cast<float>(cv::mean(dis_own)[0]);
   CHECK(u == Approx(2.5f).margin(0.3f));
-  CHECK(same_bits(own.vx, omp.vx));
-  CHECK(same_bits(own.vy, omp.vy));
-  CHECK(same_bits(own.vz, omp.vz));
+  CHECK(kintraj::reliability::bit_identical(own.vx, omp.vx));
+  CHECK(kintraj::reliability::bit_identical(own.vy, omp.vy));
+  CHECK(kintraj::reliability::bit_identical(own.vz, omp.vz));
 }
 #else
 TEST_CASE("run_opencv_on_openmp without OpenMP changes nothing", "[opencv]") {
