@@ -59,6 +59,7 @@
 #include "kintraj/kinematics/concepts.hpp"
 #include "kintraj/kinematics/curvature.hpp"
 #include "kintraj/kinematics/descriptor.hpp"
+#include "kintraj/kinematics/mirror.hpp"
 #include "kintraj/kinematics/motion_normalisation.hpp"
 #include "kintraj/kinematics/path.hpp"
 #include "kintraj/kinematics/speed.hpp"

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "kintraj/kinematics/descriptor.hpp"
+#include "kintraj/kinematics/mirror.hpp"
 
 using namespace kintraj;
 using namespace kintraj::kinematics;
@@ -82,4 +83,23 @@ TEST_CASE("estimate_motion_normaliser is the identity without motion and refuses
   for (int i = 0; i < 16; ++i) still.points.emplace_back(0, 0, 2);
   CHECK(estimate_motion_normaliser({still}, 30).scale() == 1);
   CHECK_THROWS_AS(estimate_motion_normaliser({still}, 0), invalid_argument);
+}
+
+TEST_CASE("the normaliser of mirrored tracks is the mirrored normaliser, with an even count of points", "[kinematics]") {
+  // Its medians average the two middle values: the upper middle alone (the old rule) moved
+  // the centre of mirrored tracks by half a gap, and the mirror law of the descriptors failed.
+  auto tracks = circle_tracks(0.15, 4.0, 30, 2.0, {0.3, -0.2, 2.0}, 1);
+  tracks.resize(2);
+  std::size_t n = 0;
+  for (const auto& t : tracks) n += t.size();
+  REQUIRE(n % 2 == 0);
+  const auto a = estimate_motion_normaliser(tracks, 30), b = estimate_motion_normaliser(mirror_x(tracks), 30);
+  CHECK(b.centre.x() == -a.centre.x());
+  CHECK(b.centre.tail<2>() == a.centre.tail<2>());
+  CHECK(b.extent_m == a.extent_m);
+  CHECK(b.speed_mps == a.speed_mps);
+  // the median of an even count is the mean of the middle two
+  std::vector<trajectory> four(1);
+  for (double x : {0.0, 1.0, 3.0, 10.0}) four[0].points.emplace_back(x, 0, 2);
+  CHECK(estimate_motion_normaliser(four, 30).centre.x() == 2.0);
 }

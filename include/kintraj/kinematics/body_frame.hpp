@@ -103,23 +103,25 @@ inline body_frame estimate_body_frame(const std::vector<trajectory>& tracks, con
 struct centroid {
   static constexpr int dimension = 3;
   static constexpr int min_points = 1;
+  static Eigen::Vector3d mirror_parity() { return {-1, 1, 1}; }  ///< x negated with the path's
   Eigen::Vector3d operator()(const trajectory& t) const {
     Eigen::Vector3d s = Eigen::Vector3d::Zero();
     for (const auto& p : t.points) s += p;
     return t.empty() ? s : Eigen::Vector3d(s / static_cast<double>(t.size()));
   }
 };
-static_assert(KinematicFeature<centroid>);
+static_assert(MirrorSymmetricFeature<centroid>);
 
 /// The net displacement of a window, p_last - p_first (zero for fewer than 2 points).
 struct displacement {
   static constexpr int dimension = 3;
   static constexpr int min_points = 2;
+  static Eigen::Vector3d mirror_parity() { return {-1, 1, 1}; }  ///< x negated with the path's
   Eigen::Vector3d operator()(const trajectory& t) const {
     return t.size() < 2 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(t.points.back() - t.points.front());
   }
 };
-static_assert(KinematicFeature<displacement>);
+static_assert(MirrorSymmetricFeature<displacement>);
 
 /// Wang et al. 2013's trajectory shape on S segments: the window's n points cut at
 /// indices b_k = round(k (n - 1) / S), k = 0..S; D_k = p_{b_k} - p_{b_{k-1}}; the
@@ -131,6 +133,12 @@ struct displacement_shape {
   static_assert(S >= 1);
   static constexpr int dimension = 3 * S;
   static constexpr int min_points = S + 1;
+  /// Each displacement's x negated with the path's (the total length is unchanged).
+  static Eigen::Matrix<double, 3 * S, 1> mirror_parity() {
+    Eigen::Matrix<double, 3 * S, 1> p = Eigen::Matrix<double, 3 * S, 1>::Ones();
+    for (int k = 0; k < S; ++k) p(3 * k) = -1;
+    return p;
+  }
   Eigen::Matrix<double, 3 * S, 1> operator()(const trajectory& t) const {
     Eigen::Matrix<double, 3 * S, 1> out = Eigen::Matrix<double, 3 * S, 1>::Zero();
     if (t.size() < 2) return out;
@@ -146,7 +154,7 @@ struct displacement_shape {
     return out / total;
   }
 };
-static_assert(KinematicFeature<displacement_shape<5>>);
+static_assert(MirrorSymmetricFeature<displacement_shape<5>>);
 
 }  // namespace kintraj::kinematics
 

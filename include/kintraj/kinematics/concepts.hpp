@@ -45,6 +45,24 @@ concept KinematicFeature = std::copy_constructible<F> && requires(const F& f, co
   { f(t) } -> std::convertible_to<Eigen::VectorXd>;
 };
 
+/// A `KinematicSeries` that a mirror leaves unchanged or negates: `S::mirror_sign` is +1 for
+/// a true scalar (speed, velocity angle, curvature) and -1 for a pseudo-scalar (torsion, whose
+/// sign is the handedness of the curve).  Law (tests/kinematics/mirror.cpp): the values of
+/// `s(mirror_x(t))` (kinematics/mirror.hpp) are `S::mirror_sign` times those of `s(t)`, in
+/// the same order, and as many samples are invalid.
+template <class S>
+concept MirrorSymmetricSeries = KinematicSeries<S> && requires {
+  { S::mirror_sign } -> std::convertible_to<int>;
+};
+
+/// A `KinematicFeature` whose value on the mirror image of a trajectory is a sign pattern of
+/// its value: `F::mirror_parity()` has `F::dimension` entries, each +1 or -1.  Law
+/// (tests/kinematics/mirror.cpp): f(mirror_x(t)) = F::mirror_parity() .* f(t) for every t.
+template <class F>
+concept MirrorSymmetricFeature = KinematicFeature<F> && requires {
+  { F::mirror_parity() } -> std::convertible_to<Eigen::VectorXd>;
+};
+
 }  // namespace kintraj::kinematics
 
 #endif  // KINTRAJ_KINEMATICS_CONCEPTS_HPP

@@ -30,6 +30,7 @@ inline double circle_curvature(const Eigen::Vector3d& a, const Eigen::Vector3d& 
 /// Scaling the trajectory and `step_m` by s scales every value by 1 / s.
 struct curvature {
   static constexpr const char* name = "curvature";
+  static constexpr int mirror_sign = 1;  ///< a true scalar: a mirror keeps it (MirrorSymmetricSeries)
   double smoothing_sigma_frames = 1.5;  ///< Gaussian smoothing in time (frames); 0 = none
   double step_m = 0.01;                 ///< arc-length resampling step (metres)
   int subdivisions = 8;                 ///< Catmull-Rom samples per frame before resampling

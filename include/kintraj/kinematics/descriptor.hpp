@@ -25,12 +25,23 @@
 namespace kintraj::kinematics {
 
 /// The concatenation (f_1(t), ..., f_n(t)) of kinematic features; itself a
-/// `KinematicFeature` of dimension sum(F::dimension).
+/// `KinematicFeature` of dimension sum(F::dimension), and a `MirrorSymmetricFeature` when
+/// every part is one.
 template <KinematicFeature... F>
 struct descriptor {
   static constexpr int dimension = (0 + ... + static_cast<int>(F::dimension));
   static constexpr int min_points = std::max({1, static_cast<int>(F::min_points)...});
   std::tuple<F...> parts;
+
+  /// The parts' parities, side by side.
+  static Eigen::Matrix<double, dimension, 1> mirror_parity()
+    requires(MirrorSymmetricFeature<F> && ...)
+  {
+    Eigen::Matrix<double, dimension, 1> out;
+    int at = 0;
+    ((out.template segment<F::dimension>(at) = F::mirror_parity(), at += F::dimension), ...);
+    return out;
+  }
 
   Eigen::Matrix<double, dimension, 1> operator()(const trajectory& t) const {
     Eigen::Matrix<double, dimension, 1> out;
@@ -55,6 +66,7 @@ struct kinematic_params {
 /// The 8-scalar descriptor type: statistics of speed, velocity angle, curvature, torsion.
 using paper_descriptor = descriptor<statistics<speed>, statistics<velocity_angle>, statistics<curvature>, statistics<torsion>>;
 static_assert(KinematicFeature<paper_descriptor> && paper_descriptor::dimension == 8);
+static_assert(MirrorSymmetricFeature<paper_descriptor>);
 
 /// The paper's descriptor with the given parameters.  Entry order: speed mean, std
 /// (m/s); velocity-angle mean, std (rad); curvature mean, std; torsion mean, std

@@ -67,10 +67,13 @@ inline motion_normaliser estimate_motion_normaliser(const std::vector<trajectory
       if (p.allFinite())
         for (int a = 0; a < 3; ++a) axis[a].push_back(p(a));
   if (axis[0].empty()) return m;
+  // The median, the mean of the two middle values for an even count (so that it commutes with
+  // negation: the normaliser of mirrored tracks is the mirrored normaliser, kinematics/mirror.hpp).
   auto median = [](std::vector<double> v) {
     const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
     std::nth_element(v.begin(), mid, v.end());
-    return *mid;
+    if (v.size() % 2 == 1) return *mid;
+    return 0.5 * (*mid + *std::max_element(v.begin(), mid));
   };
   for (int a = 0; a < 3; ++a) m.centre(a) = median(axis[a]);
   std::vector<double> distance;

@@ -13,6 +13,7 @@ namespace kintraj::kinematics {
 /// smoothed by a Gaussian of `smoothing_sigma_frames`.  n points give n - 1 samples.
 struct speed {
   static constexpr const char* name = "speed";
+  static constexpr int mirror_sign = 1;  ///< a true scalar: a mirror keeps it (MirrorSymmetricSeries)
   double fps = 30;                     ///< frame rate (frames per second)
   double smoothing_sigma_frames = 1.5; ///< Gaussian smoothing in time (frames); 0 = none
 

@@ -19,13 +19,21 @@ inline double log_compress(double x, double scale) noexcept { return std::copysi
 
 /// The (mean, standard deviation) of the valid samples of `series` (population
 /// standard deviation), after `log_compress(., scale)` when `scale > 0`.  A series
-/// with no valid samples gives (0, 0).  A `KinematicFeature` of dimension 2.
+/// with no valid samples gives (0, 0).  A `KinematicFeature` of dimension 2, and a
+/// `MirrorSymmetricFeature` when `S` is a `MirrorSymmetricSeries` (`log_compress` is odd).
 template <KinematicSeries S>
 struct statistics {
   static constexpr int dimension = 2;
   static constexpr int min_points = 1;
   S series{};
   double scale = 0;  ///< > 0: compress heavy tails with log_compress(x, scale)
+
+  /// The mean takes the series' mirror sign, the standard deviation keeps its sign.
+  static Eigen::Vector2d mirror_parity()
+    requires MirrorSymmetricSeries<S>
+  {
+    return {static_cast<double>(S::mirror_sign), 1.0};
+  }
 
   Eigen::Vector2d operator()(const trajectory& t) const {
     const feature_series s = series(t);

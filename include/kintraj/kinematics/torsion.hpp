@@ -61,6 +61,7 @@ inline std::optional<double> boutin_torsion(const Eigen::Vector3d& p0, const Eig
 /// Scaling the trajectory, `step_m` and `min_height_m` by s scales values by 1 / s.
 struct torsion {
   static constexpr const char* name = "torsion";
+  static constexpr int mirror_sign = -1;  ///< a pseudo-scalar: a mirror negates it (MirrorSymmetricSeries)
   double smoothing_sigma_frames = 1.5;  ///< Gaussian smoothing in time (frames); 0 = none
   double step_m = 0.01;                 ///< arc-length resampling step (metres)
   double min_height_m = 2e-4;           ///< collinearity threshold (metres)

@@ -21,6 +21,7 @@ namespace kintraj::kinematics {
 /// the direction of a near-still point is noise.  n points give n - 2 samples.
 struct velocity_angle {
   static constexpr const char* name = "velocity_angle";
+  static constexpr int mirror_sign = 1;  ///< a true scalar: a mirror keeps it (MirrorSymmetricSeries)
   double fps = 30;                     ///< frame rate (frames per second)
   double smoothing_sigma_frames = 1.5; ///< Gaussian smoothing in time (frames); 0 = none
   double min_speed_mps = 0.05;         ///< below this speed (m/s) the angle is invalid
