@@ -322,3 +322,43 @@ TEST_CASE("a temporal pyramid's cells, weighted by channel_weights, classify as 
   learn::bow_classifier wrong(c);
   CHECK_THROWS_WITH(wrong.fit(p, labels, testing::synthetic_gesture_names()), Catch::Contains("14 channel weights for 15 channels"));
 }
+
+TEST_CASE("the descriptors of mirrored tracks are the descriptors times the spec's mirror parity", "[pipeline]") {
+  // The law of feature_spec::mirror_parity, on the settings it is defined for: kin and tshape,
+  // whole tracks or windows, with a pyramid, depth smoothing and the motion normaliser.
+  const auto tracks = testing::synthetic_gesture_video(2, 77u);
+  REQUIRE(tracks.size() > 5);
+  for (int variant = 0; variant < 4; ++variant) {
+    pipeline::feature_spec s;
+    s.features = variant == 1 ? "kin" : variant == 2 ? "tshape" : "kin,tshape";
+    s.depth_sigma_frames = variant == 0 ? 3 : 0;
+    s.normalise = variant == 3;
+    if (variant >= 2) s.window = 15, s.stride = 5, s.pyramid = 2;
+    const auto parity = s.mirror_parity();
+    REQUIRE(parity.has_value());
+    const auto a = pipeline::describe_tracks(tracks, s), b = pipeline::describe_tracks(kinematics::mirror_x(tracks), s);
+    REQUIRE(parity->size() == a.channels.size());
+    REQUIRE(b.channels.size() == a.channels.size());
+    bool some_negated = false;
+    for (std::size_t c = 0; c < a.channels.size(); ++c) {
+      REQUIRE(a.channels[c].rows() > 0);
+      REQUIRE(b.channels[c].rows() == a.channels[c].rows());
+      REQUIRE((*parity)[c].size() == a.channels[c].cols());
+      const Eigen::MatrixXd expected = a.channels[c] * (*parity)[c].asDiagonal();
+      INFO("variant " << variant << ", channel " << c);
+      CHECK((b.channels[c] - expected).cwiseAbs().maxCoeff() <= 1e-9);
+      // the sign pattern is not vacuous: the negated columns are not all zero
+      for (Eigen::Index j = 0; j < a.channels[c].cols(); ++j)
+        if ((*parity)[c](j) < 0 && a.channels[c].col(j).cwiseAbs().maxCoeff() > 1e-6) some_negated = true;
+    }
+    CHECK(some_negated);
+  }
+  pipeline::feature_spec body;
+  body.features = "kin,shape";
+  CHECK_FALSE(body.mirror_parity().has_value());
+  pipeline::feature_spec groups;
+  groups.channels = "0-3/4-7";
+  CHECK_FALSE(groups.mirror_parity().has_value());
+  groups.channels = "0-7";
+  CHECK(groups.mirror_parity().has_value());
+}

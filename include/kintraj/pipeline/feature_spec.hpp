@@ -25,6 +25,7 @@
 #include "kintraj/core/trajectory.hpp"
 #include "kintraj/kinematics/body_frame.hpp"
 #include "kintraj/kinematics/descriptor.hpp"
+#include "kintraj/kinematics/mirror.hpp"
 #include "kintraj/kinematics/motion_normalisation.hpp"
 #include "kintraj/kinematics/path.hpp"
 #include "kintraj/learn/bow_classifier.hpp"
@@ -186,6 +187,30 @@ struct feature_spec {
   std::vector<double> channel_weights() const {
     const int cells = (1 << pyramid) - 1;
     return std::vector<double>(channel_map(channels).count() * static_cast<std::size_t>(cells), 1.0 / cells);
+  }
+
+  /// The sign pattern of each channel of `describe_tracks` under a mirror (tracks ->
+  /// `kinematics::mirror_x(tracks)`): describe_tracks(mirror_x(t), s).channels[c] equals
+  /// describe_tracks(t, s).channels[c] with column j times parity[c](j) (the law of
+  /// tests/pipeline/feature_spec.cpp), for `learn::classifier_params::mirror`.  Defined for
+  /// camera-frame features (kin: the torsion mean negated; tshape: every x) on one channel,
+  /// every pyramid cell alike (depth smoothing and `normalise` commute with the mirror);
+  /// nullopt for body-frame features and for several channels (joint groups), whose mirror
+  /// swaps the left and right joints instead.  Throws `invalid_argument` on a bad feature list.
+  std::optional<std::vector<Eigen::VectorXd>> mirror_parity() const {
+    if (channel_map(channels).count() != 1) return std::nullopt;
+    std::vector<Eigen::VectorXd> parts;
+    for (const track_feature f : parsed_features()) switch (f) {
+        case track_feature::kin: parts.push_back(kinematics::mirror_parity<kinematics::paper_descriptor>()); break;
+        case track_feature::tshape: parts.push_back(kinematics::mirror_parity<kinematics::displacement_shape<5>>()); break;
+        default: return std::nullopt;  // body frame
+      }
+    Eigen::Index n = 0;
+    for (const auto& p : parts) n += p.size();
+    Eigen::VectorXd row(n);
+    n = 0;
+    for (const auto& p : parts) row.segment(n, p.size()) = p, n += p.size();
+    return std::vector<Eigen::VectorXd>(static_cast<std::size_t>((1 << pyramid) - 1), row);
   }
 
   /// The descriptor cache key (besides the input's): it changes with every field above, and
