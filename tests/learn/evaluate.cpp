@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "kintraj/kinematics/mirror.hpp"
 #include "learn/synthetic_data.hpp"
 
 using namespace kintraj::learn;
@@ -134,4 +135,19 @@ TEST_CASE("cross-validation refuses a fold without training or test videos befor
   CHECK_THROWS_AS(cross_validate(d.videos, d.labels, d.classes, folds, small_params(), [&](std::size_t, std::size_t) { ++calls; }),
                   kintraj::invalid_argument);
   CHECK(calls == 0);
+}
+
+TEST_CASE("cross-validation hands each fold its training videos' groups, for mirror select", "[learn]") {
+  const auto d = synthetic_descriptors(4, 1, 8);
+  const auto folds = make_folds(protocol::parse("loso"), d.subjects, d.labels);
+  auto p = small_params();
+  p.mirror = mirror_copies::select;
+  p.mirror_parity = {kintraj::kinematics::mirror_parity<kintraj::kinematics::paper_descriptor>()};
+  const auto r = cross_validate(d.videos, d.labels, d.classes, folds, p, {}, true, d.subjects);
+  std::size_t said = 0;
+  for (const auto& n : r.notes) said += n.find("leave-one-group-out over 3 groups") != std::string::npos;
+  CHECK(said == folds.size());  // each fold of 4 subjects trains on 3
+  // without groups, select cannot run: the first failing fold's error, after all folds
+  CHECK_THROWS_WITH(cross_validate(d.videos, d.labels, d.classes, folds, p), Catch::Contains("needs the training videos' groups"));
+  CHECK_THROWS_WITH(cross_validate(d.videos, d.labels, d.classes, folds, p, {}, true, {"s"}), Catch::Contains("1 groups for 16 videos"));
 }

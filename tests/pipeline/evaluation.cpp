@@ -61,6 +61,12 @@ TEST_CASE("report_params records the settings in kintraj_gesture's order, as JSO
   CHECK(p[6].second == "\"0-3/4-7\"");
   CHECK(p[9].second == "2");
   CHECK(p[13].second == "7");
+  // mirror copies, when on or select, after the classifier's settings
+  c.mirror = learn::mirror_copies::select;
+  const auto m = pipeline::report_params("dense", c, s);
+  REQUIRE(m.size() == p.size() + 1);
+  CHECK(m[4].first == "mirror");
+  CHECK(m[4].second == "\"select\"");
 }
 
 TEST_CASE("evaluate is cross_validate on the folds with the report per video, or per (fold, video) for train:K", "[pipeline]") {

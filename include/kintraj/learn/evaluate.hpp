@@ -69,13 +69,18 @@ inline pooled_predictions pool(const cv_outcome& r, const std::vector<fold>& fol
 /// `progress(done, total)` (optional) is called after each fold, one call at a time, from the
 /// thread that finished it.  `predicted`/`scores` keep one result per video; `per_fold` keeps
 /// every fold's.  Throws `invalid_argument` if a fold has no training or no test video (before
-/// any fit), else the first failing fold's exception once all folds are done.
+/// any fit), else the first failing fold's exception once all folds are done.  `groups` (empty,
+/// or one per video: the subjects) are handed to each fold's `bow_classifier::fit` for its
+/// training videos: the groups of `classifier_params::mirror`'s select.
 inline cv_outcome cross_validate(const std::vector<video_features>& videos, const std::vector<int>& labels,
                                  const std::vector<std::string>& class_names, const std::vector<fold>& folds,
                                  const classifier_params& params,
-                                 const std::function<void(std::size_t, std::size_t)>& progress = {}, bool parallel = true) {
+                                 const std::function<void(std::size_t, std::size_t)>& progress = {}, bool parallel = true,
+                                 const std::vector<std::string>& groups = {}) {
   for (const auto& fo : folds)
     if (fo.train.empty() || fo.test.empty()) throw invalid_argument("fold '" + fo.name + "' has no training or no test video");
+  if (!groups.empty() && groups.size() != videos.size())
+    throw invalid_argument("cross_validate: " + std::to_string(groups.size()) + " groups for " + std::to_string(videos.size()) + " videos");
   struct fold_result {
     fold_outcome outcome;
     std::vector<std::vector<double>> scores;  // aligned with the fold's test
@@ -91,9 +96,13 @@ inline cv_outcome cross_validate(const std::vector<video_features>& videos, cons
     auto& r = results[static_cast<std::size_t>(j)];
     std::vector<const video_features*> train;
     std::vector<int> y;
-    for (std::size_t i : fo.train) train.push_back(&videos.at(i)), y.push_back(labels.at(i));
+    std::vector<std::string> g;
+    for (std::size_t i : fo.train) {
+      train.push_back(&videos.at(i)), y.push_back(labels.at(i));
+      if (!groups.empty()) g.push_back(groups[i]);
+    }
     bow_classifier model(params);
-    model.fit(train, y, class_names);
+    model.fit(train, y, class_names, g);
     r.fingerprint = model.fingerprint();
     r.chosen_c = model.chosen_c();
     for (const auto& n : model.notes()) r.notes.push_back("fold " + fo.name + ": " + n);

@@ -27,8 +27,8 @@ namespace kintraj::pipeline {
 /// The settings a report records (`classification_report::params`, JSON literals), in the
 /// order `kintraj_gesture` has always written them: the feature preset's name, the
 /// classifier's k, kernel (the one it trains: `learn::effective_kernel`) and encoding (with
-/// fisher, its components), the descriptor settings of `s`, the seed (k-means and folds,
-/// `c.codebook.seed`).
+/// fisher, its components; with mirror copies, their mode), the descriptor settings of `s`, the
+/// seed (k-means and folds, `c.codebook.seed`).
 inline std::vector<std::pair<std::string, std::string>> report_params(const std::string& preset, const learn::classifier_params& c,
                                                                       const feature_spec& s) {
   auto q = [](const std::string& x) { return "\"" + x + "\""; };
@@ -37,6 +37,7 @@ inline std::vector<std::pair<std::string, std::string>> report_params(const std:
                                                      {"kernel", q(learn::to_string(learn::effective_kernel(c)))},
                                                      {"encoding", q(bow::to_string(c.encoding))}};
   if (c.encoding == bow::assignment::fisher) r.emplace_back("components", std::to_string(c.mixture.k));
+  if (c.mirror != learn::mirror_copies::off) r.emplace_back("mirror", q(learn::to_string(c.mirror)));
   const std::vector<std::pair<std::string, std::string>> rest{
           {"window", std::to_string(s.window)},
           {"stride", std::to_string(s.stride)},
@@ -128,8 +129,8 @@ struct evaluation {
 
 /// Cross-validates `videos` on `folds` (`learn::make_folds` of `protocol`, made before any
 /// descriptor so that a protocol the data cannot serve fails early) with a classifier of `c`
-/// per fold, and reports it (`fold_report` with `params`, the report's protocol
-/// `protocol.spec`).  `progress(folds done, folds)` as `learn::cross_validate`.
+/// per fold (the subjects are the groups of mirror select), and reports it (`fold_report` with
+/// `params`, the report's protocol `protocol.spec`).  `progress(folds done, folds)` as `learn::cross_validate`.
 inline evaluation evaluate(const std::vector<learn::video_features>& videos, const std::vector<int>& labels,
                            const std::vector<std::string>& subjects, const std::vector<std::string>& classes,
                            const learn::protocol& protocol, std::vector<learn::fold> folds, const learn::classifier_params& c,
@@ -137,7 +138,7 @@ inline evaluation evaluate(const std::vector<learn::video_features>& videos, con
                            const std::function<void(std::size_t, std::size_t)>& progress = {}) {
   evaluation e;
   e.folds = std::move(folds);
-  e.outcome = learn::cross_validate(videos, labels, classes, e.folds, c, progress);
+  e.outcome = learn::cross_validate(videos, labels, classes, e.folds, c, progress, true, subjects);
   e.by_fold = reports_by_fold(protocol, e.folds);
   e.report = fold_report(e.outcome, e.folds, e.by_fold, labels, subjects, classes, protocol.spec, std::move(params));
   return e;
