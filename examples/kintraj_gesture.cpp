@@ -61,15 +61,6 @@ int extract(const options& o) {
   return s.failed > 0 ? 1 : 0;
 }
 
-
-/// The first of the models' notes (e.g. a codebook clamped to the descriptors there were),
-/// and how many more there are: usually one per fold and channel, all alike.
-void print_notes(const std::vector<std::string>& notes) {
-  if (!notes.empty())
-    std::fprintf(stderr, "kintraj_gesture: warning: %s%s\n", notes.front().c_str(),
-                 notes.size() > 1 ? (" (and " + std::to_string(notes.size() - 1) + " more such notes)").c_str() : "");
-}
-
 int eval(const options& o) {
   if (!o.report.empty() && fs::exists(o.report) && !fs::is_directory(o.report))
     throw file_error(o.report, "report folder: exists and is not a folder");
@@ -112,8 +103,9 @@ int train(const options& o) {
   std::vector<const learn::video_features*> v;
   for (const auto& x : d.videos) v.push_back(&x);
   learn::bow_classifier m(classifier(o));
-  m.fit(v, d.labels, d.classes);
-  for (const auto& n : m.notes()) std::fprintf(stderr, "kintraj_gesture: warning: %s\n", n.c_str());
+  m.fit(v, d.labels, d.classes, d.subjects);  // the subjects: the groups of --mirror select
+  for (const auto& n : m.notes())  // mirror select's choice is information, the others warnings
+    std::fprintf(stderr, "kintraj_gesture: %s%s\n", is_mirror_note(n) ? "" : "warning: ", n.c_str());
   // The tracking section says how the training videos were tracked: a tracks manifest's were
   // tracked elsewhere (kintraj_track, another tool), so its model has none (pipeline/model_file.hpp).
   const auto tracking = kind == io::manifest_kind::sequences ? std::optional(o.tracking) : std::nullopt;

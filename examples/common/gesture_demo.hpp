@@ -130,6 +130,7 @@ inline int demo(const demo_options& d) {
   params.emplace_back("seed_test", tp.uses_seed_test() ? "true" : "false");
   params.emplace_back("normalise", d.learning.desc.normalise ? "true" : "false");
   const auto e = pipeline::evaluate(videos, labels, subjects, classes, proto, std::move(folds), c, std::move(params));
+  print_notes(e.outcome.notes);
   std::printf("\n");
   learn::print_report(stdout, e.report);
 
@@ -217,6 +218,7 @@ inline void add_demo_options(CLI::App& c, demo_options& d, demo_texts& t) {
   c.add_option("--components", d.learning.components, "Gaussians per channel of --encoding fisher")->check(cli::integer(1, 100000));
   c.add_option("--kernel", d.learning.kernel, "SVM kernel")->check(kernel_validator());
   c.add_option("--codebook", d.learning.codebook, "Codebook size k (words)")->check(cli::integer(1, 1000000));
+  add_mirror_option(c, d.learning);
   c.add_option("--step", d.learning.desc.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
   c.add_option("--sigma", d.learning.desc.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
   c.add_option("--features", d.learning.desc.features, "Per-window features, comma-separated: kin, tshape")

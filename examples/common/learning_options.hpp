@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdio>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -61,6 +62,7 @@ struct options {
   pipeline::shard_spec shard{};
   int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));  ///< videos at a time
   std::string gestures, kernel = "chi2", encoding = "soft", c_grid;  // encoding: the dense preset's
+  std::string mirror = "off";  ///< mirror copies of the training videos (learn::mirror_copies)
   int codebook = 250;
   int components = 16;  ///< --encoding fisher: Gaussians per channel
   unsigned seed = 1;
@@ -73,6 +75,16 @@ struct options {
   cli::sequence_texts seq;  ///< --camera, --sensor, --sensor-fps: sequence folders without camera.yaml
 };
 
+/// The descriptors' mirror parity (pipeline::feature_spec::mirror_parity) for --mirror; throws
+/// `invalid_argument` naming the option when the features have none.
+inline std::vector<Eigen::VectorXd> mirror_parity(const options& o) {
+  const auto p = o.desc.mirror_parity();
+  if (!p)
+    throw invalid_argument("--mirror " + o.mirror + ": the descriptors (--features " + o.desc.features + ", --channels " + o.desc.channels +
+                           ") have no mirror image; it needs camera-frame features (kin, tshape) on one channel");
+  return *p;
+}
+
 /// The bag-of-words classifier `o` describes (codebook, kernel, encoding, C grid, channel weights).
 inline learn::classifier_params classifier(const options& o) {
   learn::classifier_params p;
@@ -82,11 +94,31 @@ inline learn::classifier_params classifier(const options& o) {
   p.encoding = bow::assignment_from_string(o.encoding);
   p.mixture.k = o.components;
   p.channel_weights = o.desc.channel_weights();  // a pyramid's cells weigh as one channel
+  p.mirror = learn::mirror_copies_from_string(o.mirror);
+  if (p.mirror != learn::mirror_copies::off) p.mirror_parity = mirror_parity(o);
   if (!o.c_grid.empty()) {
     p.c_grid.clear();
     for (const auto& c : split(o.c_grid, ',')) p.c_grid.push_back(number("--C", c));
   }
   return p;
+}
+
+/// True for a note of learn::bow_classifier's mirror select (its choice, or why it could not run).
+inline bool is_mirror_note(const std::string& n) {
+  return n.rfind("mirror copies ", 0) == 0 || n.find(": mirror copies ") != std::string::npos;
+}
+
+/// The folds' choices of --mirror select, one line each; of the other notes (e.g. a codebook
+/// clamped to the descriptors there were) the first, and how many more there are: usually one
+/// per fold and channel, all alike.
+inline void print_notes(const std::vector<std::string>& notes) {
+  std::vector<std::string> warnings;
+  for (const auto& n : notes)
+    if (is_mirror_note(n)) std::fprintf(stderr, "kintraj_gesture: %s\n", n.c_str());
+    else warnings.push_back(n);
+  if (!warnings.empty())
+    std::fprintf(stderr, "kintraj_gesture: warning: %s%s\n", warnings.front().c_str(),
+                 warnings.size() > 1 ? (" (and " + std::to_string(warnings.size() - 1) + " more such notes)").c_str() : "");
 }
 
 /// The option texts applied after parsing (their order matters: the feature preset first).
@@ -130,6 +162,14 @@ inline CLI::Validator kernel_validator() {
 /// The validator of --protocol (learn::protocol::parse).
 inline CLI::Validator protocol_validator() {
   return cli::parsed_by(learn::protocol::parse, "{loso,kfold:K,subjects:a+b,train:K}");
+}
+
+/// --mirror off|on|select (learn::classifier_params::mirror).
+inline void add_mirror_option(CLI::App& c, options& o) {
+  c.add_option("--mirror", o.mirror,
+               "Mirror copies of the training videos, for left-handed people: off, on, or select (on where a "
+               "leave-one-subject-out inside the training videos scores higher); camera-frame features on one channel only")
+      ->check(cli::one_of({"off", "on", "select"}));
 }
 
 /// The options of the kinematic words and the classifier (eval, train, predict); extract
@@ -183,6 +223,7 @@ inline void add_learning_options(CLI::App& c, options& o, option_texts& t, bool 
           },
           "C1,C2,..."));
   c.add_option("--codebook", o.codebook, "Codebook size k (words)")->check(cli::integer(1, 1000000));
+  add_mirror_option(c, o);
   c.add_option("--seed", o.seed, "Seed of k-means and of the folds")->check(cli::integer(0, 4294967295LL));
   c.add_option("--step", o.desc.kin.step_m, "Resampling step along the trajectory, metres")->check(cli::positive());
   c.add_option("--sigma", o.desc.kin.smoothing_sigma_frames, "Smoothing, frames")->check(cli::non_negative());
@@ -217,6 +258,7 @@ inline void finish_learning_options(const CLI::App& c, options& o, const option_
     if (c.get_name() != "predict") cli::apply_tracking_options(t.tracking, o.tracking);
     o.strict = cli::on_off(t.strict);
     o.desc.normalise = cli::on_off(t.normalise);
+    if (o.mirror != "off") (void)mirror_parity(o);  // the features must have a mirror image
   } catch (const invalid_argument& e) {
     throw cli::usage_error(e.what());
   }

@@ -27,6 +27,7 @@ from ._kintraj import (  # noqa: F401  (the public API)
     descriptors,
     extract_video,
     extraction_settings,
+    mirror_parity,
     pyramid_descriptors,
     shape_descriptors,
     read_camera,
@@ -62,7 +63,7 @@ def read_sequence(folder, camera=None, sensor=None, fps=None):
 
 __all__ = [
     "DESCRIPTOR_COLUMNS", "FLOW_PRESETS", "BowClassifier", "Camera", "FileError", "Frame",
-    "KinematicParams", "Sequence", "Trajectory", "descriptors", "extract_video", "extraction_settings",
+    "KinematicParams", "Sequence", "Trajectory", "descriptors", "extract_video", "extraction_settings", "mirror_parity",
     "pyramid_descriptors", "shape_descriptors",
     "read_camera", "read_extracted", "read_frame", "read_image", "read_sequence", "run_opencv_on_openmp", "scene_flow", "track",
     "write_camera",

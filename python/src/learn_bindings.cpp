@@ -24,6 +24,7 @@
 #include "kintraj/kinematics/body_frame.hpp"
 #include "kintraj/kinematics/path.hpp"
 #include "kintraj/learn/bow_classifier.hpp"
+#include "kintraj/pipeline/feature_spec.hpp"
 
 namespace kintraj::python {
 namespace {
@@ -109,7 +110,7 @@ class py_classifier {
 
   /// labels: ints in [0, C) or strings; class_names: C names (default: the sorted distinct
   /// string labels, or "0".."C-1" for ints).
-  void fit(const py::object& videos_obj, const py::object& labels_obj, const py::object& names_obj) {
+  void fit(const py::object& videos_obj, const py::object& labels_obj, const py::object& names_obj, const py::object& groups_obj) {
     std::vector<learn::video_features> videos = videos_of(videos_obj, "BowClassifier.fit");
     if (videos.empty()) throw invalid_argument("BowClassifier.fit: no videos");
     const py::list labels_list = py::list(labels_obj);
@@ -160,11 +161,18 @@ class py_classifier {
       throw invalid_argument("BowClassifier.fit: the labels hold one class; a classifier needs at least two");
     std::vector<Eigen::Index> cols;
     check_shapes(videos, videos.front().channels.size(), cols, "BowClassifier.fit");
+    std::vector<std::string> groups;
+    if (!groups_obj.is_none()) {
+      for (const py::handle g : groups_obj) groups.push_back(py::str(g).cast<std::string>());  // subject names or numbers
+      if (groups.size() != videos.size())
+        throw invalid_argument("BowClassifier.fit: " + std::to_string(videos.size()) + " videos but " + std::to_string(groups.size()) +
+                               " groups");
+    }
     std::vector<const learn::video_features*> ptrs;
     for (const auto& v : videos) ptrs.push_back(&v);
     py::gil_scoped_release nogil;
     const std::unique_lock<std::shared_mutex> lock(mutex_);
-    model_.fit(ptrs, labels, std::move(names));
+    model_.fit(ptrs, labels, std::move(names), groups);
   }
 
   /// (n, C) SVM decision values and the predicted class indices.
@@ -234,6 +242,24 @@ void bind_learn(py::module_& m) {
   m.attr("DESCRIPTOR_COLUMNS") = py::make_tuple("speed_mean", "speed_std", "angle_mean", "angle_std", "curvature_mean",
                                                 "curvature_std", "torsion_mean", "torsion_std");
 
+  m.def("mirror_parity",
+        [](const std::string& features, const std::string& channels, int pyramid) -> py::object {
+          pipeline::feature_spec s;
+          s.features = features;
+          s.channels = channels;
+          if (pyramid < 1 || pyramid > 4) throw invalid_argument("mirror_parity: pyramid must be 1 to 4 levels");
+          s.pyramid = pyramid;
+          const auto p = s.mirror_parity();
+          if (!p) return py::none();
+          py::list out;
+          for (const auto& v : *p) out.append(to_array(Eigen::MatrixXd(v.transpose())).attr("reshape")(-1));
+          return out;
+        },
+        "features"_a = "kin,tshape", "channels"_a = "all", "pyramid"_a = 1,
+        "Per channel of those descriptors, the sign (+1 or -1) of each column on the mirror image of the tracks "
+        "(pipeline::feature_spec::mirror_parity), for BowClassifier(mirror=..., mirror_parity=...); None for body-frame "
+        "features or several channels.");
+
   m.def("descriptors",
         [](const py::object& tracks_obj, const kinematic_params& k, int window, int stride, int min_points, double depth_sigma) {
           if (window < 0 || (window > 0 && stride < 1)) throw invalid_argument("descriptors: need window >= 0 and stride >= 1");
@@ -297,8 +323,17 @@ void bind_learn(py::module_& m) {
                             "is chosen by cross-validation inside the training set.")
       .def(py::init([](int k, const std::string& kernel, const std::string& encoding, double soft_sigma, std::vector<double> c_grid,
                        int inner_folds, bool balanced, std::uint64_t seed, int restarts, int max_iterations, Eigen::Index max_samples,
-                       int components) {
+                       int components, const std::string& mirror, const py::object& mirror_parity) {
              learn::classifier_params p;
+             p.mirror = learn::mirror_copies_from_string(mirror);
+             if (!mirror_parity.is_none())
+               for (const py::handle c : mirror_parity) {  // one 1-D array of +-1 per channel
+                 const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(c);
+                 if (!a || a.ndim() != 1) throw invalid_argument("BowClassifier: mirror_parity must be a list of 1-D arrays, one per channel");
+                 p.mirror_parity.emplace_back(Eigen::Map<const Eigen::VectorXd>(a.data(), a.shape(0)));
+               }
+             if (p.mirror != learn::mirror_copies::off && p.mirror_parity.empty())
+               throw invalid_argument("BowClassifier: mirror '" + mirror + "' needs mirror_parity (kintraj.mirror_parity(...))");
              p.codebook.k = k;
              p.codebook.seed = seed;
              p.codebook.restarts = restarts;
@@ -321,13 +356,16 @@ void bind_learn(py::module_& m) {
            }),
            "k"_a = 250, "kernel"_a = "chi2", "encoding"_a = "hard", "soft_sigma"_a = 1.0,
            "c_grid"_a = std::vector<double>{0.1, 1, 10, 100, 1000}, "inner_folds"_a = 3, "balanced"_a = true, "seed"_a = 1,
-           "restarts"_a = 3, "max_iterations"_a = 100, "max_samples"_a = 100000, "components"_a = 16)
-      .def("fit", [](py::object self, const py::object& videos, const py::object& labels, const py::object& names) {
-             self.cast<py_classifier&>().fit(videos, labels, names);
+           "restarts"_a = 3, "max_iterations"_a = 100, "max_samples"_a = 100000, "components"_a = 16, "mirror"_a = "off",
+           "mirror_parity"_a = py::none())
+      .def("fit", [](py::object self, const py::object& videos, const py::object& labels, const py::object& names,
+                     const py::object& groups) {
+             self.cast<py_classifier&>().fit(videos, labels, names, groups);
              return self;
-           }, "videos"_a, "labels"_a, "class_names"_a = py::none(),
+           }, "videos"_a, "labels"_a, "class_names"_a = py::none(), "groups"_a = py::none(),
            "Fits on per-video descriptor arrays (each (n_i, d), or a list of channel arrays).  labels: ints in [0, C) or "
-           "strings (class_names default to their sorted distinct values).  Returns self.")
+           "strings (class_names default to their sorted distinct values).  groups: one per video (the subjects), "
+           "needed by mirror='select'.  Returns self.")
       .def("decision_function", [](const py_classifier& c, const py::object& v) { return to_array(c.scores(v).first); }, "videos"_a,
            "(n, C) SVM decision values, columns in class_names order.")
       .def("predict", [](const py_classifier& c, const py::object& v) {
@@ -349,6 +387,10 @@ void bind_learn(py::module_& m) {
            }, "video"_a, "The kernel-ready (1, total words) feature vector of one video.")
       .def_property_readonly("class_names", [](const py_classifier& c) { return c.read([](const auto& m) { return m.class_names(); }); })
       .def_property_readonly("chosen_c", [](const py_classifier& c) { return c.read([](const auto& m) { return m.chosen_c(); }); })
+      .def_property_readonly("mirrored", [](const py_classifier& c) { return c.read([](const auto& m) { return m.mirrored(); }); },
+                             "True when the last fit trained on the mirror images too (mirror 'on', or 'select' chose them).")
+      .def_property_readonly("notes", [](const py_classifier& c) { return c.read([](const auto& m) { return m.notes(); }); },
+                             "What the last fit had to change or chose (a clamped codebook, mirror select's choice).")
       .def_property_readonly("channel_count", [](const py_classifier& c) { return c.read([](const auto& m) { return m.channel_count(); }); })
       .def_property_readonly("fingerprint", [](const py_classifier& c) { return c.read([](const auto& m) { return m.fingerprint(); }); },
                              "FNV-1a hash of every fitted number: equal fingerprints mean equal models.")

@@ -150,3 +150,51 @@ def test_threads_predict_and_refit_one_model_safely():
     for r in results:
         np.testing.assert_array_equal(r, expected)
     assert model.fingerprint == fingerprint
+
+
+def test_mirror_copies_teach_the_other_hand_and_select_reads_the_groups():
+    # 2-D descriptors whose x a mirror negates: class "a" of a left-handed person sits where no
+    # right-handed class does.
+    rng = np.random.default_rng(5)
+    centres = {"a": (1.0, 0.0), "b": (0.0, 1.0), "c": (0.0, -1.0)}
+
+    def person(left, n=3):
+        X, y = [], []
+        for name, (cx, cy) in centres.items():
+            for _ in range(n):
+                X.append(np.c_[(-cx if left else cx) + 0.15 * rng.standard_normal(25), cy + 0.15 * rng.standard_normal(25)])
+                y.append(name)
+        return X, y
+
+    parity = [np.array([-1.0, 1.0])]
+    train = [person(False) for _ in range(3)]
+    X = sum((p[0] for p in train), [])
+    y = sum((p[1] for p in train), [])
+    Xl, yl = person(True)
+    kw = dict(k=8, encoding="soft", c_grid=[1.0, 100.0], seed=3, restarts=1)
+    on = kintraj.BowClassifier(mirror="on", mirror_parity=parity, **kw).fit(X, y)
+    off = kintraj.BowClassifier(**kw).fit(X, y)
+    assert on.mirrored and not off.mirrored
+    right = lambda m: sum(m.class_names[i] == t for i, t in zip(m.predict(Xl), yl))
+    assert right(on) == 9 and right(off) <= 6
+    # select: one left-handed person among four; the groups are the subjects
+    groups = ["r0"] * 9 + ["r1"] * 9 + ["r2"] * 9 + ["l"] * 9
+    sel = kintraj.BowClassifier(mirror="select", mirror_parity=parity, **kw).fit(X + Xl, y + yl, groups=groups)
+    assert sel.mirrored
+    assert sel.notes[-1].startswith("mirror copies on: leave-one-group-out over 4 groups")
+    with pytest.raises(ValueError, match="needs the training videos' groups"):
+        kintraj.BowClassifier(mirror="select", mirror_parity=parity, **kw).fit(X, y)
+    with pytest.raises(ValueError, match="needs mirror_parity"):
+        kintraj.BowClassifier(mirror="on")
+    with pytest.raises(ValueError, match="unknown mirror mode"):
+        kintraj.BowClassifier(mirror="both", mirror_parity=parity)
+
+
+def test_mirror_parity_of_the_dense_descriptor():
+    p = kintraj.mirror_parity()
+    assert len(p) == 1 and p[0].shape == (23,)
+    negated = set(np.flatnonzero(p[0] < 0))
+    assert negated == {6, 8, 11, 14, 17, 20}   # the torsion mean; the x of the five shape steps
+    assert len(kintraj.mirror_parity("kin", pyramid=2)) == 3
+    assert kintraj.mirror_parity("kin,shape") is None
+    assert kintraj.mirror_parity("kin", channels="0-3/4-7") is None

@@ -154,3 +154,27 @@ run_fails("1 of 48 videos failed \\(--strict on; no model written\\): [^\n]*p2_w
 if(EXISTS "${WORK}/broken_strict.yml")
   message(FATAL_ERROR "train --strict on wrote a model although a video failed")
 endif()
+
+# --mirror select: each fold chooses the mirror copies by leave-one-subject-out over its own
+# training subjects (3 of the 4) and says so; the report records the mode; train chooses over all
+# 4; body-frame features have no mirror image and are refused before any work.
+run_ok(eval --dataset "${WORK}/data/manifest.csv" --protocol loso --codebook 8 --C 10 --mirror select --report "${WORK}/mirror")
+string(REGEX MATCHALL "kintraj_gesture: fold [^:\n]+: mirror copies (on|off): leave-one-group-out over 3 groups scored" _chosen "${ERR}")
+list(LENGTH _chosen _n)
+if(NOT _n EQUAL 4)
+  message(FATAL_ERROR "eval --mirror select: expected 4 folds' choices, got ${_n}:\n${ERR}")
+endif()
+file(READ "${WORK}/mirror/report.json" _report)
+if(NOT _report MATCHES "\"mirror\": *\"select\"")
+  message(FATAL_ERROR "report.json does not record --mirror select:\n${_report}")
+endif()
+run_ok(train --dataset "${WORK}/data/manifest.csv" --codebook 8 --C 10 --mirror select --model "${WORK}/mirror.yml")
+if(NOT ERR MATCHES "mirror copies (on|off): leave-one-group-out over 4 groups scored")
+  message(FATAL_ERROR "train --mirror select did not say its choice:\n${ERR}")
+endif()
+file(READ "${WORK}/mirror.yml" _model)
+if(NOT _model MATCHES "mirror_copies: [01]")
+  message(FATAL_ERROR "the model file does not record the mirror copies")
+endif()
+run_fails("--mirror on: the descriptors \\(--features bkin,pos,disp,shape, --channels 0-3/4-7/8-11/12-19\\) have no mirror image"
+          eval --dataset "${WORK}/data/manifest.csv" --feature-preset skeleton --mirror on)
