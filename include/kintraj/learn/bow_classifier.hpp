@@ -461,28 +461,26 @@ class bow_classifier {
     return best_c;
   }
 
-  /// Mirror select's inner leave-one-group-out: the mean over groups of the accuracy on a
-  /// group's videos of a whole classifier (codebook, C search, SVM) fitted on the other groups'
-  /// videos with mirror copies `mode`.
+  /// Mirror select's inner leave-one-group-out (`make_folds`' loso, the groups as subjects): the
+  /// mean over groups of the accuracy on a group's videos of a whole classifier (codebook, C
+  /// search, SVM) fitted on the other groups' videos with mirror copies `mode`.
   double group_accuracy(const std::vector<const video_features*>& videos, const std::vector<int>& labels,
                         const std::vector<std::string>& groups, mirror_copies mode) const {
     classifier_params p = params_;
     p.mirror = mode;
-    const std::set<std::string> distinct(groups.begin(), groups.end());
+    const auto folds = make_folds(protocol{}, groups, labels);  // protocol{}: loso
     double sum = 0;
-    for (const auto& g : distinct) {
+    for (const auto& f : folds) {
       std::vector<const video_features*> train;
       std::vector<int> y;
-      for (std::size_t i = 0; i < videos.size(); ++i)
-        if (groups[i] != g) train.push_back(videos[i]), y.push_back(labels[i]);
+      for (std::size_t i : f.train) train.push_back(videos[i]), y.push_back(labels[i]);
       bow_classifier inner(p);
       inner.fit(train, y, classes_);
-      std::size_t right = 0, n = 0;
-      for (std::size_t i = 0; i < videos.size(); ++i)
-        if (groups[i] == g) right += inner.predict(*videos[i]).label == labels[i], ++n;
-      sum += static_cast<double>(right) / static_cast<double>(n);
+      std::size_t right = 0;
+      for (std::size_t i : f.test) right += inner.predict(*videos[i]).label == labels[i];
+      sum += static_cast<double>(right) / static_cast<double>(f.test.size());
     }
-    return sum / static_cast<double>(distinct.size());
+    return sum / static_cast<double>(folds.size());
   }
 
   // Mirror on or select: one parity per channel, of each channel's width, entries +-1.
