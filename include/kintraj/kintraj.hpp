@@ -33,6 +33,7 @@
 #include "kintraj/flow/linearisation.hpp"
 #include "kintraj/flow/lorentzian.hpp"
 #include "kintraj/flow/motion_region.hpp"
+#include "kintraj/flow/occlusion.hpp"
 #include "kintraj/flow/pyramid.hpp"
 #include "kintraj/flow/rigid_flow.hpp"
 #include "kintraj/flow/scene_flow_energy.hpp"
