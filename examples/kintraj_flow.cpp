@@ -43,10 +43,11 @@ kintraj::pinhole_camera<double> parse_intrinsics(const std::string& s, double sc
 }
 
 struct arguments {
-  std::string rgb1, depth1, rgb2, depth2, camera, intrinsics, out, optical_flow, visualize;
+  std::string rgb1, depth1, rgb2, depth2, camera, intrinsics, out, optical_flow, visualize, occlusion_mask;
   double depth_scale = 1000;
   std::string flow_preset = "balanced";
   bool timing = false;
+  bool occlusion_fill = false;
 };
 
 }  // namespace
@@ -78,6 +79,11 @@ int main(int argc, char** argv) {
   app.add_option("--visualize", a.visualize, "A picture: vx, vy, vz and the colour-coded image-plane flow (PNG)");
   namespace kf = kintraj::flow;
   cli::add_flow_preset(app, a.flow_preset);
+  app.add_flag("--occlusion-fill", a.occlusion_fill,
+               "Also solve t+1 -> t; where the two flows disagree (occlusions, outliers) take the flow of the "
+               "consistent pixels at the same depth nearby (twice the time; docs/scene_flow.md, \"Occlusions\")");
+  app.add_option("--occlusion-mask", a.occlusion_mask,
+                 "Write the forward-backward check as an 8-bit PNG (255: inconsistent); solves t+1 -> t too");
   app.add_flag("--timing", a.timing, "Print the time of each stage");
   return cli::run(app, argc, argv, {{"--preset", "--flow-preset"}}, [&] {
     if (a.camera.empty() && a.intrinsics.empty())
@@ -91,8 +97,9 @@ int main(int argc, char** argv) {
     kintraj::io::check_output_path(a.out, standard_output::allowed);
     if (!a.optical_flow.empty()) kintraj::io::check_output_path(a.optical_flow, standard_output::allowed);
     if (!a.visualize.empty()) kintraj::io::check_output_path(a.visualize, standard_output::refused);
+    if (!a.occlusion_mask.empty()) kintraj::io::check_output_path(a.occlusion_mask, standard_output::refused);
     std::vector<fs::path> outputs, inputs;
-    for (const std::string* p : {&a.out, &a.optical_flow, &a.visualize})
+    for (const std::string* p : {&a.out, &a.optical_flow, &a.visualize, &a.occlusion_mask})
       if (!p->empty()) outputs.emplace_back(*p);
     for (const std::string* p : {&a.rgb1, &a.depth1, &a.rgb2, &a.depth2, &a.camera})
       if (!p->empty()) inputs.emplace_back(*p);
@@ -112,12 +119,21 @@ int main(int argc, char** argv) {
     const double read_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
 
     auto solver = kintraj::flow::make_solver(preset);
-    const kintraj::scene_flow_field v = solver.solve(f1, f2);
+    kintraj::scene_flow_field v;
+    kintraj::image<std::uint8_t> inconsistent;
+    const auto t_solve = clock::now();
+    v = solver.solve(f1, f2);
+    if (a.occlusion_fill || !a.occlusion_mask.empty()) {  // as kf::solve_with_occlusion_fill does
+      inconsistent = kf::forward_backward_check(v, f1, solver.solve(f2, f1), f2);
+      if (a.occlusion_fill) v = kf::fill_inconsistent(v, inconsistent, f1.depth_m);
+    }
+    const double solve_all_ms = std::chrono::duration<double, std::milli>(clock::now() - t_solve).count();
 
     const auto t_out = clock::now();
     kintraj::io::write_pfm(a.out, v);
     const kintraj::optical_flow_field of = kintraj::to_optical_flow(v, f1.depth_m, cam);
     if (!a.optical_flow.empty()) kintraj::io::write_flo(a.optical_flow, of);
+    if (!a.occlusion_mask.empty()) kintraj::io::write_image_file(a.occlusion_mask, kintraj::as_mat(inconsistent));
     if (!a.visualize.empty()) {
       const cv::Mat panel = kintraj::scene_flow_panel(v, of);
       kintraj::io::write_image_file(a.visualize, panel);
@@ -131,6 +147,9 @@ int main(int argc, char** argv) {
       std::fprintf(streamed ? stderr : stdout, "read %.1f ms, pyramid %.1f ms, matching %.1f ms, solve %.1f ms, output %.1f ms (%s, %dx%d, %d levels)\n",
                   read_ms, r.pyramid_ms, r.matching_ms, r.solve_ms, out_ms, kintraj::flow::to_string(preset),
                   f1.width(), f1.height(), r.levels);
+      if (!inconsistent.empty())
+        std::fprintf(streamed ? stderr : stdout, "(the stages of the last solve, t+1 -> t; all solves, check and fill %.1f ms)\n",
+                     solve_all_ms);
     }
     return 0;
   });

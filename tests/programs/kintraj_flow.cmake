@@ -63,6 +63,11 @@ if(TARGET kintraj_flow)
                     ARGS ${_tiny} ${_tiny_depths} --out ${_kf_dir}/bad.pfm --visualize -)
   kintraj_flow_test(two_outputs_dash FAIL REGEX "-: is the same file as the output '-'"
                     ARGS ${_tiny} ${_tiny_depths} --out - --optical-flow -)
+  kintraj_flow_test(occlusion_mask_dash FAIL REGEX "^kintraj_flow: -: standard output is not available"
+                    ARGS ${_tiny} ${_tiny_depths} --out ${_kf_dir}/bad.pfm --occlusion-mask -)
+  kintraj_flow_test(occlusion_fill_tiny ARGS ${_tiny} ${_tiny_depths} --out ${_kf_dir}/tiny_filled.pfm --occlusion-fill
+                    --occlusion-mask ${_kf_dir}/tiny_mask.png --timing FILES ${_kf_dir}/tiny_filled.pfm ${_kf_dir}/tiny_mask.png
+                    STDOUT "all solves, check and fill .* ms")
   kintraj_flow_test(out_is_input FAIL REGEX "input_rgb.png: is the same file as the input"
                     ARGS --rgb1 ${_kf_dir}/input_rgb.png --rgb2 ${_kf_data}/tiny_rgb.png --intrinsics 40,40,15.5,11.5
                     ${_tiny_depths} --out ${_kf_dir}/input_rgb.png)
