@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/video/tracking.hpp>
 #if defined(KINTRAJ_HAVE_OPTFLOW)
 #include <opencv2/optflow.hpp>
@@ -48,6 +49,24 @@ int evaluate(const fs::path& dir, int repeat) {
                   kintraj::io::read_pfm(dir / "gt_scene_flow.pfm"), kintraj::io::read_flo(dir / "gt_optical_flow.flo"),
                   kintraj::to_image<std::uint8_t>(kintraj::io::read_image_file(dir / "gt_mask.png"))};
     sets.push_back({"Middlebury Teddy", {std::move(p)}});
+  }
+  // Middlebury's own masks, when the original files are there: every pixel with a true
+  // disparity (all.png), so the occluded ones (not in nonocc.png) are scored too.
+  kintraj::image<std::uint8_t> teddy_occluded;
+  if (const fs::path all = dir / "original" / "all.png", nonocc = dir / "original" / "nonocc.png";
+      fs::exists(all) && fs::exists(nonocc)) {
+    scored_pair p = sets.front().second.front();
+    const cv::Mat a = cv::imread(all.string(), cv::IMREAD_GRAYSCALE), n = cv::imread(nonocc.string(), cv::IMREAD_GRAYSCALE);
+    if (a.cols != p.t.width() || a.rows != p.t.height() || n.size() != a.size())
+      throw kintraj::file_error(all, "the masks do not match the frames' size (or could not be read)");
+    teddy_occluded = kintraj::image<std::uint8_t>(p.t.width(), p.t.height(), std::uint8_t{0});
+    for (int y = 0; y < p.t.height(); ++y)
+      for (int x = 0; x < p.t.width(); ++x) {
+        const bool scored = a.at<std::uint8_t>(y, x) == 255 && p.gt.valid(x, y) && std::isfinite(p.t.depth_m(x, y));
+        p.mask(x, y) = scored ? 255 : 0;
+        teddy_occluded(x, y) = scored && n.at<std::uint8_t>(y, x) != 255 ? 255 : 0;
+      }
+    sets.push_back({"Middlebury Teddy, every pixel with a true disparity (original/all.png: occluded pixels scored too)", {std::move(p)}});
   }
 #if defined(KINTRAJ_HAVE_RGBD)
   if (const fs::path tum = (dir / "..").lexically_normal() / "tum-fr2-desk-pair"; fs::exists(tum / "rgb1.png")) {
@@ -94,6 +113,13 @@ int evaluate(const fs::path& dir, int repeat) {
   for (const auto p : {kf::preset::fast, kf::preset::realtime, kf::preset::balanced, kf::preset::accurate})
     methods.push_back({std::string("kintraj ") + kf::to_string(p),
                        [p](const kintraj::rgbd_frame& a, const kintraj::rgbd_frame& b) { return kf::estimate_scene_flow(a, b, p); }});
+  // The forward-backward check and the depth-guided fill (flow/occlusion.hpp): twice the solves.
+  for (const auto p : {kf::preset::realtime, kf::preset::balanced})
+    methods.push_back({std::string("kintraj ") + kf::to_string(p) + " + occlusion fill",
+                       [p](const kintraj::rgbd_frame& a, const kintraj::rgbd_frame& b) {
+                         auto solver = kf::make_solver(p);
+                         return kf::solve_with_occlusion_fill(solver, a, b).flow;
+                       }});
   auto lifted = [](std::function<void(const cv::Mat&, const cv::Mat&, cv::Mat&)> of) -> run_fn {
     return [of](const kintraj::rgbd_frame& a, const kintraj::rgbd_frame& b) {
       cv::Mat f;
@@ -146,6 +172,26 @@ int evaluate(const fs::path& dir, int repeat) {
                   s.rms_of_px, s.mean_of_px, s.p99_of_px, s.aae_deg, s.rms_vz_mm, 100 * s.outliers_5cm, 100 * s.density,
                   ms[ms.size() / 2]);
       std::fflush(stdout);
+    }
+  }
+  if (!teddy_occluded.empty()) {
+    // How well the check finds Middlebury's true occlusions (all.png minus nonocc.png).
+    const scored_pair& p = sets.front().second.front();
+    std::printf("\nForward-backward check on Teddy against Middlebury's occlusion masks\n\n");
+    std::printf("| preset | occluded | flagged | precision | recall |\n|---|---|---|---|---|\n");
+    for (const auto pre : {kf::preset::realtime, kf::preset::balanced}) {
+      auto solver = kf::make_solver(pre);
+      const auto r = kf::solve_with_occlusion_fill(solver, p.t, p.t1);
+      long truth = 0, flagged = 0, hit = 0, scored = 0;
+      const auto& every = sets[1].second.front().mask;
+      for (int y = 0; y < p.t.height(); ++y)
+        for (int x = 0; x < p.t.width(); ++x) {
+          if (!every(x, y)) continue;
+          const bool o = teddy_occluded(x, y) != 0, f = r.inconsistent(x, y) != 0;
+          ++scored, truth += o, flagged += f, hit += o && f;
+        }
+      std::printf("| kintraj %s | %.2f%% | %.2f%% | %.1f%% | %.1f%% |\n", kf::to_string(pre), 100.0 * truth / scored,
+                  100.0 * flagged / scored, flagged ? 100.0 * hit / flagged : 0.0, truth ? 100.0 * hit / truth : 0.0);
     }
   }
   return 0;
