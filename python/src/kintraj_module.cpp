@@ -31,6 +31,7 @@
 #include "kintraj/core/rgbd_frame.hpp"
 #include "kintraj/core/trajectory.hpp"
 #include "kintraj/flow/estimate_scene_flow.hpp"
+#include "kintraj/flow/occlusion.hpp"
 #include "kintraj/io/camera_io.hpp"
 #include "kintraj/io/frame_io.hpp"
 #include "kintraj/io/sequence.hpp"
@@ -229,12 +230,17 @@ struct py_sequence {
 
 /// The scene flow from `t` to `t1` as (H, W, 3) float32 metres per frame (vx, vy, vz; NaN =
 /// no estimate).  The solver stores three planes, so the result is one interleaving copy.
-py::array_t<float> scene_flow(const py_frame& t, const py_frame& t1, const std::string& preset) {
+py::array_t<float> scene_flow(const py_frame& t, const py_frame& t1, const std::string& preset, bool occlusion_fill) {
   const flow::preset p = flow::preset_from_string(preset);
   scene_flow_field v;
   {
     py::gil_scoped_release nogil;
-    v = flow::estimate_scene_flow(t.frame, t1.frame, p);
+    if (occlusion_fill) {
+      auto solver = flow::make_solver(p);
+      v = flow::solve_with_occlusion_fill(solver, t.frame, t1.frame).flow;
+    } else {
+      v = flow::estimate_scene_flow(t.frame, t1.frame, p);
+    }
   }
   const auto h = static_cast<py::ssize_t>(v.height()), w = static_cast<py::ssize_t>(v.width());
   py::array_t<float> out({h, w, py::ssize_t(3)});
@@ -434,9 +440,12 @@ void bind_core(py::module_& m) {
         return "<kintraj.Sequence " + s.sequence.folder().string() + ", " + std::to_string(s.sequence.size()) + " frames>";
       });
 
-  m.def("scene_flow", &scene_flow, "frame_t"_a, "frame_t1"_a, "preset"_a = "balanced",
+  m.def("scene_flow", &scene_flow, "frame_t"_a, "frame_t1"_a, "preset"_a = "balanced", py::kw_only(), "occlusion_fill"_a = false,
         "The scene flow from frame_t to frame_t1 as an (H, W, 3) float32 array of (vx, vy, vz) metres per frame in the "
-        "camera frame of frame_t; NaN where there is no estimate.  preset: fast, realtime, balanced or accurate.");
+        "camera frame of frame_t; NaN where there is no estimate.  preset: fast, realtime, balanced or accurate.  "
+        "occlusion_fill: also solve frame_t1 -> frame_t and give the pixels where the two flows disagree (occlusions, "
+        "outliers) the flow of the consistent pixels at their depth nearby (twice the time; docs/scene_flow.md, "
+        "\"Occlusions\").");
   m.def("run_opencv_on_openmp", &kintraj::run_opencv_on_openmp,
         "Puts OpenCV's parallel loops (DIS, resize, SIFT, ...) on OpenMP's threads, the pool the solver and the tracker "
         "run on; True if done, False in a build without OpenMP.  Process-wide: call it once, before other work and "

@@ -52,6 +52,30 @@ def test_teddy_meets_the_cpp_tests_bar_against_ground_truth(teddy_dir, teddy, te
     assert np.mean(np.sign(est[has, 0]) == np.sign(gt[scored][has, 0])) > 0.99
 
 
+def test_occlusion_fill_mends_teddys_occluded_pixels(teddy_dir, teddy, teddy_flow):
+    # docs/scene_flow.md, "Occlusions": Middlebury's all.png minus nonocc.png are the pixels of
+    # frame t hidden in frame t+1; there the fill must bring the error down (C++: RMS_OF over
+    # all.png 1.20 -> 0.97 px), and it changes only a minority of the pixels.
+    _, t, t1 = teddy
+    filled = kintraj.scene_flow(t, t1, preset="balanced", occlusion_fill=True)
+    assert filled.shape == teddy_flow.shape and filled.dtype == np.float32
+    gt = read_pfm(teddy_dir / "gt_scene_flow.pfm")
+    def mask(name):
+        m = kintraj.read_image(teddy_dir / "original" / name)
+        return (m[..., 0] if m.ndim == 3 else m) == 255
+    occluded = mask("all.png") & ~mask("nonocc.png") & np.isfinite(t.depth)
+    def epe_mm(v, where):
+        e = np.linalg.norm(v[where] - gt[where], axis=1)
+        return 1000 * np.nanmean(e)
+    before, after = epe_mm(teddy_flow, occluded), epe_mm(filled, occluded)
+    print(f"Teddy occluded pixels: EPE3D {before:.2f} -> {after:.2f} mm")
+    assert after < 0.85 * before
+    changed = np.any(filled != teddy_flow, axis=2) & np.all(np.isfinite(teddy_flow), axis=2)
+    assert 0.02 < changed.mean() < 0.25
+    with pytest.raises(TypeError):
+        kintraj.scene_flow(t, t1, "balanced", True)  # keyword only
+
+
 def test_flow_arguments_are_checked(teddy):
     cam, t, t1 = teddy
     with pytest.raises(ValueError, match="unknown preset 'quick'"):
