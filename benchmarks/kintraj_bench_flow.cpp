@@ -183,6 +183,24 @@ void part_median(benchmark::State& state, int w, int h) {
   state.counters["pixels/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * w * h, benchmark::Counter::kIsRate);
 }
 
+/// The forward-backward check and the depth-guided fill (flow/occlusion.hpp) on `balanced`
+/// flows of the pair computed once: what `solve_with_occlusion_fill` adds to its two solves.
+void part_occlusion_fill(benchmark::State& state, int w, int h) {
+  KINTRAJ_BENCH_FRAMES(state, w, h);
+  auto solver = kf::make_solver(kf::preset::balanced);
+  const kintraj::scene_flow_field fwd = solver.solve(data->t, data->t1), bwd = solver.solve(data->t1, data->t);
+  double flagged = 0;
+  for (auto _ : state) {
+    const auto m = kf::forward_backward_check(fwd, data->t, bwd, data->t1);
+    const auto v = kf::fill_inconsistent(fwd, m, data->t.depth_m);
+    benchmark::DoNotOptimize(v.vx.data());
+    flagged = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) flagged += m(x, y) != 0;
+  }
+  state.counters["flagged"] = flagged / (static_cast<double>(w) * h);
+}
+
 /// STREAM-style triad a = b + s c over float arrays of `bytes` in all (three arrays), on
 /// the default OpenMP threads: the memory (or cache) bandwidth a streaming pass can reach.
 void machine_triad(benchmark::State& state, std::size_t bytes) {
@@ -237,6 +255,8 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("part/pyramid/" + res).c_str(), part_pyramid, w, h)->Unit(benchmark::kMillisecond)->UseRealTime();
     benchmark::RegisterBenchmark(("part/sift_matching/" + res).c_str(), part_sift, w, h)->Unit(benchmark::kMillisecond)->UseRealTime();
     benchmark::RegisterBenchmark(("part/median_filter/level0/" + res).c_str(), part_median, w, h)->Unit(benchmark::kMicrosecond)->UseRealTime();
+    benchmark::RegisterBenchmark(("part/occlusion_check_and_fill/" + res).c_str(), part_occlusion_fill, w, h)
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
     for (int level = 0; level < 4; ++level) {
       const std::string l = "/level" + std::to_string(level) + "/" + res;
       benchmark::RegisterBenchmark(("part/linearise" + l).c_str(), part_linearise, level, w, h)
