@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <utility>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "kintraj/flow/estimate_scene_flow.hpp"
@@ -45,6 +47,16 @@ struct occluding_square {
       for (int x = 0; x < w; ++x)
         if (in_square(x, y, shift)) z(x, y) = 1.f;
     return z;
+  }
+  /// Frames t and t+1 seen with f = 50 px (so the square moves d / 50 m), uniform intensities.
+  std::pair<rgbd_frame, rgbd_frame> frames(float intensity_t, float intensity_t1) const {
+    std::pair<rgbd_frame, rgbd_frame> f;
+    f.first.camera = f.second.camera = pinhole_camera<double>{50, 50, 24, 20};
+    f.first.depth_m = depth(0);
+    f.second.depth_m = depth(d);
+    f.first.intensity = image<float>(w, h, intensity_t);
+    f.second.intensity = image<float>(w, h, intensity_t1);
+    return f;
   }
 };
 }  // namespace
@@ -109,11 +121,7 @@ TEST_CASE("forward_backward_check: the bound of Sundaram et al., missing flows a
 TEST_CASE("forward_backward_check of scene flows equals the check of the image-plane flows they imply", "[flow]") {
   // The square of the first test in 3-D: at 1 m with f = 50 px it moves d / 50 m to the right.
   const occluding_square s;
-  rgbd_frame t, t1;
-  t.camera = t1.camera = pinhole_camera<double>{50, 50, 24, 20};
-  t.depth_m = s.depth(0);
-  t1.depth_m = s.depth(s.d);
-  t.intensity = t1.intensity = image<float>(s.w, s.h, 0.5f);
+  const auto [t, t1] = s.frames(0.5f, 0.5f);
   scene_flow_field fwd(s.w, s.h), bwd(s.w, s.h);
   const float dx = static_cast<float>(s.d) / 50.f;
   for (int y = 0; y < s.h; ++y)
@@ -182,12 +190,7 @@ TEST_CASE("solve_with_occlusion_fill with exact flows gives the truth on the occ
   // the occluder's image motion (its data term there matches nothing); the check and the fill must
   // turn that into the wall's true motion, 0, and leave every other pixel exact.
   const occluding_square s;
-  rgbd_frame t, t1;
-  t.camera = t1.camera = pinhole_camera<double>{50, 50, 24, 20};
-  t.depth_m = s.depth(0);
-  t1.depth_m = s.depth(s.d);
-  t.intensity = image<float>(s.w, s.h, 0.25f);
-  t1.intensity = image<float>(s.w, s.h, 0.75f);  // tells the solver which direction it is asked
+  const auto [t, t1] = s.frames(0.25f, 0.75f);  // the intensity tells the solver which direction it is asked
   const float dx = static_cast<float>(s.d) / 50.f;
   struct oracle {
     const occluding_square* s;
