@@ -189,15 +189,15 @@ void part_occlusion_fill(benchmark::State& state, int w, int h) {
   KINTRAJ_BENCH_FRAMES(state, w, h);
   auto solver = kf::make_solver(kf::preset::balanced);
   const kintraj::scene_flow_field fwd = solver.solve(data->t, data->t1), bwd = solver.solve(data->t1, data->t);
-  double flagged = 0;
   for (auto _ : state) {
     const auto m = kf::forward_backward_check(fwd, data->t, bwd, data->t1);
     const auto v = kf::fill_inconsistent(fwd, m, data->t.depth_m);
     benchmark::DoNotOptimize(v.vx.data());
-    flagged = 0;
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) flagged += m(x, y) != 0;
   }
+  const auto m = kf::forward_backward_check(fwd, data->t, bwd, data->t1);  // the counter, outside the timing
+  double flagged = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) flagged += m(x, y) != 0;
   state.counters["flagged"] = flagged / (static_cast<double>(w) * h);
 }
 
