@@ -52,7 +52,7 @@ int evaluate(const fs::path& dir, int repeat) {
   }
   // Middlebury's own masks, when the original files are there: every pixel with a true
   // disparity (all.png), so the occluded ones (not in nonocc.png) are scored too.
-  kintraj::image<std::uint8_t> teddy_occluded;
+  kintraj::image<std::uint8_t> teddy_every, teddy_occluded;  // all.png's scored pixels, and the occluded ones
   if (const fs::path all = dir / "original" / "all.png", nonocc = dir / "original" / "nonocc.png";
       fs::exists(all) && fs::exists(nonocc)) {
     scored_pair p = sets.front().second.front();
@@ -66,6 +66,7 @@ int evaluate(const fs::path& dir, int repeat) {
         p.mask(x, y) = scored ? 255 : 0;
         teddy_occluded(x, y) = scored && n.at<std::uint8_t>(y, x) != 255 ? 255 : 0;
       }
+    teddy_every = p.mask;
     sets.push_back({"Middlebury Teddy, every pixel with a true disparity (original/all.png: occluded pixels scored too)", {std::move(p)}});
   }
 #if defined(KINTRAJ_HAVE_RGBD)
@@ -183,10 +184,9 @@ int evaluate(const fs::path& dir, int repeat) {
       auto solver = kf::make_solver(pre);
       const auto r = kf::solve_with_occlusion_fill(solver, p.t, p.t1);
       long truth = 0, flagged = 0, hit = 0, scored = 0;
-      const auto& every = sets[1].second.front().mask;
       for (int y = 0; y < p.t.height(); ++y)
         for (int x = 0; x < p.t.width(); ++x) {
-          if (!every(x, y)) continue;
+          if (!teddy_every(x, y)) continue;
           const bool o = teddy_occluded(x, y) != 0, f = r.inconsistent(x, y) != 0;
           ++scored, truth += o, flagged += f, hit += o && f;
         }

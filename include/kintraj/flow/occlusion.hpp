@@ -120,17 +120,16 @@ inline scene_flow_field fill_inconsistent(const scene_flow_field& flow, const im
       const float tol = static_cast<float>(p.depth_tolerance) * z;
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
       int n = 0;
-      for (int r = 2;; r = std::min(2 * r, p.radius_px)) {
-        const int rr = std::min(r, p.radius_px);
-        for (int qy = std::max(0, y - rr); qy <= std::min(h - 1, y + rr); ++qy)
-          for (int qx = std::max(0, x - rr); qx <= std::min(w - 1, x + rr); ++qx) {
+      for (int r = std::min(2, p.radius_px);; r = std::min(2 * r, p.radius_px)) {
+        for (int qy = std::max(0, y - r); qy <= std::min(h - 1, y + r); ++qy)
+          for (int qx = std::max(0, x - r); qx <= std::min(w - 1, x + r); ++qx) {
             if (flagged(qx, qy) || !flow.valid(qx, qy)) continue;
             const float zq = depth_m(qx, qy);
             if (!(std::abs(zq - z) <= tol)) continue;  // NaN depth fails too
             sum += flow(qx, qy).cast<double>();
             ++n;
           }
-        if (n > 0 || rr >= p.radius_px) break;
+        if (n > 0 || r == p.radius_px) break;
       }
       if (n > 0) out.set(x, y, (sum / n).cast<float>());
     }
