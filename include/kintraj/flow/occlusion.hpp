@@ -24,6 +24,7 @@
 #include "kintraj/core/rgbd_frame.hpp"
 #include "kintraj/core/scene_flow_field.hpp"
 #include "kintraj/detail/bilinear.hpp"
+#include "kintraj/detail/openmp.hpp"
 
 namespace kintraj::flow {
 
@@ -53,6 +54,7 @@ inline image<std::uint8_t> forward_backward_check(const optical_flow_field& fwd,
   if (!(p.relative >= 0 && std::isfinite(p.relative) && p.absolute_px2 >= 0 && std::isfinite(p.absolute_px2)))
     throw invalid_argument("forward_backward_check: the thresholds must be finite and >= 0");
   image<std::uint8_t> out(w, h, std::uint8_t{0});
+  KINTRAJ_OMP_PARALLEL_FOR_IF(h >= 64)  // every pixel on its own: the same mask on any thread count
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const float u = fwd.u(x, y), v = fwd.v(x, y);
@@ -112,6 +114,9 @@ inline scene_flow_field fill_inconsistent(const scene_flow_field& flow, const im
   if (!(p.depth_tolerance >= 0 && std::isfinite(p.depth_tolerance)))
     throw invalid_argument("fill_inconsistent: depth_tolerance must be finite and >= 0");
   scene_flow_field out = flow;
+  // Rows differ in how many flagged pixels they hold: two at a time to the next free thread.
+  // Every pixel reads `flow` and writes only `out`, so the result does not depend on the threads.
+  KINTRAJ_OMP_PARALLEL_FOR_DYNAMIC2_IF(h >= 64)
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       if (!flagged(x, y) || !flow.valid(x, y)) continue;
