@@ -149,8 +149,8 @@ struct occlusion_filled_flow {
 
 /// The scene flow from `t` to `t1` with its occlusions and outliers filled: `solver.solve` in
 /// both directions, `forward_backward_check`, `fill_inconsistent` with `t`'s depth.  Twice the
-/// solver's cost; the check and the fill add 6-7 % of one `balanced` solve (kintraj_bench_flow,
-/// part/occlusion_check_and_fill).  `Solver`: anything with
+/// solver's cost; the check and the fill add about 15 % of one `balanced` solve
+/// (kintraj_bench_flow, part/occlusion_check_and_fill; docs/scene_flow.md, "Occlusions").  `Solver`: anything with
 /// `scene_flow_field solve(const rgbd_frame&, const rgbd_frame&)`, e.g. `make_solver(p)`.
 template <class Solver>
   requires requires(Solver& s, const rgbd_frame& f) {
